@@ -1,0 +1,31 @@
+"""Shared test configuration: hypothesis profiles and the path to the contest files."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, settings
+
+sys.path.insert(0, str(Path(__file__).parent))  # for tests/reference.py
+
+settings.register_profile(
+    "default", deadline=None, max_examples=60, suppress_health_check=[HealthCheck.too_slow]
+)
+settings.register_profile("ci", parent=settings.get_profile("default"), derandomize=True)
+settings.register_profile("thorough", parent=settings.get_profile("default"), max_examples=2000)
+# CI is reproducible; `pytest --hypothesis-profile=thorough` searches far wider.
+settings.load_profile("ci" if os.environ.get("CI") else "default")
+
+SHARED = Path(__file__).resolve().parents[1].parent / "shared"
+
+
+@pytest.fixture(scope="session")
+def contest_dir() -> Path:
+    """The contest's reference files (``../shared/contest``), beside the repository."""
+    path = SHARED / "contest"
+    if not path.is_dir():
+        pytest.fail(f"the contest reference files are missing: {path}")
+    return path

@@ -1,0 +1,166 @@
+"""Coiling in (Q1): the library against the slow reference solver, finite differences
+and the chain's constraints, for the contest's dragon and for random ones."""
+
+import math
+import re
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import dragon_lib
+from dragon_lib import Dragon, coil_in
+
+from reference import reference_state
+
+SECONDS = np.arange(301.0)
+
+
+@pytest.fixture(scope="module")
+def q1():
+    return coil_in(SECONDS)
+
+
+def test_shapes_and_defaults(q1):
+    assert q1.t.shape == (301,) and q1.xy.shape == (301, 224, 2) and q1.speed.shape == (301, 224)
+    np.testing.assert_allclose(q1.xy[0, 0], [8.8, 0.0], rtol=0, atol=1e-13)  # sin(32 pi) in floats
+    np.testing.assert_allclose(q1.speed[:, 0], 1.0, rtol=0, atol=1e-15)
+
+
+def test_every_second_matches_the_slow_solver(q1):
+    """Positions and speeds to 1e-9 m and 1e-9 m/s at every second 0-300 s."""
+    worst_xy = worst_v = 0.0
+    for k, t in enumerate(SECONDS):
+        xy, speed = reference_state(t)
+        worst_xy = max(worst_xy, np.abs(q1.xy[k] - xy).max())
+        worst_v = max(worst_v, np.abs(q1.speed[k] - speed).max())
+    assert worst_xy < 1e-9
+    assert worst_v < 1e-9
+
+
+@pytest.mark.parametrize("t", [-50.0, 350.0, 420.0, 440.0, 442.5])
+def test_outside_the_contest_window_matches_the_slow_solver(t):
+    """Further out, deep inside, and near the centre where benches span over half a turn."""
+    xy, speed = reference_state(t)
+    m = coil_in([t])
+    assert np.abs(m.xy[0] - xy).max() < 1e-9
+    assert np.abs(m.speed[0] - speed).max() < 1e-9 * max(1.0, speed.max())
+
+
+def test_speeds_match_finite_differences(q1):
+    """Fourth-order central differences of positions (h = 1e-3 s) against exact velocities."""
+    h = 1e-3
+    t = SECONDS
+    xy = {k: coil_in(t + k * h).xy for k in (-2, -1, 1, 2)}
+    fd = (xy[-2] - 8 * xy[-1] + 8 * xy[1] - xy[2]) / (12 * h)
+    np.testing.assert_allclose(fd, q1.velocity, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(np.linalg.norm(fd, axis=-1), q1.speed, rtol=0, atol=1e-8)
+
+
+def test_followers_are_slower_than_the_head_while_coiling_in(q1):
+    assert np.all(q1.speed[:, 1:] < 1.0)
+    assert np.all(np.diff(q1.speed, axis=1) < 0)  # slower and slower down the body
+
+
+def test_handles_lie_inside_the_starting_circle(q1):
+    """The head starts at 8.8 m; the head only moves in (cf. the paper's 11.8 m at 300 s)."""
+    r_head = np.linalg.norm(q1.xy[:, 0], axis=-1)
+    assert r_head[0] == pytest.approx(8.8, abs=1e-14)
+    assert np.all(np.diff(r_head) < 0)
+
+
+# --- properties over random pitches, times and dragons --------------------------------
+
+dragons = st.builds(
+    Dragon,
+    n_benches=st.integers(2, 40),
+    head_length_m=st.floats(0.7, 5.0),
+    body_length_m=st.floats(0.7, 4.0),
+    hole_offset_m=st.floats(0.05, 0.3),
+)
+
+
+@st.composite
+def scenarios(draw):
+    dragon = draw(dragons)
+    pitch = draw(st.floats(0.2, 3.0))
+    start_turn = draw(st.floats(2.0, 30.0))
+    t_end = dragon_lib.centre_time(pitch, 1.0, start_turn)
+    times = draw(st.lists(st.floats(-30.0, t_end), min_size=1, max_size=8))
+    return dragon, pitch, start_turn, np.array(times)
+
+
+def _check_chain(m, pitch, dragon):
+    b = pitch / (2 * math.pi)
+    xy, theta = m.xy, m.theta
+    scale = 1.0 + np.abs(xy).max()
+    # on the spiral: radius b*theta and polar angle theta (mod 2 pi)
+    r = np.linalg.norm(xy, axis=-1)
+    np.testing.assert_allclose(r, b * theta, rtol=0, atol=1e-12 * scale)
+    far = r > 1e-9
+    angle_error = np.angle(np.exp(1j * (np.arctan2(xy[..., 1], xy[..., 0]) - theta)))
+    assert np.all(np.abs(angle_error[far]) * r[far] < 1e-11 * scale)
+    # every spacing exact
+    chord = np.linalg.norm(np.diff(xy, axis=1), axis=-1)
+    np.testing.assert_allclose(
+        chord, np.broadcast_to(dragon.spacings_m, chord.shape), rtol=0, atol=1e-11 * scale
+    )
+    # nearest root behind: no spiral point strictly between two handles is as far as d
+    frac = np.linspace(0, 1, 257)[1:-1]
+    between = theta[:, :-1, None] + frac * np.diff(theta, axis=1)[..., None]
+    pts = np.stack([b * between * np.cos(between), b * between * np.sin(between)], -1)
+    dist = np.linalg.norm(pts - xy[:, :-1, None, :], axis=-1)
+    assert np.all(dist < dragon.spacings_m[None, :, None] + 1e-12 * scale)
+
+
+def _check_speeds(m):
+    # head speed exact; both handles of a bench share the velocity component along it
+    np.testing.assert_allclose(m.speed[:, 0], 1.0, rtol=1e-15)
+    e = np.diff(m.xy, axis=1)
+    e /= np.linalg.norm(e, axis=-1, keepdims=True)
+    along_front = np.sum(m.velocity[:, :-1] * e, axis=-1)
+    along_rear = np.sum(m.velocity[:, 1:] * e, axis=-1)
+    np.testing.assert_allclose(along_front, along_rear, rtol=0, atol=1e-11 * (1 + m.speed.max()))
+    np.testing.assert_allclose(np.linalg.norm(m.velocity, axis=-1), m.speed, rtol=1e-13, atol=1e-15)
+
+
+@given(scenarios())
+def test_random_dragons_satisfy_every_constraint(scenario):
+    dragon, pitch, start_turn, times = scenario
+    m = coil_in(times, pitch, dragon=dragon, start_turn=start_turn)
+    assert m.xy.shape == (times.size, dragon.n_handles, 2)
+    _check_chain(m, pitch, dragon)
+    _check_speeds(m)
+
+
+@given(st.floats(0.3, 2.0), st.floats(0.0, 1.0))
+def test_random_pitches_match_the_slow_solver(pitch, fraction):
+    t = fraction * dragon_lib.centre_time(pitch)
+    dragon = Dragon(n_benches=30)
+    m = coil_in([t], pitch, dragon=dragon)
+    xy, speed = reference_state(t, pitch, dragon.spacings_m)
+    assert np.abs(m.xy[0] - xy).max() < 1e-9
+    assert np.abs(m.speed[0] - speed).max() < 1e-9 * max(1.0, speed.max())
+
+
+# --- bad input ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"pitch": 0.0}, "pitch = 0.0 m is invalid; valid range: pitch > 0 (finite)"),
+        ({"pitch": -0.55}, "pitch = -0.55 m is invalid; valid range: pitch > 0 (finite)"),
+        ({"pitch": float("nan")}, "pitch = nan m is invalid"),
+        ({"head_speed": 0}, "head_speed = 0.0 m/s is invalid"),
+        ({"start_turn": -1}, "start_turn = -1.0 turns is invalid"),
+        ({"times": [0, float("nan")]}, "times = nan s is invalid"),
+        ({"times": [500.0]}, "times = 500.0 s is invalid; valid range: t <= 442.59"),
+        ({"times": [[0, 1]]}, "times has shape (1, 2)"),
+    ],
+)
+def test_bad_input_is_a_clear_value_error(kwargs, message):
+    kwargs = {"times": [0.0], **kwargs}
+    with pytest.raises(ValueError, match="^" + re.escape(message)):
+        coil_in(**kwargs)

@@ -1,0 +1,55 @@
+import re
+
+import numpy as np
+import pytest
+
+from dragon_lib import CONTEST_DRAGON, Dragon
+
+
+def test_contest_dragon_geometry():
+    d = CONTEST_DRAGON
+    assert d.n_benches == 223 and d.n_handles == 224
+    assert d.lengths_m[0] == 3.41 and np.all(d.lengths_m[1:] == 2.20)
+    np.testing.assert_allclose(d.spacings_m[0], 2.86, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(d.spacings_m[1:], 1.65, rtol=0, atol=1e-15)
+
+
+def test_handle_labels():
+    labels = CONTEST_DRAGON.handle_labels()
+    assert len(labels) == 224
+    assert labels[:2] == ["龙头", "第1节龙身"]
+    assert labels[221] == "第221节龙身"
+    assert labels[-2:] == ["龙尾", "龙尾（后）"]
+
+
+def test_small_dragon():
+    d = Dragon(n_benches=5, head_length_m=1.0, body_length_m=0.8, hole_offset_m=0.1)
+    np.testing.assert_allclose(d.spacings_m, [0.8, 0.6, 0.6, 0.6, 0.6])
+    assert d.handle_labels() == [
+        "龙头",
+        "第1节龙身",
+        "第2节龙身",
+        "第3节龙身",
+        "龙尾",
+        "龙尾（后）",
+    ]
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"n_benches": 1}, "n_benches = 1"),
+        ({"n_benches": 2.5}, "n_benches = 2.5"),
+        ({"head_length_m": -3.0}, "head_length_m = -3.0 m"),
+        ({"body_length_m": float("nan")}, "body_length_m = nan m"),
+        ({"width_m": 0}, "width_m = 0 m"),
+        (
+            {"body_length_m": 0.5},
+            "body_length_m = 0.5 m is invalid; valid range: body_length_m > 2 * hole_offset_m = 0.55 m",
+        ),
+        ({"head_length_m": 0.55}, "head_length_m = 0.55 m"),
+    ],
+)
+def test_bad_dragon_is_rejected(kwargs, message):
+    with pytest.raises(ValueError, match="^" + re.escape(message)):
+        Dragon(**kwargs)
