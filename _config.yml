@@ -1,0 +1,48 @@
+# Jupyter Book 1 configuration: `jupyter-book build .` (see scripts/run).
+title: The Bench Dragon
+author: The dragon_lib authors
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns:
+  - .venv
+  - .nbmake
+  - _build
+  - "**/.ipynb_checkpoints"
+  - notes
+  - tests
+  - benchmarks
+  - README.md
+
+execute:
+  execute_notebooks: force   # every chapter runs on every build
+  raise_on_error: true       # a failing cell fails the build
+  timeout: 600
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - colon_fence
+    - deflist
+    - dollarmath
+
+sphinx:
+  extra_extensions:
+    - sphinx_exercise
+  config:
+    nb_execution_show_tb: true
+    numfig: true
+    math_number_all: false
+
+html:
+  use_edit_page_button: false
+  use_repository_button: false
+  use_issues_button: false
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  jupyterhub_url: ""
+  thebe: false
+  colab_url: ""

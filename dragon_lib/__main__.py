@@ -1,0 +1,8 @@
+"""``python -m dragon_lib``: see ``dragon_lib.cli``."""
+
+import sys
+
+from .cli import main
+
+if __name__ == "__main__":
+    sys.exit(main())

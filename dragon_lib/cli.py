@@ -1,0 +1,170 @@
+"""The command line: ``python -m dragon_lib {answers,export} ...``.
+
+``answers`` prints the answers for a person (``--json``: one JSON object, full float
+precision); ``export DIR`` writes the contest's answer workbooks. Bad input gets one
+line on standard error naming the parameter, its value and the valid range, and exit
+status 2; no traceback and no partial file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+from .coiling import centre_time, coil_in
+from .contest import (
+    KEY_HANDLES,
+    check_digits,
+    check_output_dir,
+    key_handle_names,
+    position_table,
+    speed_table,
+    write_motion_workbook,
+)
+
+__all__ = ["main", "answers"]
+
+SUMMARY_TIMES_S = (0.0, 60.0, 120.0, 180.0, 240.0, 300.0)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, not usage + message
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="python -m dragon_lib",
+        description=(
+            "The bench dragon (2024 CUMCM Problem A): a chain of benches coiling in along "
+            "an Archimedean spiral. Prints the answers and writes the contest's answer files."
+        ),
+        epilog="Examples: 'python -m dragon_lib answers', "
+        "'python -m dragon_lib answers --json', 'python -m dragon_lib export out/'.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def common(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--pitch", type=float, default=0.55, metavar="M", help="spiral pitch, m (default 0.55)"
+        )
+        p.add_argument(
+            "--head-speed",
+            type=float,
+            default=1.0,
+            metavar="M_S",
+            help="speed of the head's front handle, m/s (default 1)",
+        )
+        p.add_argument(
+            "--start-turn",
+            type=float,
+            default=16,
+            metavar="N",
+            help="the head starts on this turn of the spiral, on the +x axis (default 16)",
+        )
+
+    p_answers = sub.add_parser(
+        "answers",
+        help="print the answers",
+        description="Print the answers: Q1, positions and speeds of the head, body benches "
+        "1, 51, 101, 151, 201 and the tail's rear handle at 0, 60, ..., 300 s.",
+    )
+    common(p_answers)
+    p_answers.add_argument(
+        "--json", action="store_true", help="print one JSON object at full float precision"
+    )
+
+    p_export = sub.add_parser(
+        "export",
+        help="write the contest's answer files into a directory",
+        description="Write DIR/result1.xlsx (every handle, every second from 0 s to "
+        "--duration) in the layout of the contest's template.",
+    )
+    p_export.add_argument("directory", metavar="DIR", help="output directory (created if missing)")
+    common(p_export)
+    p_export.add_argument(
+        "--digits", type=int, default=6, metavar="N", help="decimals written (default 6)"
+    )
+    p_export.add_argument(
+        "--duration",
+        type=float,
+        default=300.0,
+        metavar="S",
+        help="last second of result1.xlsx (default 300)",
+    )
+    return parser
+
+
+def answers(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16) -> dict:
+    """All answers computed so far, as a JSON-ready dict of plain floats (full precision)."""
+    q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
+    names = key_handle_names(q1.dragon, "en")
+    labels = key_handle_names(q1.dragon, "zh")
+    handles = [
+        {
+            "index": i,
+            "name": name,
+            "label": label,
+            "x_m": q1.xy[:, i, 0].tolist(),
+            "y_m": q1.xy[:, i, 1].tolist(),
+            "speed_m_s": q1.speed[:, i].tolist(),
+        }
+        for i, name, label in zip(KEY_HANDLES, names, labels, strict=True)
+    ]
+    return {
+        "q1": {
+            "pitch_m": float(pitch),
+            "head_speed_m_s": float(head_speed),
+            "start_turn": float(start_turn),
+            "times_s": list(SUMMARY_TIMES_S),
+            "handles": handles,
+        }
+    }
+
+
+def _print_answers(args: argparse.Namespace) -> None:
+    if args.json:
+        print(json.dumps(answers(args.pitch, args.head_speed, args.start_turn), ensure_ascii=False))
+        return
+    q1 = coil_in(
+        SUMMARY_TIMES_S, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn
+    )
+    print("The bench dragon (2024 CUMCM Problem A)")
+    print(
+        f"Q1  coiling in: pitch {args.pitch:g} m, head {args.head_speed:g} m/s, "
+        f"start on turn {args.start_turn:g}\n"
+    )
+    print(position_table(q1))
+    print()
+    print(speed_table(q1))
+
+
+def _export(args: argparse.Namespace) -> None:
+    digits = check_digits(args.digits)
+    t_end = centre_time(args.pitch, args.head_speed, args.start_turn)
+    if not (math.isfinite(args.duration) and 0 <= args.duration <= t_end):
+        raise ValueError(
+            f"duration = {args.duration!r} s is invalid; valid range: 0 <= duration <= "
+            f"{t_end:.6g} s (the head reaches the spiral's centre at {t_end:.6g} s)"
+        )
+    times = np.arange(0.0, math.floor(args.duration) + 1.0)
+    motion = coil_in(times, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
+    directory = check_output_dir(args.directory)  # only once there is something to write
+    path = write_motion_workbook(motion, directory / "result1.xlsx", digits)
+    print(f"wrote {path}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    args = _parser().parse_args(argv)
+    try:
+        {"answers": _print_answers, "export": _export}[args.command](args)
+    except ValueError as error:
+        print(f"python -m dragon_lib: error: {error}", file=sys.stderr)
+        return 2
+    return 0

@@ -1,0 +1,194 @@
+"""The contest's layouts: summary tables for the report and the answer workbooks.
+
+* Summary tables (the statement's 表1 and 表2): positions and speeds of the head's
+  front handle, the front handles of body benches 1, 51, 101, 151 and 201, and the
+  tail's rear handle, at chosen moments.
+* ``result1.xlsx``: sheet ``位置`` with an x row and a y row per handle and sheet
+  ``速度`` with one row per handle, one column per second, in the layout of the
+  contest's template (附件1). Values are rounded to 6 decimals and ``-0.0`` is never
+  written. Files are written to a temporary name and renamed, so a failure leaves no
+  partial file behind.
+
+Explained in chapter "Coiling in" (``book/04_coiling_in.md``).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from .coiling import Motion
+from .dragon import Dragon
+from .tables import Table, rounded
+
+__all__ = [
+    "KEY_HANDLES",
+    "key_handle_names",
+    "position_table",
+    "speed_table",
+    "position_labels",
+    "speed_labels",
+    "write_motion_workbook",
+    "check_digits",
+    "check_output_dir",
+]
+
+KEY_HANDLES = (0, 1, 51, 101, 151, 201, 223)
+"""Handles in the contest's summary tables: head, body 1, 51, 101, 151, 201, tail (rear)."""
+
+
+def key_handle_names(dragon: Dragon, language: str = "en") -> list[str]:
+    """Names of :data:`KEY_HANDLES` in English (``"en"``) or as in the contest (``"zh"``)."""
+    labels = dragon.handle_labels()
+    if language == "zh":
+        return [labels[i] for i in KEY_HANDLES]
+    if language != "en":
+        raise ValueError(f"language = {language!r} is invalid; valid: 'en' or 'zh'")
+    names = {0: "head", dragon.n_handles - 1: "tail (rear)", dragon.n_handles - 2: "tail"}
+    return [names.get(i, f"body {i}") for i in KEY_HANDLES]
+
+
+def _time_columns(t: np.ndarray) -> tuple[str, ...]:
+    return tuple(f"{v:g} s" for v in t)
+
+
+def position_table(
+    motion: Motion, handles: Sequence[int] = KEY_HANDLES, language: str = "en", digits: int = 6
+) -> Table:
+    """Positions of ``handles`` at every moment of ``motion`` (contest Table 1 layout)."""
+    names = _names(motion.dragon, handles, language)
+    rows = tuple(f"{n} {axis} (m)" for n in names for axis in "xy")
+    values = motion.xy[:, list(handles), :].transpose(1, 2, 0).reshape(len(rows), -1)
+    return Table("Positions (m)", _time_columns(motion.t), rows, values, digits)
+
+
+def speed_table(
+    motion: Motion, handles: Sequence[int] = KEY_HANDLES, language: str = "en", digits: int = 6
+) -> Table:
+    """Speeds of ``handles`` at every moment of ``motion`` (contest Table 2 layout)."""
+    names = _names(motion.dragon, handles, language)
+    rows = tuple(f"{n} (m/s)" for n in names)
+    values = motion.speed[:, list(handles)].T
+    return Table("Speeds (m/s)", _time_columns(motion.t), rows, values, digits)
+
+
+def _names(dragon: Dragon, handles: Sequence[int], language: str) -> list[str]:
+    if tuple(handles) == KEY_HANDLES:
+        return key_handle_names(dragon, language)
+    labels = dragon.handle_labels()
+    return [labels[i] for i in handles]
+
+
+# --- the answer workbooks --------------------------------------------------------------
+
+
+def position_labels(dragon: Dragon) -> list[str]:
+    """Row labels of sheet 位置: ``龙头x (m)``, ``龙头y (m)``, …, ``龙尾（后）y (m)``."""
+    return [f"{label}{axis} (m)" for label in dragon.handle_labels() for axis in "xy"]
+
+
+def speed_labels(dragon: Dragon) -> list[str]:
+    """Row labels of sheet 速度, spaced as in the template (one or two spaces)."""
+    labels = dragon.handle_labels()
+    return [
+        f"{label} (m/s)" if label in ("龙头", "龙尾（后）") else f"{label}  (m/s)"
+        for label in labels
+    ]
+
+
+def check_digits(digits: int) -> int:
+    """Validate the number of decimals written (0 to 15)."""
+    if (
+        isinstance(digits, bool)
+        or not isinstance(digits, (int, np.integer))
+        or not 0 <= digits <= 15
+    ):
+        raise ValueError(f"digits = {digits!r} is invalid; valid range: integer 0 <= digits <= 15")
+    return int(digits)
+
+
+def check_output_dir(directory: str | os.PathLike) -> Path:
+    """Create ``directory`` if needed and make sure files can be written in it."""
+    path = Path(directory)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ValueError(
+            f"output directory = '{path}' is invalid: {error.strerror}; "
+            "valid: a directory that exists or can be created, and is writable"
+        ) from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise ValueError(
+            f"output directory = '{path}' is invalid: not writable; "
+            "valid: a directory that exists or can be created, and is writable"
+        )
+    return path
+
+
+def _number_format(digits: int) -> str:
+    return "0" if digits == 0 else "0." + "0" * digits
+
+
+def write_motion_workbook(motion: Motion, path: str | os.PathLike, digits: int = 6) -> Path:
+    """Write ``motion`` as a contest answer workbook (layout of ``result1.xlsx``).
+
+    Parameters
+    ----------
+    motion : Motion
+        The handles' positions and speeds; one column per moment, headed ``"{t} s"``.
+    path : path-like
+        The ``.xlsx`` file to write (its directory must be writable).
+    digits : int
+        Decimals kept (default 6, as the contest asks).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    from openpyxl import Workbook
+
+    digits = check_digits(digits)
+    path = Path(path)
+    check_output_dir(path.parent)
+    header = [None, *(f"{v:g} s" for v in motion.t)]
+    fmt = _number_format(digits)
+
+    workbook = Workbook()
+    positions = workbook.active
+    positions.title = "位置"
+    xy = rounded(motion.xy, digits)  # (n_t, n_handles, 2)
+    rows = xy.transpose(1, 2, 0).reshape(-1, motion.t.size)
+    _fill(positions, header, position_labels(motion.dragon), rows, fmt)
+    speeds = workbook.create_sheet("速度")
+    _fill(speeds, header, speed_labels(motion.dragon), rounded(motion.speed, digits).T, fmt)
+    _save_atomically(workbook, path)
+    return path
+
+
+def _fill(sheet, header, labels, rows: np.ndarray, fmt: str) -> None:
+    sheet.append(header)
+    for label, row in zip(labels, rows.tolist(), strict=True):
+        sheet.append([label, *row])
+    for row in sheet.iter_rows(min_row=2, min_col=2):
+        for cell in row:
+            cell.number_format = fmt
+
+
+def _save_atomically(workbook, path: Path) -> None:
+    """Save to a temporary file beside ``path``, then rename it into place."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; use the usual mode
+        workbook.save(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

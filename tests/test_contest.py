@@ -1,0 +1,156 @@
+"""Answer workbooks against the contest's templates; summary tables; the command line."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import openpyxl
+import pytest
+
+import dragon_lib
+from dragon_lib.cli import SUMMARY_TIMES_S, main
+from dragon_lib.contest import position_table, speed_table, write_motion_workbook
+from dragon_lib.tables import rounded
+
+
+def _layout(path):
+    book = openpyxl.load_workbook(path, read_only=True)
+    layout = {}
+    for sheet in book.worksheets:
+        rows = list(sheet.iter_rows(values_only=True))
+        layout[sheet.title] = ([c for c in rows[0]], [r[0] for r in rows[1:]])
+    return layout
+
+
+@pytest.fixture(scope="module")
+def result1(tmp_path_factory):
+    out = tmp_path_factory.mktemp("export")
+    assert main(["export", str(out)]) == 0
+    return out / "result1.xlsx"
+
+
+def test_result1_has_the_templates_layout(result1, contest_dir):
+    ours, template = _layout(result1), _layout(contest_dir / "result1-template.xlsx")
+    assert list(ours) == list(template) == ["位置", "速度"]
+    for sheet in template:
+        assert ours[sheet][0] == template[sheet][0]  # header row: None, '0 s', ..., '300 s'
+        assert ours[sheet][1] == template[sheet][1]  # row labels
+    assert len(template["位置"][1]) == 448 and len(template["速度"][1]) == 224
+
+
+def test_result1_values_are_the_rounded_motion(result1):
+    motion = dragon_lib.coil_in(np.arange(301.0))
+    book = openpyxl.load_workbook(result1, read_only=True)
+    pos = np.array([r[1:] for r in book["位置"].iter_rows(min_row=2, values_only=True)], float)
+    speed = np.array([r[1:] for r in book["速度"].iter_rows(min_row=2, values_only=True)], float)
+    expected_pos = rounded(motion.xy, 6).transpose(1, 2, 0).reshape(448, 301)
+    np.testing.assert_array_equal(pos, expected_pos)
+    np.testing.assert_array_equal(speed, rounded(motion.speed, 6).T)
+    assert pos[1, 0] == 0.0 and not np.signbit(pos[1, 0])  # head y at 0 s: not -0.0
+    assert not np.any(np.signbit(pos) & (pos == 0))
+    cell = openpyxl.load_workbook(result1)["位置"]["B2"]
+    assert cell.number_format == "0.000000" and cell.value == 8.8
+
+
+def test_digits_option(tmp_path):
+    assert main(["export", str(tmp_path), "--digits", "9", "--duration", "3"]) == 0
+    sheet = openpyxl.load_workbook(tmp_path / "result1.xlsx")["速度"]
+    expected = rounded(dragon_lib.coil_in(np.arange(4.0)).speed, 9).T
+    got = np.array([[c.value for c in row[1:]] for row in sheet.iter_rows(min_row=2)], float)
+    np.testing.assert_array_equal(got, expected)
+    assert sheet["B3"].number_format == "0.000000000"
+
+
+def test_failed_save_leaves_no_file(tmp_path, monkeypatch):
+    motion = dragon_lib.coil_in([0.0, 1.0])
+
+    def broken_save(self, filename):
+        with open(filename, "wb") as f:
+            f.write(b"half a file")
+        raise OSError("disk full")
+
+    monkeypatch.setattr(openpyxl.Workbook, "save", broken_save)
+    with pytest.raises(OSError, match="disk full"):
+        write_motion_workbook(motion, tmp_path / "result1.xlsx")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_rounding_never_gives_negative_zero():
+    values = rounded(np.array([-3.4e-14, -4e-7, 4e-7, -0.0, -1.2345675]), 6)
+    assert not np.any(np.signbit(values[:4]))
+    assert values[4] == -1.234568 or values[4] == -1.234567  # round-half-even of a binary float
+
+
+def test_summary_tables_hold_the_motion():
+    motion = dragon_lib.coil_in(SUMMARY_TIMES_S)
+    pos, spd = position_table(motion), speed_table(motion)
+    assert pos.columns == ("0 s", "60 s", "120 s", "180 s", "240 s", "300 s")
+    assert pos.rows[:2] == ("head x (m)", "head y (m)") and pos.rows[-1] == "tail (rear) y (m)"
+    np.testing.assert_array_equal(pos.values[2], motion.xy[:, 1, 0])  # body 1 x
+    np.testing.assert_array_equal(spd.values[-1], motion.speed[:, 223])
+    zh = speed_table(motion, language="zh")
+    assert zh.rows[0] == "龙头 (m/s)" and zh.rows[-1] == "龙尾（后） (m/s)"
+    assert "-0.000000" not in str(pos)
+    assert "<table" in pos._repr_html_()
+
+
+def test_answers_json_is_full_precision(capsys):
+    assert main(["answers", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    motion = dragon_lib.coil_in(SUMMARY_TIMES_S)
+    handles = data["q1"]["handles"]
+    assert [h["index"] for h in handles] == [0, 1, 51, 101, 151, 201, 223]
+    for h in handles:
+        assert h["x_m"] == motion.xy[:, h["index"], 0].tolist()
+        assert h["speed_m_s"] == motion.speed[:, h["index"]].tolist()
+
+
+def test_answers_text(capsys):
+    assert main(["answers"]) == 0
+    out = capsys.readouterr().out
+    assert "Q1" in out and "body 201 x (m)" in out and "0.999311" in out
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["answers", "--pitch", "0"], "pitch = 0.0 m is invalid; valid range: pitch > 0"),
+        (["answers", "--pitch", "-0.55"], "pitch = -0.55 m is invalid"),
+        (["answers", "--pitch", "nan"], "pitch = nan m is invalid"),
+        (["answers", "--head-speed", "-1"], "head_speed = -1.0 m/s is invalid"),
+        (
+            ["export", "{tmp}/out", "--duration", "500"],
+            "duration = 500.0 s is invalid; valid range: 0 <= duration <= 442.59 s",
+        ),
+        (["export", "{tmp}/out", "--duration", "nan"], "duration = nan s is invalid"),
+        (["export", "{tmp}/out", "--digits", "16"], "digits = 16 is invalid"),
+        (["export", "{tmp}/file.txt/out"], "output directory = "),
+        (["answers", "--pitch", "abc"], "argument --pitch: invalid float value: 'abc'"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(tmp_path, argv, message):
+    (tmp_path / "file.txt").write_text("not a directory")
+    argv = [a.format(tmp=tmp_path) for a in argv]
+    proc = subprocess.run(
+        [sys.executable, "-m", "dragon_lib", *argv], capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1 and message in lines[0] and "Traceback" not in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]  # nothing written
+
+
+def test_help_explains_every_command():
+    for argv in (["--help"], ["answers", "--help"], ["export", "--help"]):
+        proc = subprocess.run(
+            [sys.executable, "-m", "dragon_lib", *argv], capture_output=True, text=True
+        )
+        assert proc.returncode == 0 and "usage:" in proc.stdout
+    proc = subprocess.run(
+        [sys.executable, "-m", "dragon_lib", "export", "--help"], capture_output=True, text=True
+    )
+    assert (
+        "--digits" in proc.stdout and "--duration" in proc.stdout and "result1.xlsx" in proc.stdout
+    )
