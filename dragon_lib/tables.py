@@ -48,20 +48,28 @@ class Table:
     columns : tuple of str
     rows : tuple of str
     values : numpy.ndarray, shape (len(rows), len(columns)); NaN shows as an empty cell
-    digits : int
-        Decimals shown.
+    digits : int or tuple of int
+        Decimals shown: one number for every column, or one per column (a printed
+        column keeps its printed precision beside a computed one).
     """
 
     title: str
     columns: tuple[str, ...]
     rows: tuple[str, ...]
     values: np.ndarray
-    digits: int = 6
+    digits: int | tuple[int, ...] = 6
 
     def cells(self) -> list[list[str]]:
-        """The values as formatted strings, rounded to ``digits`` decimals."""
-        shown = rounded(self.values, self.digits)
-        return [["" if np.isnan(v) else f"{v:.{self.digits}f}" for v in row] for row in shown]
+        """The values as formatted strings, rounded to each column's decimals."""
+        digits = np.broadcast_to(np.asarray(self.digits, dtype=int), (len(self.columns),))
+        values = np.asarray(self.values, dtype=float)
+        return [
+            [
+                "" if np.isnan(v) else f"{rounded(v, int(n)):.{n}f}"
+                for v, n in zip(row, digits, strict=True)
+            ]
+            for row in values
+        ]
 
     def __str__(self) -> str:
         cells = self.cells()
