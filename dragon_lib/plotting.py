@@ -1,0 +1,675 @@
+r"""Figures and animations of the bench dragon, built on the library's results.
+
+Every function returns a matplotlib object (a ``Figure`` or a ``FuncAnimation``) and never
+shows or saves it: the chapters display what they get, the command line saves it.
+
+The one piece of geometry here is the outline of a bench. Bench ``i`` joins handle ``i``
+(front, :math:`P_i`) and handle ``i + 1`` (rear, :math:`P_{i+1}`); with the unit axis
+:math:`u = (P_i - P_{i+1}) / |P_i - P_{i+1}|`, its normal :math:`n = (-u_y, u_x)`, the hole
+offset :math:`a` and the width :math:`w`, its four corners are
+
+.. math::
+
+    P_i + a u \pm \tfrac{w}{2} n, \qquad P_{i+1} - a u \mp \tfrac{w}{2} n,
+
+so the rectangle is :math:`|P_i - P_{i+1}| + 2a` long (the board length when the
+handles are at their spacing) and :math:`w` wide (:func:`bench_outlines`).
+
+Used in chapters "The problem" (``book/02_problem.md``: :func:`plot_bench_geometry`) and
+"Coiling in" (``book/04_coiling_in.md``: :func:`plot_dragon`,
+:func:`plot_dragon_snapshots`, :func:`plot_speed_profile`, :func:`animate_coil_in`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import matplotlib as mpl
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.animation import FuncAnimation
+from matplotlib.axes import Axes
+from matplotlib.collections import PolyCollection
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Polygon
+
+from .coiling import Motion
+from .dragon import CONTEST_DRAGON, Dragon
+
+__all__ = [
+    "bench_outlines",
+    "handle_name",
+    "plot_bench_geometry",
+    "plot_dragon",
+    "plot_dragon_snapshots",
+    "plot_speed_profile",
+    "animate_coil_in",
+    "CoilInAnimation",
+]
+
+HEAD_COLOUR = "#c0392b"  # the head bench: red
+BODY_COLOUR = "#e8b94a"  # body and tail benches: gold
+EDGE_COLOUR = "#5a3e1b"
+SPIRAL_COLOUR = "0.78"
+KEY_HANDLES = (0, 1, 51, 101, 151, 201, 223)  # the handles the contest's tables report
+
+
+def _outlines(front: np.ndarray, rear: np.ndarray, hole_offset_m: float, width_m: float):
+    """Corners (..., 4, 2) of rectangles with handle centres ``front`` and ``rear`` (..., 2)."""
+    axis = front - rear
+    u = axis / np.linalg.norm(axis, axis=-1, keepdims=True)
+    n = np.stack([-u[..., 1], u[..., 0]], axis=-1)
+    tip, tail, half = front + hole_offset_m * u, rear - hole_offset_m * u, 0.5 * width_m * n
+    return np.stack([tip + half, tip - half, tail - half, tail + half], axis=-2)
+
+
+def bench_outlines(xy: np.ndarray, dragon: Dragon = CONTEST_DRAGON) -> np.ndarray:
+    """Corners of every bench rectangle, from the handle centres.
+
+    Parameters
+    ----------
+    xy : numpy.ndarray, shape (..., n_handles, 2)
+        Handle centres, m, in chain order (handle 0 the head's front handle); any
+        leading axes (time, pitch, ...) are carried through.
+    dragon : Dragon
+        Supplies ``hole_offset_m`` (how far a board reaches beyond a handle centre
+        along its axis) and ``width_m``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n_benches, 4, 2)
+        Corners, m, in order front-left, front-right, rear-right, rear-left (a closed
+        polygon when joined in order). Bench ``i`` spans handles ``i`` and ``i + 1``.
+
+    Raises
+    ------
+    ValueError
+        If ``xy`` does not have ``dragon.n_handles`` points of two coordinates.
+
+    Notes
+    -----
+    The long side is the actual handle distance plus ``2 * hole_offset_m``; it equals
+    the board length when the handles keep their spacing. Explained in chapter "The
+    problem" (``book/02_problem.md``); reusable by a collision test.
+    """
+    xy = np.asarray(xy, dtype=float)
+    if xy.ndim < 2 or xy.shape[-2:] != (dragon.n_handles, 2):
+        raise ValueError(
+            f"xy has shape {xy.shape}; valid: (..., {dragon.n_handles}, 2), "
+            f"one point per handle of a {dragon.n_benches}-bench dragon"
+        )
+    return _outlines(xy[..., :-1, :], xy[..., 1:, :], dragon.hole_offset_m, dragon.width_m)
+
+
+def handle_name(k: int, dragon: Dragon = CONTEST_DRAGON) -> str:
+    """English name of handle ``k``: ``head``, ``body k``, ``tail`` or ``tail (rear)``."""
+    if k == 0:
+        return "head"
+    if k == dragon.n_benches - 1:
+        return "tail"
+    if k == dragon.n_benches:
+        return "tail (rear)"
+    return f"body {k}"
+
+
+def _cm(length_m: float) -> str:
+    """A length in m formatted in cm without float noise: 0.275 -> '27.5 cm'."""
+    return f"{round(length_m * 100, 6):g} cm"
+
+
+# --- chapter "The problem": the bench, dimensioned ------------------------------------------
+
+
+def _dimension(ax: Axes, p0, p1, text: str, *, offset=(0.0, 0.0), **text_kw) -> None:
+    """A dimension line with arrows at both ends from ``p0`` to ``p1``, shifted by ``offset``."""
+    p0, p1, off = np.asarray(p0, float), np.asarray(p1, float), np.asarray(offset, float)
+    q0, q1 = p0 + off, p1 + off
+    ax.annotate(
+        "",
+        q0,
+        q1,
+        arrowprops={
+            "arrowstyle": "<|-|>",
+            "color": "0.2",
+            "lw": 0.9,
+            "shrinkA": 0,
+            "shrinkB": 0,
+            "mutation_scale": 9,
+        },
+    )
+    if off.any():  # extension lines from the object to the dimension line
+        for p, q in ((p0, q0), (p1, q1)):
+            ax.plot(*np.stack([p + 0.15 * off, q + 0.25 * off]).T, color="0.55", lw=0.6)
+    kw = {
+        "ha": "center",
+        "va": "center",
+        "fontsize": 9,
+        "bbox": {"fc": "white", "ec": "none", "pad": 1.0},
+    }
+    ax.text(*(0.5 * (q0 + q1)), text, **(kw | text_kw))
+
+
+def _draw_board(
+    ax: Axes, front, rear, dragon: Dragon, hole_diameter: float, colour: str, alpha: float = 1.0
+) -> None:
+    """One bench in cm: board, two holes, handle centre marks."""
+    corners = _outlines(
+        np.asarray(front, float),
+        np.asarray(rear, float),
+        100 * dragon.hole_offset_m,
+        100 * dragon.width_m,
+    )
+    ax.add_patch(Polygon(corners, closed=True, fc=colour, ec=EDGE_COLOUR, lw=1.2, alpha=alpha))
+    for p in (front, rear):
+        ax.add_patch(Circle(p, 50 * hole_diameter, fc="white", ec=EDGE_COLOUR, lw=0.9))
+        ax.plot(*p, marker="+", color="k", ms=7, mew=0.9)
+
+
+def _dimensioned_bench(
+    ax: Axes,
+    length_m: float,
+    spacing_m: float,
+    dragon: Dragon,
+    hole_diameter: float,
+    colour: str,
+    title: str,
+) -> None:
+    """A bench drawn horizontally in cm (front on the right) with its dimensions."""
+    a, w, L, d = (100 * v for v in (dragon.hole_offset_m, dragon.width_m, length_m, spacing_m))
+    rear, front = np.array([a, 0.0]), np.array([a + d, 0.0])
+    _draw_board(ax, front, rear, dragon, hole_diameter, colour)
+    _dimension(ax, (0, w / 2), (L, w / 2), f"board {_cm(length_m)}", offset=(0, 22))
+    _dimension(ax, rear, front, f"handle spacing {_cm(spacing_m)}", offset=(0, -w / 2 - 26))
+    for x0, x1, side in ((0.0, a, "right"), (L - a, L, "left")):  # the hole offsets
+        _dimension(ax, (x0, -w / 2), (x1, -w / 2), "", offset=(0, -11))
+        x_text = x0 - 3 if side == "right" else x1 + 3
+        ax.text(x_text, -w / 2 - 11, _cm(dragon.hole_offset_m), ha=side, va="center", fontsize=8)
+    _dimension(
+        ax, (L, -w / 2), (L, w / 2), _cm(dragon.width_m), offset=(16, 0), ha="left", bbox=None
+    )
+    ax.annotate(
+        f"hole ⌀ {_cm(hole_diameter)}",
+        front + (0.35 * 100 * hole_diameter, 0.0),
+        (front[0] - 0.22 * d, w / 2 + 8),
+        fontsize=8,
+        ha="center",
+        va="bottom",
+        arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.7},
+    )
+    ink = "white" if colour == HEAD_COLOUR else "0.15"
+    ax.text(rear[0] + 7, 0, "rear handle", fontsize=8, va="center", color=ink)
+    ax.text(front[0] - 7, 0, "front handle", fontsize=8, va="center", ha="right", color=ink)
+    ax.set_title(title, loc="left", fontsize=10.5)
+
+
+def plot_bench_geometry(dragon: Dragon = CONTEST_DRAGON, *, hole_diameter: float = 0.055) -> Figure:
+    """The head bench, a body bench and two pinned benches, dimensioned (top view, cm).
+
+    Every number on the drawing is formatted from ``dragon``: board lengths, hole
+    offset, width and handle spacings, so a different dragon gets a correct drawing.
+
+    Parameters
+    ----------
+    dragon : Dragon
+        The dragon whose benches are drawn (default: the contest's).
+    hole_diameter : float
+        Diameter of the holes, m (the contest's 5.5 cm; the model treats a handle as a
+        point, so this is only drawn).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels: the head bench, a body bench (the tail bench is the same), and
+        two body benches pinned through one handle, their boards overlapping there.
+
+    Notes
+    -----
+    Used in chapter "The problem" (``book/02_problem.md``).
+    """
+    head_L, body_L = dragon.lengths_m[0], dragon.lengths_m[-1]
+    head_d, body_d = dragon.spacings_m[0], dragon.spacings_m[-1]
+    fig = plt.figure(figsize=(10, 7.2), layout="constrained")
+    grid = fig.add_gridspec(3, 1, height_ratios=[1, 1, 1.55])
+    ax_head = fig.add_subplot(grid[0])
+    ax_body = fig.add_subplot(grid[1], sharex=ax_head)
+    ax_pair = fig.add_subplot(grid[2])
+    _dimensioned_bench(
+        ax_head, head_L, head_d, dragon, hole_diameter, HEAD_COLOUR, "Head bench (bench 1)"
+    )
+    _dimensioned_bench(
+        ax_body,
+        body_L,
+        body_d,
+        dragon,
+        hole_diameter,
+        BODY_COLOUR,
+        "Body bench (benches 2 to 222; the tail bench is the same)"
+        if dragon == CONTEST_DRAGON
+        else "Body and tail benches",
+    )
+    w = 100 * dragon.width_m
+    for ax in (ax_head, ax_body):
+        ax.set_ylim(-w / 2 - 40, w / 2 + 40)
+
+    # two body benches pinned at one handle, the rear one turned by a small angle
+    d, turn = 100 * body_d, math.radians(24)
+    shared = np.array([0.0, 0.0])
+    ahead = shared + d * np.array([1.0, 0.0])
+    behind = shared - d * np.array([math.cos(turn), math.sin(turn)])
+    _draw_board(ax_pair, shared, behind, dragon, hole_diameter, BODY_COLOUR, alpha=0.85)
+    _draw_board(ax_pair, ahead, shared, dragon, hole_diameter, "#f3d88a", alpha=0.85)
+    ax_pair.plot(*shared, "o", ms=6, color="k")
+    for p, name in (
+        (ahead, "handle k"),
+        (shared, "handle k + 1\n(shared)"),
+        (behind, "handle k + 2"),
+    ):
+        ax_pair.annotate(
+            name,
+            p,
+            p + (0, 34),
+            ha="center",
+            va="bottom",
+            fontsize=9,
+            arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.7},
+        )
+    ax_pair.text(0.5 * d, -w / 2 - 10, "bench k", ha="center", va="top", fontsize=9.5)
+    ax_pair.text(
+        *(0.5 * behind + (22, -w / 2 - 10)),
+        "bench k + 1",
+        ha="center",
+        va="top",
+        fontsize=9.5,
+        rotation=math.degrees(turn),
+        rotation_mode="anchor",
+    )
+    ax_pair.annotate(
+        "boards stacked: they overlap\naround the handle they share",
+        (8, -8),
+        (0.32 * d, -w - 55),
+        fontsize=8.5,
+        ha="center",
+        va="top",
+        arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 0.8},
+    )
+    ax_pair.annotate(
+        "",
+        ahead + (60, 0),
+        ahead + (20, 0),
+        arrowprops={"arrowstyle": "-|>", "color": "0.3", "lw": 1.0},
+    )
+    ax_pair.text(*(ahead + (62, 0)), " direction\n of travel", va="center", fontsize=8.5)
+    ax_pair.set_title(
+        "Two benches pinned together by the handle they share", loc="left", fontsize=10.5
+    )
+    ax_pair.set_ylim(behind[1] - 45, 80)
+    ax_pair.set_xlim(behind[0] - 50, ahead[0] + 130)
+    for ax in (ax_head, ax_body, ax_pair):
+        ax.set_aspect("equal")
+        ax.set_xlabel("cm")
+        ax.tick_params(labelsize=8)
+        for side in ("top", "right"):
+            ax.spines[side].set_visible(False)
+    ax_head.set_xlim(-45, 100 * max(head_L, body_L) + 45)
+    ax_head.tick_params(labelbottom=False)
+    ax_head.set_xlabel("")
+    fig.suptitle("Bench geometry (top view; a handle is a point at a hole centre)", fontsize=12)
+    return fig
+
+
+# --- chapter "Coiling in": the dragon on the spiral -----------------------------------------
+
+
+def _extent(motion: Motion) -> float:
+    """Half-width, m, of a square window holding every handle at every moment."""
+    return float(
+        np.abs(motion.xy).max() + motion.dragon.hole_offset_m + motion.dragon.width_m + 0.4
+    )
+
+
+def _spiral_xy(motion: Motion) -> np.ndarray:
+    """Points, m, of the spiral from its centre out to the dragon's outermost handle."""
+    theta_max = float(motion.theta.max()) + math.pi
+    return motion.spiral.position(np.linspace(0.0, theta_max, max(2000, int(40 * theta_max))))
+
+
+def _legend_handles() -> list:
+    return [
+        Patch(fc=HEAD_COLOUR, ec=EDGE_COLOUR, label="head bench"),
+        Patch(fc=BODY_COLOUR, ec=EDGE_COLOUR, label="body and tail benches"),
+        Line2D([], [], ls="", marker="o", mfc="white", mec="k", label="labelled handles"),
+    ]
+
+
+def _bench_colours(dragon: Dragon) -> list[str]:
+    return [HEAD_COLOUR] + [BODY_COLOUR] * (dragon.n_benches - 1)
+
+
+def plot_dragon(
+    motion: Motion,
+    index: int = 0,
+    ax: Axes | None = None,
+    *,
+    show_spiral: bool = True,
+    highlight: Sequence[int] = KEY_HANDLES,
+    legend: bool = True,
+) -> Figure:
+    """The whole dragon at one moment: spiral, benches, handles, key handles labelled.
+
+    Parameters
+    ----------
+    motion : Motion
+        A coil-in result (``dragon_lib.coil_in``).
+    index : int
+        Which moment: ``motion.t[index]`` s.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in; a new 7 x 7 inch figure if omitted.
+    show_spiral : bool
+        Draw the spiral faintly behind the dragon.
+    highlight : sequence of int
+        Handles to mark and label (default: the seven the contest's tables report;
+        indices beyond the dragon's last handle are skipped).
+    legend : bool
+        Add a legend (head bench, other benches, handles).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding ``ax``. The benches are one ``PolyCollection`` with gid
+        ``"benches"`` (``n_benches`` polygons, the head's in red).
+
+    Notes
+    -----
+    The window is the same for every ``index`` of one motion (it holds every handle at
+    every moment), so panels and frames can be compared. Used in chapter "Coiling in"
+    (``book/04_coiling_in.md``).
+    """
+    dragon = motion.dragon
+    xy = motion.xy[index]
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 7), layout="constrained")
+    extent = _extent(motion)
+    if show_spiral:
+        ax.plot(*_spiral_xy(motion).T, color=SPIRAL_COLOUR, lw=0.6, zorder=0)
+    benches = PolyCollection(
+        bench_outlines(xy, dragon),
+        facecolors=_bench_colours(dragon),
+        edgecolors=EDGE_COLOUR,
+        linewidths=0.4,
+        zorder=2,
+    )
+    benches.set_gid("benches")
+    ax.add_collection(benches)
+    ax.plot(*xy.T, ".", color="k", ms=1.8, zorder=3)
+    keys = [k for k in highlight if 0 <= k < dragon.n_handles]
+    ax.plot(*xy[keys].T, "o", ms=5, mfc="white", mec="k", mew=1.0, zorder=4)
+    for k in keys:
+        radial = xy[k] / max(np.linalg.norm(xy[k]), 1e-9)
+        ax.annotate(
+            handle_name(k, dragon),
+            xy[k],
+            xytext=tuple(22 * radial),
+            fontsize=9.5,
+            textcoords="offset points",
+            ha="center",
+            va="center",
+            zorder=5,
+            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "0.6", "alpha": 0.85},
+            arrowprops={"arrowstyle": "-", "color": "0.35", "lw": 0.7},
+        )
+    ax.set_xlim(-extent, extent)
+    ax.set_ylim(-extent, extent)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"t = {motion.t[index]:g} s")
+    if legend:
+        ax.legend(
+            handles=_legend_handles(),
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.08),
+            ncols=3,
+            fontsize=9,
+            frameon=False,
+        )
+    return ax.figure
+
+
+def plot_dragon_snapshots(
+    motion: Motion,
+    indices: Sequence[int],
+    ncols: int = 3,
+    *,
+    highlight: Sequence[int] = (0, 223),
+    panel_size_in: float = 3.6,
+) -> Figure:
+    """A grid of :func:`plot_dragon` panels at several moments, on shared axes.
+
+    Parameters
+    ----------
+    motion : Motion
+        A coil-in result.
+    indices : sequence of int
+        The moments to show, indices into ``motion.t``.
+    ncols : int
+        Panels per row.
+    highlight : sequence of int
+        Handles labelled in every panel (default: head and tail's rear handle, few
+        enough to stay readable in small panels).
+    panel_size_in : float
+        Width and height of one panel, inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per moment (unused grid cells removed), one legend below the grid.
+
+    Notes
+    -----
+    Used in chapter "Coiling in" (``book/04_coiling_in.md``).
+    """
+    indices = list(indices)
+    if not indices:
+        raise ValueError("indices is empty; valid: at least one index into motion.t")
+    ncols = max(1, min(int(ncols), len(indices)))
+    nrows = math.ceil(len(indices) / ncols)
+    fig, axes = plt.subplots(
+        nrows,
+        ncols,
+        figsize=(panel_size_in * ncols, panel_size_in * nrows),
+        sharex=True,
+        sharey=True,
+        squeeze=False,
+        layout="constrained",
+    )
+    for j, ax in enumerate(axes.flat):
+        if j >= len(indices):
+            ax.remove()
+            continue
+        plot_dragon(motion, indices[j], ax=ax, highlight=highlight, legend=False)
+        ax.label_outer()
+    fig.legend(handles=_legend_handles(), loc="outside lower center", ncols=3, frameon=False)
+    fig.suptitle(f"Coiling in along the spiral of pitch {_cm(motion.spiral.pitch_m)}")
+    return fig
+
+
+def plot_speed_profile(motion: Motion, indices: Sequence[int] | None = None) -> Figure:
+    """Speed of every handle along the dragon, one line per moment.
+
+    Parameters
+    ----------
+    motion : Motion
+        A coil-in result.
+    indices : sequence of int, optional
+        Moments to draw (indices into ``motion.t``); default: up to six, evenly spread
+        over the motion.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        x: handle index (0 = head's front handle ... ``n_handles - 1`` = tail's rear
+        handle); y: speed, m/s. One ``Line2D`` per moment, legend with the times.
+
+    Notes
+    -----
+    Used in chapter "Coiling in" (``book/04_coiling_in.md``).
+    """
+    if indices is None:
+        indices = np.unique(np.linspace(0, len(motion.t) - 1, min(6, len(motion.t))).round())
+    indices = [int(i) for i in indices]
+    handle = np.arange(motion.dragon.n_handles)
+    fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
+    colours = plt.cm.viridis(np.linspace(0.0, 0.9, len(indices)))
+    for i, colour in zip(indices, colours, strict=True):
+        ax.plot(handle, motion.speed[i], color=colour, lw=1.6, label=f"t = {motion.t[i]:g} s")
+    ticks = sorted({0, *(k for k in KEY_HANDLES[2:] if k < handle[-1]), int(handle[-1])})
+    ax.set_xticks(ticks)
+    ax.set_xlim(0, handle[-1])
+    ax.set_xlabel(
+        "handle index (0 = head, 1–221 = body benches, 222–223 = tail)"
+        if motion.dragon == CONTEST_DRAGON
+        else "handle index (0 = head)"
+    )
+    ax.set_ylabel("speed (m/s)")
+    ax.ticklabel_format(axis="y", useOffset=False)
+    ax.grid(alpha=0.3)
+    ax.legend(title="time", fontsize=8.5, ncols=2 if len(indices) > 6 else 1)
+    ax.set_title("Handle speeds along the dragon")
+    return fig
+
+
+class CoilInAnimation(FuncAnimation):
+    """A ``FuncAnimation`` whose ``to_jshtml`` embeds frames in a chosen image format.
+
+    Matplotlib embeds PNG frames by default; a frame of 223 anti-aliased benches is
+    about 120 kB as PNG and 30 kB as JPEG, so 61 PNG frames would make a ~9 MB page.
+    ``frame_format`` (``"jpeg"`` or ``"png"``) applies to :meth:`to_jshtml` and to the
+    notebook's rich display; ``save`` is unchanged.
+    """
+
+    def __init__(self, *args, frame_format: str = "jpeg", **kwargs) -> None:
+        self.frame_format = frame_format
+        super().__init__(*args, **kwargs)
+
+    def to_jshtml(self, fps=None, embed_frames=True, default_mode=None) -> str:
+        with mpl.rc_context({"animation.frame_format": self.frame_format}):
+            return super().to_jshtml(fps, embed_frames, default_mode)
+
+
+def animate_coil_in(
+    motion: Motion,
+    *,
+    frames: int | Sequence[int] | None = None,
+    dpi: int = 72,
+    interval_ms: int = 100,
+    figsize_in: float = 5.5,
+    frame_format: str = "jpeg",
+) -> CoilInAnimation:
+    """An animation of the dragon coiling in, one frame per moment of ``motion``.
+
+    Parameters
+    ----------
+    motion : Motion
+        A coil-in result.
+    frames : int or sequence of int, optional
+        The moments to show: all of ``motion.t`` if omitted, that many evenly spread
+        moments for an int, or explicit indices into ``motion.t``.
+    dpi : int
+        Resolution of the rendered frames, dots per inch.
+    interval_ms : int
+        Delay between frames, ms.
+    figsize_in : float
+        Width and height of the figure, inches (``figsize_in * dpi`` pixels a side).
+    frame_format : {"jpeg", "png"}
+        Image format of the frames embedded by ``to_jshtml`` (see `CoilInAnimation`).
+
+    Returns
+    -------
+    CoilInAnimation
+        A ``matplotlib.animation.FuncAnimation``; call ``.to_jshtml()`` for a
+        self-contained player. The figure is closed before returning, so a notebook
+        shows only the animation. With the defaults (396 x 396 px JPEG frames), the 61
+        frames of ``coil_in(np.arange(0, 301, 5))`` make a jshtml page of about 2.6 MB,
+        rendered in about 4 s; PNG frames would make it about 9 MB.
+
+    Notes
+    -----
+    Each frame moves one ``PolyCollection`` of benches, the head's trail (the stretch
+    of spiral its front handle has covered since the first frame) and the labelled
+    head and tail handles. Used in chapter "Coiling in" (``book/04_coiling_in.md``).
+    """
+    n = len(motion.t)
+    if frames is None:
+        frames = range(n)
+    elif isinstance(frames, (int, np.integer)):
+        frames = np.unique(np.linspace(0, n - 1, max(1, int(frames))).round().astype(int))
+    frames = [int(i) for i in frames]
+    if not frames or min(frames) < -n or max(frames) >= n:
+        raise ValueError(
+            f"frames = {frames!r} is invalid; valid: indices into motion.t (0..{n - 1})"
+        )
+    dragon = motion.dragon
+    outlines = bench_outlines(motion.xy, dragon)
+    fig, ax = plt.subplots(figsize=(figsize_in, figsize_in), dpi=dpi, layout="constrained")
+    extent = _extent(motion)
+    ax.plot(*_spiral_xy(motion).T, color=SPIRAL_COLOUR, lw=0.5, zorder=0)
+    (trail,) = ax.plot([], [], color=HEAD_COLOUR, lw=1.0, alpha=0.8, zorder=3)
+    benches = PolyCollection(
+        outlines[frames[0]],
+        facecolors=_bench_colours(dragon),
+        edgecolors=EDGE_COLOUR,
+        linewidths=0.3,
+        zorder=2,
+    )
+    ax.add_collection(benches)
+    ends_idx = [0, dragon.n_handles - 1]
+    (ends,) = ax.plot([], [], "o", ms=4, mfc="white", mec="k", zorder=4)
+    labels = [
+        ax.annotate(
+            handle_name(k, dragon),
+            (0, 0),
+            xytext=(0, 0),
+            textcoords="offset points",
+            fontsize=9,
+            ha="center",
+            va="center",
+            zorder=5,
+            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "0.6", "alpha": 0.85},
+            arrowprops={"arrowstyle": "-", "color": "0.35", "lw": 0.7},
+        )
+        for k in ends_idx
+    ]
+    ax.set_xlim(-extent, extent)
+    ax.set_ylim(-extent, extent)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    title = ax.set_title("")
+
+    def draw(i: int):
+        xy = motion.xy[i]
+        benches.set_verts(outlines[i])
+        covered = np.linspace(motion.theta[frames[0], 0], motion.theta[i, 0], 400)
+        trail.set_data(*motion.spiral.position(covered).T)
+        ends.set_data(*xy[ends_idx].T)
+        for label, k in zip(labels, ends_idx, strict=True):
+            radial = xy[k] / max(np.linalg.norm(xy[k]), 1e-9)
+            label.xy = tuple(xy[k])
+            label.xyann = tuple(24 * radial)
+        title.set_text(f"Coiling in: t = {motion.t[i]:g} s")
+        return benches, trail, ends, title, *labels
+
+    draw(frames[0])
+    anim = CoilInAnimation(
+        fig,
+        draw,
+        frames=frames,
+        interval=interval_ms,
+        blit=False,
+        cache_frame_data=False,
+        frame_format=frame_format,
+    )
+    plt.close(fig)
+    return anim
