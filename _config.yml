@@ -9,6 +9,9 @@ exclude_patterns:
   - .nbmake
   - _build
   - "**/.ipynb_checkpoints"
+  - ".*"                     # hidden folders: .pytest_cache, .hypothesis, .ruff_cache, ...
+  - ".*/**"
+  - "**/.*"
   - notes
   - tests
   - benchmarks

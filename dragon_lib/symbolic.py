@@ -56,7 +56,6 @@ def spiral_expressions() -> SimpleNamespace:
     chord2 = sp.trigsimp(sp.expand((p2 - p1).dot(p2 - p1)))
     chord2 = sp.simplify(chord2)
 
-    # Constraint in (theta1, delta): the handle behind sits at theta1 + delta.
     # Constraint in (theta1, delta), the handle behind at theta1 + delta. Rewritten with
     # 1 - cos(delta) = 2 sin^2(delta/2): no cancellation between theta1^2 + theta2^2 and
     # the cosine term, so full float precision for small delta. Checked equal below.
