@@ -35,7 +35,10 @@ sphinx:
   config:
     nb_execution_show_tb: true
     numfig: true
-    math_number_all: false
+    numfig_secnum_depth: 1     # Fig. 3.2, (3.4): numbered within each chapter
+    math_numfig: true
+    html_static_path: ["book/_static"]
+    html_css_files: ["dragon.css"]
 
 html:
   use_edit_page_button: false

@@ -1,7 +1,10 @@
 # The chapters, in reading order.
 format: jb-book
-root: book/01_introduction
+root: book/index
+options:
+  numbered: true
 chapters:
+  - file: book/01_introduction
   - file: book/02_problem
   - file: book/03_formulas
   - file: book/04_coiling_in
