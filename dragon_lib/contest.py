@@ -43,13 +43,7 @@ KEY_HANDLES = (0, 1, 51, 101, 151, 201, 223)
 
 def key_handle_names(dragon: Dragon, language: str = "en") -> list[str]:
     """Names of :data:`KEY_HANDLES` in English (``"en"``) or as in the contest (``"zh"``)."""
-    labels = dragon.handle_labels()
-    if language == "zh":
-        return [labels[i] for i in KEY_HANDLES]
-    if language != "en":
-        raise ValueError(f"language = {language!r} is invalid; valid: 'en' or 'zh'")
-    names = {0: "head", dragon.n_handles - 1: "tail (rear)", dragon.n_handles - 2: "tail"}
-    return [names.get(i, f"body {i}") for i in KEY_HANDLES]
+    return _names(dragon, KEY_HANDLES, language)
 
 
 def _time_columns(t: np.ndarray) -> tuple[str, ...]:
@@ -77,10 +71,11 @@ def speed_table(
 
 
 def _names(dragon: Dragon, handles: Sequence[int], language: str) -> list[str]:
-    if tuple(handles) == KEY_HANDLES:
-        return key_handle_names(dragon, language)
-    labels = dragon.handle_labels()
-    return [labels[i] for i in handles]
+    """Names of ``handles`` in English (``"en"``) or as in the contest (``"zh"``)."""
+    if language not in ("en", "zh"):
+        raise ValueError(f"language = {language!r} is invalid; valid: 'en' or 'zh'")
+    names = dragon.handle_names() if language == "en" else dragon.handle_labels()
+    return [names[i] for i in handles]
 
 
 # --- the answer workbooks --------------------------------------------------------------

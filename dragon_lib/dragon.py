@@ -97,6 +97,11 @@ class Dragon:
         """
         return self.lengths_m - 2 * self.hole_offset_m
 
+    def handle_names(self) -> list[str]:
+        """English names of the handles: ``head``, ``body 1``, ..., ``tail``, ``tail (rear)``."""
+        body = [f"body {k}" for k in range(1, self.n_benches - 1)]
+        return ["head", *body, "tail", "tail (rear)"]
+
     def handle_labels(self) -> list[str]:
         """Contest names of the handles, e.g. ``龙头``, ``第1节龙身``, ``龙尾``, ``龙尾（后）``."""
         body = [f"第{k}节龙身" for k in range(1, self.n_benches - 1)]

@@ -36,6 +36,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon
 
 from .coiling import Motion
+from .contest import KEY_HANDLES
 from .dragon import CONTEST_DRAGON, Dragon
 
 __all__ = [
@@ -53,7 +54,6 @@ HEAD_COLOUR = "#c0392b"  # the head bench: red
 BODY_COLOUR = "#e8b94a"  # body and tail benches: gold
 EDGE_COLOUR = "#5a3e1b"
 SPIRAL_COLOUR = "0.78"
-KEY_HANDLES = (0, 1, 51, 101, 151, 201, 223)  # the handles the contest's tables report
 
 
 def _outlines(front: np.ndarray, rear: np.ndarray, hole_offset_m: float, width_m: float):
@@ -105,13 +105,7 @@ def bench_outlines(xy: np.ndarray, dragon: Dragon = CONTEST_DRAGON) -> np.ndarra
 
 def handle_name(k: int, dragon: Dragon = CONTEST_DRAGON) -> str:
     """English name of handle ``k``: ``head``, ``body k``, ``tail`` or ``tail (rear)``."""
-    if k == 0:
-        return "head"
-    if k == dragon.n_benches - 1:
-        return "tail"
-    if k == dragon.n_benches:
-        return "tail (rear)"
-    return f"body {k}"
+    return dragon.handle_names()[k]
 
 
 def _cm(length_m: float) -> str:

@@ -15,7 +15,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .coiling import Motion, coil_in
-from .plotting import KEY_HANDLES, handle_name, plot_dragon
+from .contest import KEY_HANDLES
+from .plotting import handle_name, plot_dragon
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets

@@ -53,3 +53,10 @@ def test_small_dragon():
 def test_bad_dragon_is_rejected(kwargs, message):
     with pytest.raises(ValueError, match="^" + re.escape(message)):
         Dragon(**kwargs)
+
+
+def test_handle_names_match_labels():
+    names = CONTEST_DRAGON.handle_names()
+    assert len(names) == len(CONTEST_DRAGON.handle_labels()) == 224
+    assert names[:2] == ["head", "body 1"] and names[221] == "body 221"
+    assert names[-2:] == ["tail", "tail (rear)"]
