@@ -56,11 +56,11 @@ def _initial_guess(theta1: np.ndarray, b: float, d: float) -> np.ndarray:
     return np.minimum(arc / (b * np.sqrt(1.0 + mid * mid)), math.pi)
 
 
-def _newton_steps(theta1: np.ndarray, b: float, d: float) -> np.ndarray:
-    """A few plain Newton steps from :func:`_initial_guess` (checked by the caller)."""
+def _newton_steps(theta1: np.ndarray, b: float, d: float, steps: int) -> np.ndarray:
+    """``steps`` plain Newton steps from :func:`_initial_guess` (checked by the caller)."""
     f = spiral_functions()
     x = _initial_guess(theta1, b, d)
-    for _ in range(_FAST_NEWTON_STEPS):
+    for _ in range(steps):
         value, slope = f.F_and_dF(theta1, x, b, d)
         x = x - value / slope
     return x
@@ -174,19 +174,31 @@ def spiral_chain(
     spacings_m = np.asarray(spacings_m, dtype=float)
     theta = np.empty((theta_head.size, spacings_m.size + 1))
     theta[:, 0] = theta_head
-    for i, d in enumerate(spacings_m):
-        theta[:, i + 1] = theta[:, i] + _newton_steps(theta[:, i], b, d)
-    xy = _positions(theta, b)
-    delta = np.diff(theta, axis=1)
-    on_branch = (delta > 0) & (delta <= math.pi)  # the unique root in (0, pi]
-    redo = ~np.all(on_branch & (_spacing_error(xy, spacings_m) <= 0), axis=1)
-    if redo.any():
+    xy = np.empty(theta.shape + (2,))
+    # Two Newton steps suffice on the contest's spiral; where the check fails (tight
+    # turns near the centre), more steps, then the safeguarded solver.
+    redo = np.ones(theta_head.size, dtype=bool)
+    for steps in (_FAST_NEWTON_STEPS, 3 * _FAST_NEWTON_STEPS, None):
         th = theta[redo]
         for i, d in enumerate(spacings_m):
-            th[:, i + 1] = th[:, i] + _safeguarded_root(th[:, i], b, d)
+            if steps is None:
+                th[:, i + 1] = th[:, i] + _safeguarded_root(th[:, i], b, d)
+            else:
+                th[:, i + 1] = th[:, i] + _newton_steps(th[:, i], b, d, steps)
         theta[redo] = th
-        xy[redo] = _positions(th, b)
-        error = _spacing_error(xy[redo], spacings_m)
-        if np.any(error > 0):
-            raise RuntimeError(f"chain: a handle spacing is off by {error.max():.3g} m")
+        xy_redo = _positions(th, b)
+        error = _spacing_error(xy_redo, spacings_m)
+        if steps is None:
+            if np.any(error > 0):
+                raise RuntimeError(f"chain: a handle spacing is off by {error.max():.3g} m")
+            xy[redo] = xy_redo
+            break
+        delta = np.diff(th, axis=1)
+        on_branch = (delta > 0) & (delta <= math.pi)  # the unique root in (0, pi]
+        good = np.all(on_branch & (error <= 0), axis=1)
+        rows = np.flatnonzero(redo)
+        xy[rows[good]] = xy_redo[good]
+        redo[rows[good]] = False
+        if not redo.any():
+            break
     return theta, xy

@@ -25,7 +25,9 @@ from .contest import (
     position_table,
     speed_table,
     write_motion_workbook,
+    write_state_workbook,
 )
+from .stopping import collision_stop
 
 __all__ = ["main", "answers"]
 
@@ -72,7 +74,8 @@ def _parser() -> argparse.ArgumentParser:
         "answers",
         help="print the answers",
         description="Print the answers: Q1, positions and speeds of the head, body benches "
-        "1, 51, 101, 151, 201 and the tail's rear handle at 0, 60, ..., 300 s.",
+        "1, 51, 101, 151, 201 and the tail's rear handle at 0, 60, ..., 300 s; Q2, the "
+        "moment coiling in must stop, the benches that touch, and the same handles then.",
     )
     common(p_answers)
     p_answers.add_argument(
@@ -83,7 +86,8 @@ def _parser() -> argparse.ArgumentParser:
         "export",
         help="write the contest's answer files into a directory",
         description="Write DIR/result1.xlsx (every handle, every second from 0 s to "
-        "--duration) in the layout of the contest's template.",
+        "--duration) and DIR/result2.xlsx (every handle at the moment coiling in must "
+        "stop) in the layout of the contest's templates.",
     )
     p_export.add_argument("directory", metavar="DIR", help="output directory (created if missing)")
     common(p_export)
@@ -116,6 +120,7 @@ def answers(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16
         }
         for i, name, label in zip(KEY_HANDLES, names, labels, strict=True)
     ]
+    stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
     return {
         "q1": {
             "pitch_m": float(pitch),
@@ -123,8 +128,32 @@ def answers(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16
             "start_turn": float(start_turn),
             "times_s": list(SUMMARY_TIMES_S),
             "handles": handles,
-        }
+        },
+        "stop_time_s": stop.t if stop.collides else None,
+        "q2": _state_json(stop),
     }
+
+
+def _state_json(stop) -> dict:
+    """The dragon when coiling in must stop: key handles, contact, full precision."""
+    names = key_handle_names(stop.motion.dragon, "en")
+    out = {
+        "collides": stop.collides,
+        "t_s": stop.t,
+        "handles": [
+            {
+                "index": i,
+                "name": name,
+                "x_m": float(stop.xy[i, 0]),
+                "y_m": float(stop.xy[i, 1]),
+                "speed_m_s": float(stop.speed[i]),
+            }
+            for i, name in zip(KEY_HANDLES, names, strict=True)
+        ],
+    }
+    if stop.collides:
+        out["contact"] = {**stop.contact._asdict(), "point_m": stop.contact_point.tolist()}
+    return out
 
 
 def _print_answers(args: argparse.Namespace) -> None:
@@ -142,6 +171,11 @@ def _print_answers(args: argparse.Namespace) -> None:
     print(position_table(q1))
     print()
     print(speed_table(q1))
+    stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
+    print(f"\nQ2  when coiling in must stop: {stop.describe()}\n")
+    print(position_table(stop.motion))
+    print()
+    print(speed_table(stop.motion))
 
 
 def _export(args: argparse.Namespace) -> None:
@@ -157,6 +191,11 @@ def _export(args: argparse.Namespace) -> None:
     directory = check_output_dir(args.directory)  # only once there is something to write
     path = write_motion_workbook(motion, directory / "result1.xlsx", digits)
     print(f"wrote {path}")
+    stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
+    path = write_state_workbook(
+        stop.xy, stop.speed, stop.motion.dragon, directory / "result2.xlsx", digits
+    )
+    print(f"wrote {path} (the moment coiling in must stop, {stop.t:.6f} s)")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

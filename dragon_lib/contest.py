@@ -5,9 +5,11 @@
   tail's rear handle, at chosen moments.
 * ``result1.xlsx``: sheet ``位置`` with an x row and a y row per handle and sheet
   ``速度`` with one row per handle, one column per second, in the layout of the
-  contest's template (附件1). Values are rounded to 6 decimals and ``-0.0`` is never
-  written. Files are written to a temporary name and renamed, so a failure leaves no
-  partial file behind.
+  contest's template (附件1).
+* ``result2.xlsx``: one moment, a row per handle with x, y and speed (附件2).
+
+Values are rounded to 6 decimals and ``-0.0`` is never written. Files are written to a
+temporary name and renamed, so a failure leaves no partial file behind.
 
 Explained in chapter "Coiling in" (``book/04_coiling_in.md``).
 """
@@ -33,6 +35,7 @@ __all__ = [
     "position_labels",
     "speed_labels",
     "write_motion_workbook",
+    "write_state_workbook",
     "check_digits",
     "check_output_dir",
 ]
@@ -161,6 +164,41 @@ def write_motion_workbook(motion: Motion, path: str | os.PathLike, digits: int =
     _fill(positions, header, position_labels(motion.dragon), rows, fmt)
     speeds = workbook.create_sheet("速度")
     _fill(speeds, header, speed_labels(motion.dragon), rounded(motion.speed, digits).T, fmt)
+    _save_atomically(workbook, path)
+    return path
+
+
+def write_state_workbook(
+    xy: np.ndarray, speed: np.ndarray, dragon: Dragon, path: str | os.PathLike, digits: int = 6
+) -> Path:
+    """Write one moment of the dragon in the layout of ``result2.xlsx`` (附件2).
+
+    Sheet ``Sheet1``: header ``None, 横坐标x (m), 纵坐标y (m), 速度 (m/s)``; one row per
+    handle, labelled ``龙头``, ``第1节龙身``, ..., ``龙尾``, ``龙尾（后）``.
+
+    Parameters
+    ----------
+    xy : numpy.ndarray, shape (n_handles, 2)
+        Handle positions, m.
+    speed : numpy.ndarray, shape (n_handles,)
+        Handle speeds, m/s.
+    dragon : Dragon
+    path : path-like
+        The ``.xlsx`` file to write.
+    digits : int
+        Decimals kept (default 6).
+    """
+    from openpyxl import Workbook
+
+    digits = check_digits(digits)
+    path = Path(path)
+    check_output_dir(path.parent)
+    workbook = Workbook()
+    sheet = workbook.active
+    sheet.title = "Sheet1"
+    rows = rounded(np.column_stack([xy, speed]), digits)
+    header = [None, "横坐标x (m)", "纵坐标y (m)", "速度 (m/s)"]
+    _fill(sheet, header, dragon.handle_labels(), rows, _number_format(digits))
     _save_atomically(workbook, path)
     return path
 

@@ -102,6 +102,14 @@ class Dragon:
         body = [f"body {k}" for k in range(1, self.n_benches - 1)]
         return ["head", *body, "tail", "tail (rear)"]
 
+    def bench_name(self, k: int) -> str:
+        """English name of bench ``k`` (it joins handles ``k`` and ``k + 1``)."""
+        if not 0 <= k < self.n_benches:
+            raise ValueError(f"k = {k!r} is invalid; valid range: 0 <= k < {self.n_benches}")
+        if k == 0:
+            return "head bench"
+        return "tail bench" if k == self.n_benches - 1 else f"body bench {k}"
+
     def handle_labels(self) -> list[str]:
         """Contest names of the handles, e.g. ``龙头``, ``第1节龙身``, ``龙尾``, ``龙尾（后）``."""
         body = [f"第{k}节龙身" for k in range(1, self.n_benches - 1)]

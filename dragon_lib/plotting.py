@@ -3,17 +3,8 @@ r"""Figures and animations of the bench dragon, built on the library's results.
 Every function returns a matplotlib object (a ``Figure`` or a ``FuncAnimation``) and never
 shows or saves it: the chapters display what they get, the command line saves it.
 
-The one piece of geometry here is the outline of a bench. Bench ``i`` joins handle ``i``
-(front, :math:`P_i`) and handle ``i + 1`` (rear, :math:`P_{i+1}`); with the unit axis
-:math:`u = (P_i - P_{i+1}) / |P_i - P_{i+1}|`, its normal :math:`n = (-u_y, u_x)`, the hole
-offset :math:`a` and the width :math:`w`, its four corners are
-
-.. math::
-
-    P_i + a u \pm \tfrac{w}{2} n, \qquad P_{i+1} - a u \mp \tfrac{w}{2} n,
-
-so the rectangle is :math:`|P_i - P_{i+1}| + 2a` long (the board length when the
-handles are at their spacing) and :math:`w` wide (:func:`bench_outlines`).
+Benches are drawn as the rectangles of ``dragon_lib.collision.bench_outlines`` (re-exported
+here as :func:`bench_outlines`), the same ones the collision analysis uses.
 
 Used in chapters "The problem" (``book/02_problem.md``: :func:`plot_bench_geometry`) and
 "Coiling in" (``book/04_coiling_in.md``: :func:`plot_dragon`,
@@ -36,6 +27,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon
 
 from .coiling import Motion
+from .collision import bench_outlines, outlines
 from .contest import KEY_HANDLES
 from .dragon import CONTEST_DRAGON, Dragon
 
@@ -54,53 +46,6 @@ HEAD_COLOUR = "#c0392b"  # the head bench: red
 BODY_COLOUR = "#e8b94a"  # body and tail benches: gold
 EDGE_COLOUR = "#5a3e1b"
 SPIRAL_COLOUR = "0.78"
-
-
-def _outlines(front: np.ndarray, rear: np.ndarray, hole_offset_m: float, width_m: float):
-    """Corners (..., 4, 2) of rectangles with handle centres ``front`` and ``rear`` (..., 2)."""
-    axis = front - rear
-    u = axis / np.linalg.norm(axis, axis=-1, keepdims=True)
-    n = np.stack([-u[..., 1], u[..., 0]], axis=-1)
-    tip, tail, half = front + hole_offset_m * u, rear - hole_offset_m * u, 0.5 * width_m * n
-    return np.stack([tip + half, tip - half, tail - half, tail + half], axis=-2)
-
-
-def bench_outlines(xy: np.ndarray, dragon: Dragon = CONTEST_DRAGON) -> np.ndarray:
-    """Corners of every bench rectangle, from the handle centres.
-
-    Parameters
-    ----------
-    xy : numpy.ndarray, shape (..., n_handles, 2)
-        Handle centres, m, in chain order (handle 0 the head's front handle); any
-        leading axes (time, pitch, ...) are carried through.
-    dragon : Dragon
-        Supplies ``hole_offset_m`` (how far a board reaches beyond a handle centre
-        along its axis) and ``width_m``.
-
-    Returns
-    -------
-    numpy.ndarray, shape (..., n_benches, 4, 2)
-        Corners, m, in order front-left, front-right, rear-right, rear-left (a closed
-        polygon when joined in order). Bench ``i`` spans handles ``i`` and ``i + 1``.
-
-    Raises
-    ------
-    ValueError
-        If ``xy`` does not have ``dragon.n_handles`` points of two coordinates.
-
-    Notes
-    -----
-    The long side is the actual handle distance plus ``2 * hole_offset_m``; it equals
-    the board length when the handles keep their spacing. Explained in chapter "The
-    problem" (``book/02_problem.md``); reusable by a collision test.
-    """
-    xy = np.asarray(xy, dtype=float)
-    if xy.ndim < 2 or xy.shape[-2:] != (dragon.n_handles, 2):
-        raise ValueError(
-            f"xy has shape {xy.shape}; valid: (..., {dragon.n_handles}, 2), "
-            f"one point per handle of a {dragon.n_benches}-bench dragon"
-        )
-    return _outlines(xy[..., :-1, :], xy[..., 1:, :], dragon.hole_offset_m, dragon.width_m)
 
 
 def handle_name(k: int, dragon: Dragon = CONTEST_DRAGON) -> str:
@@ -149,7 +94,7 @@ def _draw_board(
     ax: Axes, front, rear, dragon: Dragon, hole_diameter: float, colour: str, alpha: float = 1.0
 ) -> None:
     """One bench in cm: board, two holes, handle centre marks."""
-    corners = _outlines(
+    corners = outlines(
         np.asarray(front, float),
         np.asarray(rear, float),
         100 * dragon.hole_offset_m,
@@ -605,13 +550,13 @@ def animate_coil_in(
             f"frames = {frames!r} is invalid; valid: indices into motion.t (0..{n - 1})"
         )
     dragon = motion.dragon
-    outlines = bench_outlines(motion.xy, dragon)
+    corners = bench_outlines(motion.xy, dragon)
     fig, ax = plt.subplots(figsize=(figsize_in, figsize_in), dpi=dpi, layout="constrained")
     extent = _extent(motion)
     ax.plot(*_spiral_xy(motion).T, color=SPIRAL_COLOUR, lw=0.5, zorder=0)
     (trail,) = ax.plot([], [], color=HEAD_COLOUR, lw=1.0, alpha=0.8, zorder=3)
     benches = PolyCollection(
-        outlines[frames[0]],
+        corners[frames[0]],
         facecolors=_bench_colours(dragon),
         edgecolors=EDGE_COLOUR,
         linewidths=0.3,
@@ -644,7 +589,7 @@ def animate_coil_in(
 
     def draw(i: int):
         xy = motion.xy[i]
-        benches.set_verts(outlines[i])
+        benches.set_verts(corners[i])
         covered = np.linspace(motion.theta[frames[0], 0], motion.theta[i, 0], 400)
         trail.set_data(*motion.spiral.position(covered).T)
         ends.set_data(*xy[ends_idx].T)

@@ -11,6 +11,7 @@ import pytest
 import dragon_lib
 from dragon_lib.cli import SUMMARY_TIMES_S, main
 from dragon_lib.contest import position_table, speed_table, write_motion_workbook
+from dragon_lib.stopping import collision_stop
 from dragon_lib.tables import rounded
 
 
@@ -51,6 +52,19 @@ def test_result1_values_are_the_rounded_motion(result1):
     assert not np.any(np.signbit(pos) & (pos == 0))
     cell = openpyxl.load_workbook(result1)["位置"]["B2"]
     assert cell.number_format == "0.000000" and cell.value == 8.8
+
+
+def test_result2_has_the_templates_layout_and_the_stop_state(result1, contest_dir):
+    result2 = result1.parent / "result2.xlsx"
+    ours, template = _layout(result2), _layout(contest_dir / "result2-template.xlsx")
+    assert list(ours) == list(template) == ["Sheet1"]
+    assert ours["Sheet1"] == template["Sheet1"]  # header and the 224 row labels
+    stop = collision_stop()
+    rows = openpyxl.load_workbook(result2, read_only=True)["Sheet1"].iter_rows(
+        min_row=2, values_only=True
+    )
+    values = np.array([r[1:] for r in rows], float)
+    np.testing.assert_array_equal(values, rounded(np.column_stack([stop.xy, stop.speed]), 6))
 
 
 def test_digits_option(tmp_path):
@@ -104,12 +118,17 @@ def test_answers_json_is_full_precision(capsys):
     for h in handles:
         assert h["x_m"] == motion.xy[:, h["index"], 0].tolist()
         assert h["speed_m_s"] == motion.speed[:, h["index"]].tolist()
+    stop = collision_stop()
+    assert data["stop_time_s"] == stop.t  # full precision
+    assert data["q2"]["contact"]["edge_bench"] == 8
+    assert data["q2"]["handles"][-1]["speed_m_s"] == float(stop.speed[223])
 
 
 def test_answers_text(capsys):
     assert main(["answers"]) == 0
     out = capsys.readouterr().out
     assert "Q1" in out and "body 201 x (m)" in out and "0.999311" in out
+    assert "Q2" in out and "412.473838 s" in out and "0.972938" in out
 
 
 @pytest.mark.parametrize(

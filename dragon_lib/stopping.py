@@ -1,0 +1,288 @@
+"""Question 2: the latest moment the dragon can go on coiling in with no benches colliding.
+
+Let :math:`g(t)` be the smallest separation (``dragon_lib.collision``) over every pair
+of benches that do not share a handle. :math:`g` is continuous, positive while all
+benches are apart and zero at the first contact, so the answer is the first root of
+:math:`g`:
+
+1. scan :math:`g` on a coarse grid of moments (``scan_step_s``, default 1 s), in
+   chunks, until it first turns negative;
+2. between the last moment that is clear and the first that is not, scan again on a
+   finer grid (so the first of several roots is the one taken), then bracket the root
+   and polish it with ``scipy.optimize.brentq`` to ``1e-9`` s or better. Only the benches
+   that can be involved are recomputed (the chain up to the last of them), so each
+   evaluation is cheap.
+
+Explained in chapter "When coiling in must stop" (``book/05_collision.md``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .coiling import Motion, centre_time, coil_in
+from .collision import (
+    CORNERS,
+    Contact,
+    bench_boxes,
+    bench_outlines,
+    box_separation,
+    candidate_pairs,
+    clearance,
+    contact_features,
+    min_separation,
+)
+from .dragon import CONTEST_DRAGON, Dragon
+
+__all__ = ["CollisionStop", "collision_stop", "separation_curve"]
+
+_MARGIN_M = 0.1  # broad phase: pairs further apart than this are left out of a scan
+_CHUNK = 64  # moments per chunk of the coarse scan
+_FINE = 32  # sub-intervals of the fine scan inside the bracketing step
+
+
+@dataclass(frozen=True)
+class CollisionStop:
+    """When coiling in must stop, and the dragon at that moment.
+
+    Attributes
+    ----------
+    collides : bool
+        False if the head reaches the spiral's centre with no two benches touching.
+    t : float
+        The latest moment the dragon can coil in without collision, s (the moment the
+        head reaches the centre when ``collides`` is False).
+    xy : numpy.ndarray, shape (n_handles, 2)
+        Handle positions at ``t``, m.
+    speed : numpy.ndarray, shape (n_handles,)
+        Handle speeds at ``t``, m/s.
+    benches : tuple of int
+        The two benches that touch (bench 0 is the head bench, bench ``k`` the one whose
+        front handle is handle ``k``); empty if none do.
+    contact : Contact or None
+        Which corner of which bench meets which edge of the other.
+    contact_point : numpy.ndarray, shape (2,)
+        Where: the touching corner, m (NaN if no contact).
+    clearance_m : float
+        The clearance of the two benches at ``t`` (zero to within the root's tolerance).
+    motion : Motion
+        The state at ``t`` as a one-moment ``Motion``.
+    """
+
+    collides: bool
+    t: float
+    xy: np.ndarray
+    speed: np.ndarray
+    benches: tuple[int, ...]
+    contact: Contact | None
+    contact_point: np.ndarray
+    clearance_m: float
+    motion: Motion = field(repr=False)
+
+    def describe(self) -> str:
+        """One sentence for a person."""
+        if not self.collides:
+            return (
+                f"no collision: the head reaches the spiral's centre at {self.t:.6f} s "
+                "with no two benches touching"
+            )
+        name = self.motion.dragon.bench_name
+        c = self.contact
+        return (
+            f"coiling in must stop at {self.t:.6f} s: the {c.corner} corner of the "
+            f"{name(c.corner_bench)} touches the {c.edge} of {name(c.edge_bench)}"
+        )
+
+
+def _motion(t, pitch, dragon, head_speed, start_turn) -> Motion:
+    return coil_in(t, pitch, dragon=dragon, head_speed=head_speed, start_turn=start_turn)
+
+
+def separation_curve(
+    times: np.ndarray,
+    pitch: float = 0.55,
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    head_speed: float = 1.0,
+    start_turn: float = 16,
+    margin_m: float = _MARGIN_M,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The smallest separation over all non-adjacent bench pairs at each of ``times``.
+
+    Returns ``(g, i, j)``: ``g`` in m (capped at ``margin_m``), and the pair attaining it
+    (``-1`` where none comes within ``margin_m``). See :func:`dragon_lib.collision.min_separation`.
+    """
+    motion = _motion(np.asarray(times, float), pitch, dragon, head_speed, start_turn)
+    return min_separation(bench_boxes(motion.xy, dragon), margin_m)
+
+
+def _prefix(dragon: Dragon, n_benches: int) -> Dragon:
+    """The first ``n_benches`` benches of ``dragon`` (same head and body boards)."""
+    return Dragon(
+        n_benches=max(2, min(n_benches, dragon.n_benches)),
+        head_length_m=dragon.head_length_m,
+        body_length_m=dragon.body_length_m,
+        width_m=dragon.width_m,
+        hole_offset_m=dragon.hole_offset_m,
+    )
+
+
+def collision_stop(
+    pitch: float = 0.55,
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    head_speed: float = 1.0,
+    start_turn: float = 16,
+    scan_step_s: float = 1.0,
+    t_start: float = 0.0,
+) -> CollisionStop:
+    """The latest moment up to which the dragon can coil in with no benches overlapping.
+
+    Parameters
+    ----------
+    pitch, dragon, head_speed, start_turn
+        As in :func:`dragon_lib.coil_in` (defaults: the contest's Q1/Q2).
+    scan_step_s : float
+        Step of the coarse scan, s (> 0). The answer does not depend on it as long as
+        no contact comes and goes within one step.
+    t_start : float
+        Start of the scan, s (the benches must be clear then).
+
+    Returns
+    -------
+    CollisionStop
+        ``.t`` (s), ``.xy`` (n_handles, 2), ``.speed`` (n_handles,), ``.benches``,
+        ``.contact`` and ``.contact_point``; ``.collides`` is False if the head reaches
+        the centre first.
+
+    Raises
+    ------
+    ValueError
+        For invalid parameters (see :func:`dragon_lib.coil_in`), a non-positive or
+        non-finite ``scan_step_s``, or benches already overlapping at ``t_start``.
+    """
+    if not (
+        isinstance(scan_step_s, (int, float)) and math.isfinite(scan_step_s) and scan_step_s > 0
+    ):
+        raise ValueError(
+            f"scan_step_s = {scan_step_s!r} s is invalid; valid range: scan_step_s > 0 (finite)"
+        )
+    t_end = centre_time(pitch, head_speed, start_turn)
+    if not (math.isfinite(t_start) and t_start < t_end):
+        raise ValueError(
+            f"t_start = {t_start!r} s is invalid; valid range: t_start < {t_end:.6g} s "
+            "(finite), before the head reaches the spiral's centre"
+        )
+    args = (pitch, dragon, head_speed, start_turn)
+    grid = np.append(np.arange(t_start, t_end, scan_step_s), t_end)
+    previous = None
+    for lo in range(0, grid.size, _CHUNK):
+        times = grid[max(lo - 1, 0) : lo + _CHUNK]
+        g, _, _ = min_separation(bench_boxes(_motion(times, *args).xy, dragon), _MARGIN_M)
+        if g[0] <= 0 and previous is None:
+            raise ValueError(
+                f"t_start = {t_start!r} s is invalid: benches already overlap then "
+                f"(separation {g[0]:.3g} m); valid: a moment with every bench clear"
+            )
+        previous = True
+        hit = np.flatnonzero(g <= 0)
+        if hit.size:
+            k = hit[0]
+            return _refine(times[k - 1], times[k], args)
+    return _result(t_end, args, collides=False)
+
+
+def _pair_separation(t, pairs, args):
+    """Separation of each candidate pair at moment ``t``, on the shortest chain needed."""
+    pitch, dragon, head_speed, start_turn = args
+    i, j = pairs
+    prefix = _prefix(dragon, int(j.max()) + 1)
+    motion = _motion([t], pitch, prefix, head_speed, start_turn)
+    boxes = bench_boxes(motion.xy[0], prefix)
+    sel_i = type(boxes)(*(f[i] for f in boxes))
+    sel_j = type(boxes)(*(f[j] for f in boxes))
+    return box_separation(sel_i, sel_j)
+
+
+def _corner_speed_bound(motion: Motion) -> float:
+    """Largest speed of any bench corner, m/s: ``|v_c| + rho |v_f - v_r| / d`` per bench.
+
+    A bench is rigid: a corner moves with the bench centre's velocity plus the turn rate
+    (at most ``|v_f - v_r| / d``) times its distance from the centre (at most the
+    half-diagonal ``rho``).
+    """
+    v = motion.velocity
+    front, rear = v[:, :-1], v[:, 1:]
+    d = motion.dragon.spacings_m
+    rho = np.hypot(0.5 * d + motion.dragon.hole_offset_m, 0.5 * motion.dragon.width_m)
+    centre = 0.5 * np.linalg.norm(front + rear, axis=-1)
+    turn = np.linalg.norm(front - rear, axis=-1) / d
+    return float((centre + rho * turn).max())
+
+
+def _refine(t_clear: float, t_hit: float, args) -> CollisionStop:
+    """First root of the smallest separation in ``[t_clear, t_hit]``, to 1e-9 s or better.
+
+    A fine scan of the step finds the first sub-interval ``[a, b]`` where the separation
+    turns negative. Over ``[a, b]`` a pair's separation changes by at most ``L (b - a)``,
+    ``L`` twice the largest corner speed, so only pairs within ``L (b - a) / 2`` of
+    touching at ``a`` or ``b`` can reach zero first; brentq runs on those alone, on the
+    shortest chain that holds them.
+    """
+    dragon = args[1]
+    fine = np.linspace(t_clear, t_hit, _FINE + 1)
+    motion = _motion(fine, *args)
+    boxes = bench_boxes(motion.xy, dragon)
+    reach = 1.25 * _corner_speed_bound(motion) * (fine[1] - fine[0])  # 25 % margin
+    k, i, j = candidate_pairs(boxes, reach)
+    s = box_separation(*(type(boxes)(*(f[(k, idx)] for f in boxes)) for idx in (i, j)))
+    first = int(k[s <= 0].min())
+    a, b = fine[first - 1], fine[first]
+    near = ((k == first - 1) | (k == first)) & (s <= reach)
+    pairs = np.unique(np.stack([i[near], j[near]]), axis=1)
+
+    def smallest(t: float) -> float:
+        return float(_pair_separation(t, pairs, args).min())
+
+    t_star = brentq(smallest, a, b, xtol=1e-12, rtol=4 * np.finfo(float).eps, maxiter=200)
+    if smallest(t_star) < 0:  # report the clear side of the root
+        t_star = float(np.nextafter(t_star, -np.inf))
+    return _result(t_star, args, collides=True, pairs=pairs)
+
+
+def _result(t: float, args, collides: bool, pairs=None) -> CollisionStop:
+    pitch, dragon, head_speed, start_turn = args
+    motion = _motion([t], *args)
+    if not collides:
+        return CollisionStop(
+            False,
+            float(t),
+            motion.xy[0],
+            motion.speed[0],
+            (),
+            None,
+            np.full(2, np.nan),
+            math.nan,
+            motion,
+        )
+    s = _pair_separation(t, pairs, args)
+    m = int(np.argmin(s))
+    i, j = int(pairs[0, m]), int(pairs[1, m])
+    corners = bench_outlines(motion.xy[0], dragon)
+    contact = contact_features(corners[i], corners[j], i, j)
+    point = corners[contact.corner_bench, CORNERS.index(contact.corner)]
+    return CollisionStop(
+        True,
+        float(t),
+        motion.xy[0],
+        motion.speed[0],
+        (i, j),
+        contact,
+        point,
+        float(clearance(corners[i], corners[j])),
+        motion,
+    )

@@ -1,0 +1,94 @@
+"""Question 2: when coiling in must stop, checked by brute force and an independent
+polygon library just before and just after the reported moment."""
+
+import numpy as np
+import pytest
+from shapely.geometry import Polygon
+
+import dragon_lib
+from dragon_lib.collision import bench_outlines, bench_pairs, clearance
+from dragon_lib.stopping import collision_stop
+
+
+@pytest.fixture(scope="module")
+def stop():
+    return collision_stop()
+
+
+def _all_pairs_clearance(t, pitch=0.55, dragon=dragon_lib.CONTEST_DRAGON):
+    corners = bench_outlines(dragon_lib.coil_in([t], pitch, dragon=dragon).xy[0], dragon)
+    i, j = bench_pairs(dragon.n_benches)
+    return clearance(corners[i], corners[j]), corners, i, j
+
+
+def test_contest_stop_time_is_the_first_contact(stop):
+    assert stop.collides and stop.t == pytest.approx(412.473838, abs=5e-7)
+    before, corners_b, i, j = _all_pairs_clearance(stop.t - 1e-8)
+    after, corners_a, _, _ = _all_pairs_clearance(stop.t + 1e-8)
+    assert before.min() > 0  # every pair of non-adjacent benches apart 1e-8 s earlier
+    assert after.min() < 0  # and a pair overlapping 1e-8 s later
+    k = int(np.argmin(after))
+    assert (i[k], j[k]) == stop.benches == (0, 8)
+    # the independent polygon test agrees on both sides
+    assert Polygon(corners_a[0]).intersects(Polygon(corners_a[8]))
+    assert not Polygon(corners_b[0]).intersects(Polygon(corners_b[8]))
+    # nothing touched earlier either: a scan of the whole way in, by brute force
+    for t in np.arange(0.0, stop.t, 7.0):
+        assert _all_pairs_clearance(t)[0].min() > 0
+
+
+def test_stop_time_does_not_depend_on_the_scan_step(stop):
+    for step in (0.5, 2.0):
+        assert collision_stop(scan_step_s=step).t == pytest.approx(stop.t, abs=1e-9)
+
+
+def test_contact_and_state(stop):
+    c = stop.contact
+    assert (c.corner_bench, c.corner, c.edge_bench, c.edge) == (0, "front-left", 8, "right side")
+    assert abs(stop.clearance_m) < 1e-9
+    corners = bench_outlines(stop.xy)
+    np.testing.assert_array_equal(stop.contact_point, corners[0, 0])
+    state = dragon_lib.coil_in([stop.t])
+    np.testing.assert_array_equal(stop.xy, state.xy[0])
+    np.testing.assert_array_equal(stop.speed, state.speed[0])
+    assert stop.xy.shape == (224, 2) and stop.speed.shape == (224,)
+    assert "412.473838 s" in stop.describe() and "body bench 8" in stop.describe()
+
+
+def test_a_short_dragon_reaches_the_centre():
+    dragon = dragon_lib.Dragon(n_benches=3)
+    result = collision_stop(dragon=dragon)
+    assert not result.collides and result.benches == () and result.contact is None
+    assert result.t == pytest.approx(dragon_lib.centre_time())
+    assert "no collision" in result.describe()
+
+
+@pytest.mark.parametrize("pitch", [0.45, 0.6])
+def test_other_pitches_against_brute_force(pitch):
+    result = collision_stop(pitch)
+    assert result.collides
+    assert _all_pairs_clearance(result.t - 1e-7, pitch)[0].min() > 0
+    assert _all_pairs_clearance(result.t + 1e-7, pitch)[0].min() < 0
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"scan_step_s": 0}, "scan_step_s = 0 s is invalid; valid range: scan_step_s > 0"),
+        ({"scan_step_s": float("nan")}, "scan_step_s = nan s is invalid"),
+        ({"t_start": 1e4}, "t_start = 10000.0 s is invalid; valid range: t_start < 442.59 s"),
+        ({"pitch": -1.0}, "pitch = -1.0 m is invalid"),
+        ({"t_start": 413.0}, "t_start = 413.0 s is invalid: benches already overlap"),
+    ],
+)
+def test_bad_input(kwargs, message):
+    with pytest.raises(ValueError, match="^" + message.replace("(", r"\(").replace(".", r"\.")):
+        collision_stop(**kwargs)
+
+
+def test_a_wide_pitch_never_collides_by_brute_force():
+    """Pitch 0.7 m: the head reaches the centre with every pair of benches apart."""
+    result = collision_stop(0.7)
+    assert not result.collides
+    for t in np.linspace(0.0, result.t, 60):
+        assert _all_pairs_clearance(t, 0.7)[0].min() > 0
