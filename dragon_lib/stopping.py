@@ -5,7 +5,7 @@ of benches that do not share a handle. :math:`g` is continuous, positive while a
 benches are apart and zero at the first contact, so the answer is the first root of
 :math:`g`:
 
-1. scan :math:`g` on a coarse grid of moments (``scan_step_s``, default 1 s), in
+1. scan :math:`g` on a coarse grid of moments (``scan_step_s``, default 2 s), in
    chunks, until it first turns negative;
 2. between the last moment that is clear and the first that is not, scan again on a
    finer grid (so the first of several roots is the one taken), then bracket the root
@@ -137,7 +137,7 @@ def collision_stop(
     dragon: Dragon = CONTEST_DRAGON,
     head_speed: float = 1.0,
     start_turn: float = 16,
-    scan_step_s: float = 1.0,
+    scan_step_s: float = 2.0,
     t_start: float = 0.0,
 ) -> CollisionStop:
     """The latest moment up to which the dragon can coil in with no benches overlapping.

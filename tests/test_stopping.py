@@ -38,7 +38,7 @@ def test_contest_stop_time_is_the_first_contact(stop):
 
 
 def test_stop_time_does_not_depend_on_the_scan_step(stop):
-    for step in (0.5, 2.0):
+    for step in (1.0, 4.0):  # half and double the default 2 s
         assert collision_stop(scan_step_s=step).t == pytest.approx(stop.t, abs=1e-9)
 
 
