@@ -19,7 +19,9 @@ settings.register_profile("thorough", parent=settings.get_profile("default"), ma
 # CI is reproducible; `pytest --hypothesis-profile=thorough` searches far wider.
 settings.load_profile("ci" if os.environ.get("CI") else "default")
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
+# The contest's templates live beside the repository, in ../shared (CI has them there
+# too); DRAGON_SHARED points elsewhere, e.g. for a clone in another folder.
+SHARED = Path(os.environ.get("DRAGON_SHARED", Path(__file__).resolve().parents[2] / "shared"))
 
 
 @pytest.fixture(scope="session")
@@ -27,5 +29,8 @@ def contest_dir() -> Path:
     """The contest's reference files (``../shared/contest``), beside the repository."""
     path = SHARED / "contest"
     if not path.is_dir():
-        pytest.fail(f"the contest reference files are missing: {path}")
+        pytest.fail(
+            f"the contest's templates are missing: {path} (they are expected in ../shared "
+            "beside the repository; set DRAGON_SHARED to the folder that holds contest/)"
+        )
     return path
