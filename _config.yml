@@ -20,7 +20,7 @@ exclude_patterns:
 execute:
   execute_notebooks: force   # every chapter runs on every build
   raise_on_error: true       # a failing cell fails the build
-  timeout: 600
+  timeout: 300              # per cell; every cell here takes seconds
 
 parse:
   myst_enable_extensions:

@@ -104,8 +104,20 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _check_q1_window(pitch: float, head_speed: float, start_turn: float) -> None:
+    """Question 1 needs the head on the spiral for 300 s: say which settings prevent it."""
+    t_end = centre_time(pitch, head_speed, start_turn)
+    if t_end < SUMMARY_TIMES_S[-1]:
+        raise ValueError(
+            f"pitch = {pitch!r} m, head_speed = {head_speed!r} m/s, start_turn = "
+            f"{start_turn!r} are invalid together: the head reaches the spiral's centre at "
+            f"{t_end:.6g} s, before the {SUMMARY_TIMES_S[-1]:g} s of question 1"
+        )
+
+
 def answers(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16) -> dict:
     """All answers computed so far, as a JSON-ready dict of plain floats (full precision)."""
+    _check_q1_window(pitch, head_speed, start_turn)
     q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
     names = key_handle_names(q1.dragon, "en")
     labels = key_handle_names(q1.dragon, "zh")
@@ -160,6 +172,7 @@ def _print_answers(args: argparse.Namespace) -> None:
     if args.json:
         print(json.dumps(answers(args.pitch, args.head_speed, args.start_turn), ensure_ascii=False))
         return
+    _check_q1_window(args.pitch, args.head_speed, args.start_turn)
     q1 = coil_in(
         SUMMARY_TIMES_S, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn
     )
@@ -188,14 +201,24 @@ def _export(args: argparse.Namespace) -> None:
         )
     times = np.arange(0.0, math.floor(args.duration) + 1.0)
     motion = coil_in(times, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
-    directory = check_output_dir(args.directory)  # only once there is something to write
-    path = write_motion_workbook(motion, directory / "result1.xlsx", digits)
-    print(f"wrote {path}")
     stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
-    path = write_state_workbook(
-        stop.xy, stop.speed, stop.motion.dragon, directory / "result2.xlsx", digits
-    )
-    print(f"wrote {path} (the moment coiling in must stop, {stop.t:.6f} s)")
+    directory = check_output_dir(args.directory)  # only once there is something to write
+    writers = {
+        "result1.xlsx": lambda path: write_motion_workbook(motion, path, digits),
+        "result2.xlsx": lambda path: write_state_workbook(
+            stop.xy, stop.speed, stop.motion.dragon, path, digits
+        ),
+    }
+    for name, write in writers.items():
+        try:
+            path = write(directory / name)
+        except OSError as error:
+            raise ValueError(
+                f"output file = '{directory / name}' cannot be written: {error.strerror}; "
+                "valid: a writable file path (not a directory)"
+            ) from None
+        print(f"wrote {path}")
+    print(f"(result2.xlsx holds the moment coiling in must stop, {stop.t:.6f} s)")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

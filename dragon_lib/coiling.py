@@ -23,7 +23,7 @@ from .dragon import CONTEST_DRAGON, Dragon
 from .kinematics import spiral_path_rates, spiral_velocities
 from .paths import Spiral
 
-__all__ = ["Motion", "coil_in", "centre_time"]
+__all__ = ["MAX_TURNS", "Motion", "coil_in", "centre_time"]
 
 
 @dataclass(frozen=True)
@@ -77,11 +77,21 @@ def _check_finite_positive(name: str, value: float, unit: str) -> float:
     return value
 
 
+MAX_TURNS = 1000
+"""Farthest turn a handle may be on. Polar angles are floats: beyond about a thousand
+turns their rounding (``eps * theta``) moves a handle by more than 1e-9 m."""
+
+
 def centre_time(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16) -> float:
     """The moment the head's front handle would reach the spiral's centre, s."""
     spiral = Spiral(_check_finite_positive("pitch", pitch, "m"))
     head_speed = _check_finite_positive("head_speed", head_speed, "m/s")
     start_turn = _check_finite_positive("start_turn", start_turn, "turns")
+    if start_turn > MAX_TURNS:
+        raise ValueError(
+            f"start_turn = {start_turn!r} turns is invalid; valid range: "
+            f"0 < start_turn <= {MAX_TURNS}"
+        )
     return float(spiral.arc_length(2 * math.pi * start_turn)) / head_speed
 
 
@@ -141,6 +151,14 @@ def coil_in(
         )
     spiral = Spiral(float(pitch))
     s0 = spiral.arc_length(2 * math.pi * start_turn)
+    # the tail trails the head by at most the sum of its spacings along the spiral
+    s_far = spiral.arc_length(2 * math.pi * MAX_TURNS) - dragon.spacings_m.sum()
+    t_far = (s0 - s_far) / head_speed
+    if np.any(t < t_far):
+        raise ValueError(
+            f"times = {float(t[t < t_far][0])!r} s is invalid; valid range: t >= {t_far:.6g} s: "
+            f"earlier, the dragon would reach beyond turn {MAX_TURNS} of the spiral"
+        )
     theta_head = spiral.theta_at(np.maximum(s0 - head_speed * t, 0.0))
     theta, xy = spiral_chain(theta_head, spiral.b, dragon.spacings_m)
     rates = spiral_path_rates(theta, -float(head_speed))

@@ -29,8 +29,11 @@ def contest_dir() -> Path:
     """The contest's reference files (``../shared/contest``), beside the repository."""
     path = SHARED / "contest"
     if not path.is_dir():
-        pytest.fail(
+        message = (
             f"the contest's templates are missing: {path} (they are expected in ../shared "
             "beside the repository; set DRAGON_SHARED to the folder that holds contest/)"
         )
+        if os.environ.get("CI"):
+            pytest.fail(message)  # CI always has them: their absence is an error there
+        pytest.skip(message)
     return path
