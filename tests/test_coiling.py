@@ -158,6 +158,11 @@ def test_random_pitches_match_the_slow_solver(pitch, fraction):
         ({"times": [0, float("nan")]}, "times = nan s is invalid"),
         ({"times": [500.0]}, "times = 500.0 s is invalid; valid range: t <= 442.59"),
         ({"times": [[0, 1]]}, "times has shape (1, 2)"),
+        (
+            {"start_turn": 1001},
+            "start_turn = 1001.0 turns is invalid; valid range: 0 < start_turn <= 1000",
+        ),
+        ({"times": [-1e7]}, "times = -10000000.0 s is invalid; valid range: t >= "),
     ],
 )
 def test_bad_input_is_a_clear_value_error(kwargs, message):

@@ -146,6 +146,15 @@ def test_answers_text(capsys):
         (["export", "{tmp}/out", "--digits", "16"], "digits = 16 is invalid"),
         (["export", "{tmp}/file.txt/out"], "output directory = "),
         (["answers", "--pitch", "abc"], "argument --pitch: invalid float value: 'abc'"),
+        (
+            ["answers", "--start-turn", "3000"],
+            "start_turn = 3000.0 turns is invalid; valid range: 0 < start_turn <= 1000",
+        ),
+        (
+            ["answers", "--start-turn", "3"],
+            "are invalid together: the head reaches the spiral's centre at 15.7316 s",
+        ),
+        (["export", "{tmp}/file.txt"], "output directory = "),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, argv, message):
@@ -159,6 +168,18 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, argv, message):
     lines = proc.stderr.splitlines()
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in proc.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]  # nothing written
+
+
+def test_output_file_that_is_a_directory(tmp_path):
+    (tmp_path / "result1.xlsx").mkdir()
+    proc = subprocess.run(
+        [sys.executable, "-m", "dragon_lib", "export", str(tmp_path)],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "output file = " in proc.stderr and "Is a directory" in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["result1.xlsx"]
 
 
 def test_help_explains_every_command():
