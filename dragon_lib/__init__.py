@@ -1,12 +1,28 @@
 """dragon_lib: the bench-dragon path problem (2024 CUMCM Problem A), computed exactly.
 
+One function per question answered so far:
+
+* :func:`coil_in` (Q1): every handle's position and speed while coiling in;
+* :func:`collision_stop` (Q2): the latest moment coiling in can go on without collision.
+
 The chapters of *The Bench Dragon* book import this package; so do the tests and the
 command line (``python -m dragon_lib --help``).
 """
 
-from .coiling import Motion, centre_time, coil_in
+from .coiling import MAX_TURNS, Motion, centre_time, coil_in
 from .dragon import CONTEST_DRAGON, Dragon
 from .paths import Spiral
+from .stopping import CollisionStop, collision_stop
 
-__all__ = ["CONTEST_DRAGON", "Dragon", "Motion", "Spiral", "centre_time", "coil_in"]
+__all__ = [
+    "CONTEST_DRAGON",
+    "MAX_TURNS",
+    "CollisionStop",
+    "Dragon",
+    "Motion",
+    "Spiral",
+    "centre_time",
+    "coil_in",
+    "collision_stop",
+]
 __version__ = "0.1.0"
