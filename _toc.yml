@@ -8,3 +8,4 @@ chapters:
   - file: book/02_problem
   - file: book/03_formulas
   - file: book/04_coiling_in
+  - file: book/05_collision

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import paper
 from .coiling import coil_in
+from .stopping import collision_stop
 from .tables import Table
 
 __all__ = [
@@ -23,6 +24,7 @@ __all__ = [
     "paper_readings_table",
     "paper_table1",
     "paper_table2",
+    "paper_table3",
     "paper_table3_rows",
     "plot_paper_positions",
 ]
@@ -79,6 +81,35 @@ def paper_table3_rows() -> tuple[tuple[str, ...], np.ndarray]:
     """Row names and printed values ``(x m, y m, v m/s)`` of the paper's "Table 3"."""
     names = tuple(paper.PAPER_TABLE3)
     return names, np.array([paper.PAPER_TABLE3[n] for n in names])
+
+
+def paper_table3() -> Table:
+    """The paper's "Table 3" (the state when coiling in must stop), printed beside computed.
+
+    Rows as printed: head, body 1, body 101, body 201, tail (compared with the tail's
+    rear handle, as in :func:`paper_table1`). Columns: x (m), y (m) and speed v (m/s),
+    each printed value (at the paper's three decimals) beside the value at the moment
+    :func:`dragon_lib.stopping.collision_stop` finds for the contest's dragon (at six
+    decimals). Explained in chapter "When coiling in must stop"
+    (``book/05_collision.md``).
+    """
+    stop = collision_stop()
+    names, printed = paper_table3_rows()
+    values = np.empty((len(names), 6))
+    for i, name in enumerate(names):
+        k = PAPER_HANDLES[name]
+        values[i, 0::2] = printed[i]
+        values[i, 1::2] = (*stop.xy[k], stop.speed[k])
+    return Table(
+        f'The paper\'s "Table 3" ("Speed And Location Information") beside the state '
+        f"when coiling in must stop, t = {stop.t:.6f} s",
+        tuple(
+            f"{q} {kind}" for q in ("x (m)", "y (m)", "v (m/s)") for kind in ("paper", "computed")
+        ),
+        tuple(names),
+        values,
+        digits=(3, 6) * 3,
+    )
 
 
 def _readings(t_s: float, name: str) -> dict[str, np.ndarray]:

@@ -5,7 +5,7 @@ of benches that do not share a handle. :math:`g` is continuous, positive while a
 benches are apart and zero at the first contact, so the answer is the first root of
 :math:`g`:
 
-1. scan :math:`g` on a coarse grid of moments (``scan_step_s``, default 2 s), in
+1. scan :math:`g` on a coarse grid of moments (``scan_step_s``, default 0.5 s), in
    chunks, until it first turns negative;
 2. between the last moment that is clear and the first that is not, scan again on a
    finer grid (so the first of several roots is the one taken), then bracket the root
@@ -137,7 +137,7 @@ def collision_stop(
     dragon: Dragon = CONTEST_DRAGON,
     head_speed: float = 1.0,
     start_turn: float = 16,
-    scan_step_s: float = 2.0,
+    scan_step_s: float = 0.5,
     t_start: float = 0.0,
 ) -> CollisionStop:
     """The latest moment up to which the dragon can coil in with no benches overlapping.
@@ -148,7 +148,10 @@ def collision_stop(
         As in :func:`dragon_lib.coil_in` (defaults: the contest's Q1/Q2).
     scan_step_s : float
         Step of the coarse scan, s (> 0). The answer does not depend on it as long as
-        no contact comes and goes within one step.
+        no contact comes and goes within one step. Some do: at pitch 0.425 m the head
+        bench grazes the next turn for about 0.4 s, which a 1 s scan steps over. The
+        default 0.5 s gives the same moments as 0.25 s and 0.1 s at 27 pitches from
+        0.41 to 0.75 m; it is not a proof that no shorter contact exists.
     t_start : float
         Start of the scan, s (the benches must be clear then).
 

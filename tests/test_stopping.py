@@ -38,7 +38,7 @@ def test_contest_stop_time_is_the_first_contact(stop):
 
 
 def test_stop_time_does_not_depend_on_the_scan_step(stop):
-    for step in (1.0, 4.0):  # half and double the default 2 s
+    for step in (0.25, 1.0):  # half and double the default 0.5 s
         assert collision_stop(scan_step_s=step).t == pytest.approx(stop.t, abs=1e-9)
 
 
@@ -84,6 +84,16 @@ def test_other_pitches_against_brute_force(pitch):
 def test_bad_input(kwargs, message):
     with pytest.raises(ValueError, match="^" + message.replace("(", r"\(").replace(".", r"\.")):
         collision_stop(**kwargs)
+
+
+def test_a_brief_grazing_contact_is_found():
+    """At 0.425 m the head bench grazes the next turn for ~0.4 s near 106.4 s; a 1 s scan
+    would step over it. The default scan finds it, as brute force confirms."""
+    result = collision_stop(0.425)
+    assert result.t == pytest.approx(106.4228546, abs=1e-6)
+    assert _all_pairs_clearance(result.t - 1e-7, 0.425)[0].min() > 0
+    assert _all_pairs_clearance(result.t + 1e-7, 0.425)[0].min() < 0
+    assert _all_pairs_clearance(result.t + 0.6, 0.425)[0].min() > 0  # clear again
 
 
 def test_a_wide_pitch_never_collides_by_brute_force():
