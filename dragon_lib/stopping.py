@@ -5,10 +5,12 @@ of benches that do not share a handle. :math:`g` is continuous, positive while a
 benches are apart and zero at the first contact, so the answer is the first root of
 :math:`g`:
 
-1. scan :math:`g` on a coarse grid of moments (``scan_step_s``, default 0.5 s), in
+1. scan :math:`g` on a coarse grid of moments (``scan_step_s``, default 1 s), in
    chunks, until it first turns negative;
-2. between the last moment that is clear and the first that is not, scan again on a
-   finer grid (so the first of several roots is the one taken), then bracket the root
+2. between the last moment that is clear and the first that is not, and around every
+   sampled valley of :math:`g` shallower than 3 cm (where a brief contact could hide
+   between two samples), scan again on a finer grid (so the first of several roots is
+   the one taken), then bracket the root
    and polish it with ``scipy.optimize.brentq`` to ``1e-9`` s or better. Only the benches
    that can be involved are recomputed (the chain up to the last of them), so each
    evaluation is cheap.
@@ -43,6 +45,7 @@ __all__ = ["CollisionStop", "collision_stop", "separation_curve"]
 _MARGIN_M = 0.1  # broad phase: pairs further apart than this are left out of a scan
 _CHUNK = 64  # moments per chunk of the coarse scan
 _FINE = 32  # sub-intervals of the fine scan inside the bracketing step
+_DIP_M = 0.03  # sampled valleys of the separation shallower than this are looked into
 
 
 @dataclass(frozen=True)
@@ -137,7 +140,7 @@ def collision_stop(
     dragon: Dragon = CONTEST_DRAGON,
     head_speed: float = 1.0,
     start_turn: float = 16,
-    scan_step_s: float = 0.5,
+    scan_step_s: float = 1.0,
     t_start: float = 0.0,
 ) -> CollisionStop:
     """The latest moment up to which the dragon can coil in with no benches overlapping.
@@ -148,10 +151,12 @@ def collision_stop(
         As in :func:`dragon_lib.coil_in` (defaults: the contest's Q1/Q2).
     scan_step_s : float
         Step of the coarse scan, s (> 0). The answer does not depend on it as long as
-        no contact comes and goes within one step. Some do: at pitch 0.425 m the head
-        bench grazes the next turn for about 0.4 s, which a 1 s scan steps over. The
-        default 0.5 s gives the same moments as 0.25 s and 0.1 s at 27 pitches from
-        0.41 to 0.75 m; it is not a proof that no shorter contact exists.
+        no contact comes and goes unseen within one step. Some contacts are brief (at
+        pitch 0.425 m the head bench grazes the next turn for about 0.4 s), so every
+        shallow valley of the sampled separation is scanned again finely. With that,
+        the default 1 s gives the same moments as 0.1 s at 34 pitches from 0.41 to
+        0.75 m (2 s does not at four of them); it is a safeguard, not a proof that no
+        shorter contact exists.
     t_start : float
         Start of the scan, s (the benches must be clear then).
 
@@ -193,9 +198,24 @@ def collision_stop(
             )
         previous = True
         hit = np.flatnonzero(g <= 0)
+        end = int(hit[0]) if hit.size else g.size - 1
+        # A brief contact can fall between two samples. Where the sampled separation has a
+        # shallow valley (a local minimum below _DIP_M), look inside it on a fine grid.
+        valley = (
+            np.flatnonzero(
+                (g[1:end] < _DIP_M) & (g[1:end] <= g[: end - 1]) & (g[1:end] <= g[2 : end + 1])
+            )
+            + 1
+        )
+        for k in valley:
+            found = _refine(times[k - 1], times[k + 1], args)
+            if found is not None:
+                return found
         if hit.size:
-            k = hit[0]
-            return _refine(times[k - 1], times[k], args)
+            found = _refine(times[end - 1], times[end], args)
+            if found is not None:
+                return found
+            raise RuntimeError("collision_stop: a sampled overlap was not found again")
     return _result(t_end, args, collides=False)
 
 
@@ -227,8 +247,9 @@ def _corner_speed_bound(motion: Motion) -> float:
     return float((centre + rho * turn).max())
 
 
-def _refine(t_clear: float, t_hit: float, args) -> CollisionStop:
-    """First root of the smallest separation in ``[t_clear, t_hit]``, to 1e-9 s or better.
+def _refine(t_clear: float, t_hit: float, args) -> CollisionStop | None:
+    """First root of the smallest separation in ``[t_clear, t_hit]``, to 1e-9 s or better
+    (None if the fine scan finds every bench clear throughout).
 
     A fine scan of the step finds the first sub-interval ``[a, b]`` where the separation
     turns negative. Over ``[a, b]`` a pair's separation changes by at most ``L (b - a)``,
@@ -243,6 +264,8 @@ def _refine(t_clear: float, t_hit: float, args) -> CollisionStop:
     reach = 1.25 * _corner_speed_bound(motion) * (fine[1] - fine[0])  # 25 % margin
     k, i, j = candidate_pairs(boxes, reach)
     s = box_separation(*(type(boxes)(*(f[(k, idx)] for f in boxes)) for idx in (i, j)))
+    if not np.any(s <= 0):
+        return None
     first = int(k[s <= 0].min())
     a, b = fine[first - 1], fine[first]
     near = ((k == first - 1) | (k == first)) & (s <= reach)

@@ -159,11 +159,15 @@ def test_stop_vs_pitch_shows_three_kinds():
 
 
 def test_stops_by_pitch_finds_a_brief_first_contact():
-    # at 0.425 m the first contact lasts ~0.4 s: a 1 s scan steps over it
+    # at 0.425 m the first contact lasts ~0.4 s, between two samples of a 1 s grid: a plain
+    # sign-change scan steps over it; collision_stop looks into the shallow valley
     (fine,) = cp.stops_by_pitch([0.425], scan_step_s=0.25)
     coarse = collision_stop(0.425, scan_step_s=1.0)
     assert fine.t == pytest.approx(106.4229, abs=1e-4)
-    assert coarse.t > fine.t + 10
+    assert coarse.t == pytest.approx(fine.t, abs=1e-9)
+    t = np.arange(0.0, 200.0, 1.0)
+    g = separation_curve(t, 0.425)[0]
+    assert t[np.argmax(g <= 0)] > fine.t + 10
 
 
 # --- the animation and the widget -----------------------------------------------------------

@@ -38,7 +38,7 @@ def test_contest_stop_time_is_the_first_contact(stop):
 
 
 def test_stop_time_does_not_depend_on_the_scan_step(stop):
-    for step in (0.25, 1.0):  # half and double the default 0.5 s
+    for step in (0.5, 2.0):  # half and double the default 1 s
         assert collision_stop(scan_step_s=step).t == pytest.approx(stop.t, abs=1e-9)
 
 
@@ -87,8 +87,8 @@ def test_bad_input(kwargs, message):
 
 
 def test_a_brief_grazing_contact_is_found():
-    """At 0.425 m the head bench grazes the next turn for ~0.4 s near 106.4 s; a 1 s scan
-    would step over it. The default scan finds it, as brute force confirms."""
+    """At 0.425 m the head bench grazes the next turn for ~0.4 s near 106.4 s, between
+    two 1 s samples. The default scan finds it, as brute force confirms."""
     result = collision_stop(0.425)
     assert result.t == pytest.approx(106.4228546, abs=1e-6)
     assert _all_pairs_clearance(result.t - 1e-7, 0.425)[0].min() > 0
@@ -102,3 +102,14 @@ def test_a_wide_pitch_never_collides_by_brute_force():
     assert not result.collides
     for t in np.linspace(0.0, result.t, 60):
         assert _all_pairs_clearance(t, 0.7)[0].min() > 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("pitch", [0.425, 0.475, 0.6125])
+def test_default_step_agrees_with_a_fine_scan(pitch):
+    """Pitches where a plain 1-2 s scan steps over a brief contact: the default (1 s,
+    with shallow valleys looked into) and a 0.1 s scan agree."""
+    default = collision_stop(pitch)
+    fine = collision_stop(pitch, scan_step_s=0.1)
+    assert default.collides and fine.collides
+    assert default.t == pytest.approx(fine.t, abs=1e-9)
