@@ -42,7 +42,7 @@ from .dragon import CONTEST_DRAGON, Dragon
 
 __all__ = ["CollisionStop", "collision_stop", "separation_curve"]
 
-_MARGIN_M = 0.1  # broad phase: pairs further apart than this are left out of a scan
+_MARGIN_M = 0.05  # broad phase of the scan (must exceed _DIP_M): farther pairs are left out
 _CHUNK = 64  # moments per chunk of the coarse scan
 _FINE = 32  # sub-intervals of the fine scan inside the bracketing step
 _DIP_M = 0.03  # sampled valleys of the separation shallower than this are looked into
@@ -208,9 +208,11 @@ def collision_stop(
             + 1
         )
         for k in valley:
-            found = _refine(times[k - 1], times[k + 1], args)
-            if found is not None:
-                return found
+            bracket = _valley_contact(times[k - 1 : k + 2], args)
+            if bracket is not None:
+                found = _refine(*bracket, args)
+                if found is not None:
+                    return found
         if hit.size:
             found = _refine(times[end - 1], times[end], args)
             if found is not None:
@@ -229,6 +231,34 @@ def _pair_separation(t, pairs, args):
     sel_i = type(boxes)(*(f[i] for f in boxes))
     sel_j = type(boxes)(*(f[j] for f in boxes))
     return box_separation(sel_i, sel_j)
+
+
+def _valley_contact(times: np.ndarray, args) -> tuple[float, float] | None:
+    """Look for an overlap inside a sampled valley ``times = (t0, t1, t2)`` of the separation.
+
+    The pairs that shape the valley (within ``2 * _DIP_M`` of touching at one of the three
+    samples) are followed on a fine grid, on the shortest chain that holds them. Returns
+    the first fine step ``(a, b)`` whose end overlaps, or None.
+    """
+    dragon = args[1]
+    boxes = bench_boxes(_motion(times, *args).xy, dragon)
+    k, i, j = candidate_pairs(boxes, 2 * _DIP_M)
+    if k.size == 0:
+        return None
+    s = box_separation(*(type(boxes)(*(f[(k, idx)] for f in boxes)) for idx in (i, j)))
+    near = s <= 2 * _DIP_M
+    pairs = np.unique(np.stack([i[near], j[near]]), axis=1)
+    prefix = _prefix(dragon, int(pairs[1].max()) + 1)
+    fine = np.linspace(times[0], times[-1], 2 * _FINE + 1)
+    motion = _motion(fine, args[0], prefix, args[2], args[3])
+    fine_boxes = bench_boxes(motion.xy, prefix)
+    sel = [type(fine_boxes)(*(f[:, idx] for f in fine_boxes)) for idx in pairs]
+    g = box_separation(*sel).min(axis=1)
+    hit = np.flatnonzero(g <= 0)
+    if hit.size == 0:
+        return None
+    m = int(hit[0])
+    return float(fine[max(m - 1, 0)]), float(fine[m])
 
 
 def _corner_speed_bound(motion: Motion) -> float:
@@ -267,6 +297,8 @@ def _refine(t_clear: float, t_hit: float, args) -> CollisionStop | None:
     if not np.any(s <= 0):
         return None
     first = int(k[s <= 0].min())
+    if first == 0:  # never expected: t_clear was seen clear
+        raise RuntimeError(f"collision_stop: benches overlap at {t_clear!r} s, seen clear")
     a, b = fine[first - 1], fine[first]
     near = ((k == first - 1) | (k == first)) & (s <= reach)
     pairs = np.unique(np.stack([i[near], j[near]]), axis=1)
