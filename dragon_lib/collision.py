@@ -49,6 +49,7 @@ __all__ = [
     "clearance",
     "contact_features",
     "min_separation",
+    "select_boxes",
     "separation",
 ]
 
@@ -253,7 +254,8 @@ def separation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return _separation(np.asarray(a, float), np.asarray(b, float))[0].max(-1)
 
 
-def _select(boxes: Boxes, index) -> Boxes:
+def select_boxes(boxes: Boxes, index) -> Boxes:
+    """The boxes at ``index`` (any numpy index into the leading axes of every field)."""
     return Boxes(*(field[index] for field in boxes))
 
 
@@ -335,7 +337,7 @@ def min_separation(
     best_j = np.full(n, -1)
     k, i, j = candidate_pairs(boxes, margin_m)
     if k.size:
-        s = box_separation(_select(boxes, (k, i)), _select(boxes, (k, j)))
+        s = box_separation(select_boxes(boxes, (k, i)), select_boxes(boxes, (k, j)))
         starts = np.flatnonzero(np.r_[True, k[1:] != k[:-1]])  # k is sorted
         smallest = np.minimum.reduceat(s, starts)
         hit = np.flatnonzero(s == np.repeat(smallest, np.diff(np.r_[starts, s.size])))

@@ -37,6 +37,7 @@ from .collision import (
     clearance,
     contact_features,
     min_separation,
+    select_boxes,
 )
 from .dragon import CONTEST_DRAGON, Dragon
 
@@ -228,8 +229,7 @@ def _pair_separation(t, pairs, args):
     prefix = _prefix(dragon, int(j.max()) + 1)
     motion = _motion([t], pitch, prefix, head_speed, start_turn)
     boxes = bench_boxes(motion.xy[0], prefix)
-    sel_i = type(boxes)(*(f[i] for f in boxes))
-    sel_j = type(boxes)(*(f[j] for f in boxes))
+    sel_i, sel_j = select_boxes(boxes, i), select_boxes(boxes, j)
     return box_separation(sel_i, sel_j)
 
 
@@ -245,14 +245,14 @@ def _valley_contact(times: np.ndarray, args) -> tuple[float, float] | None:
     k, i, j = candidate_pairs(boxes, 2 * _DIP_M)
     if k.size == 0:
         return None
-    s = box_separation(*(type(boxes)(*(f[(k, idx)] for f in boxes)) for idx in (i, j)))
+    s = box_separation(select_boxes(boxes, (k, i)), select_boxes(boxes, (k, j)))
     near = s <= 2 * _DIP_M
     pairs = np.unique(np.stack([i[near], j[near]]), axis=1)
     prefix = _prefix(dragon, int(pairs[1].max()) + 1)
     fine = np.linspace(times[0], times[-1], 2 * _FINE + 1)
     motion = _motion(fine, args[0], prefix, args[2], args[3])
     fine_boxes = bench_boxes(motion.xy, prefix)
-    sel = [type(fine_boxes)(*(f[:, idx] for f in fine_boxes)) for idx in pairs]
+    sel = [select_boxes(fine_boxes, (slice(None), idx)) for idx in pairs]
     g = box_separation(*sel).min(axis=1)
     hit = np.flatnonzero(g <= 0)
     if hit.size == 0:
@@ -293,7 +293,7 @@ def _refine(t_clear: float, t_hit: float, args) -> CollisionStop | None:
     boxes = bench_boxes(motion.xy, dragon)
     reach = 1.25 * _corner_speed_bound(motion) * (fine[1] - fine[0])  # 25 % margin
     k, i, j = candidate_pairs(boxes, reach)
-    s = box_separation(*(type(boxes)(*(f[(k, idx)] for f in boxes)) for idx in (i, j)))
+    s = box_separation(select_boxes(boxes, (k, i)), select_boxes(boxes, (k, j)))
     if not np.any(s <= 0):
         return None
     first = int(k[s <= 0].min())
