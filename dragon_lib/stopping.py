@@ -191,7 +191,8 @@ def collision_stop(
     previous = None
     for lo in range(0, grid.size, _CHUNK):
         times = grid[max(lo - 1, 0) : lo + _CHUNK]
-        g, _, _ = min_separation(bench_boxes(_motion(times, *args).xy, dragon), _MARGIN_M)
+        boxes = bench_boxes(_motion(times, *args).xy, dragon)
+        g, _, _ = min_separation(boxes, _MARGIN_M)
         if g[0] <= 0 and previous is None:
             raise ValueError(
                 f"t_start = {t_start!r} s is invalid: benches already overlap then "
@@ -209,7 +210,9 @@ def collision_stop(
             + 1
         )
         for k in valley:
-            bracket = _valley_contact(times[k - 1 : k + 2], args)
+            bracket = _valley_contact(
+                times[k - 1 : k + 2], select_boxes(boxes, slice(k - 1, k + 2)), args
+            )
             if bracket is not None:
                 found = _refine(*bracket, args)
                 if found is not None:
@@ -233,15 +236,15 @@ def _pair_separation(t, pairs, args):
     return box_separation(sel_i, sel_j)
 
 
-def _valley_contact(times: np.ndarray, args) -> tuple[float, float] | None:
-    """Look for an overlap inside a sampled valley ``times = (t0, t1, t2)`` of the separation.
+def _valley_contact(times: np.ndarray, boxes, args) -> tuple[float, float] | None:
+    """Look for an overlap inside a sampled valley ``times = (t0, t1, t2)`` of the separation
+    (``boxes``: the benches at those three moments).
 
     The pairs that shape the valley (within ``2 * _DIP_M`` of touching at one of the three
     samples) are followed on a fine grid, on the shortest chain that holds them. Returns
     the first fine step ``(a, b)`` whose end overlaps, or None.
     """
     dragon = args[1]
-    boxes = bench_boxes(_motion(times, *args).xy, dragon)
     k, i, j = candidate_pairs(boxes, 2 * _DIP_M)
     if k.size == 0:
         return None
