@@ -24,6 +24,14 @@ settings.load_profile("ci" if os.environ.get("CI") else "default")
 SHARED = Path(os.environ.get("DRAGON_SHARED", Path(__file__).resolve().parents[2] / "shared"))
 
 
+@pytest.fixture(autouse=True)
+def _close_figures():
+    """Close every matplotlib figure a test opened (only if pyplot is in use)."""
+    yield
+    if "matplotlib.pyplot" in sys.modules:
+        sys.modules["matplotlib.pyplot"].close("all")
+
+
 @pytest.fixture(scope="session")
 def contest_dir() -> Path:
     """The contest's reference files (``../shared/contest``), beside the repository."""

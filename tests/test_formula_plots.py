@@ -6,7 +6,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from hypothesis import given  # noqa: E402
@@ -20,12 +19,6 @@ from dragon_lib.chain import spiral_chain  # noqa: E402
 B = Spiral(0.55).b
 THETA0 = 32 * math.pi
 D_HEAD, D_BODY = CONTEST_DRAGON.spacings_m[:2]
-
-
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
 
 
 def _line(ax, label):

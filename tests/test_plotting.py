@@ -29,12 +29,6 @@ TOL = 1e-12
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 
 
-@pytest.fixture(autouse=True)
-def _close_figures():
-    yield
-    plt.close("all")
-
-
 @pytest.fixture(scope="module")
 def motion():
     return coil_in(np.arange(0, 301, 60))
