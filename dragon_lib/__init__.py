@@ -3,7 +3,8 @@
 One function per question answered so far:
 
 * :func:`coil_in` (Q1): every handle's position and speed while coiling in;
-* :func:`collision_stop` (Q2): the latest moment coiling in can go on without collision.
+* :func:`collision_stop` (Q2): the latest moment coiling in can go on without collision;
+* :func:`min_pitch` (Q3): the smallest pitch with which the head reaches the U-turn disc.
 
 The chapters of *The Bench Dragon* book import this package; so do the tests and the
 command line (``python -m dragon_lib --help``).
@@ -12,6 +13,7 @@ command line (``python -m dragon_lib --help``).
 from .coiling import MAX_TURNS, Motion, centre_time, coil_in
 from .dragon import CONTEST_DRAGON, Dragon
 from .paths import Spiral
+from .pitch import MinPitch, PathClearance, min_pitch, path_clearance
 from .stopping import CollisionStop, collision_stop
 
 __all__ = [
@@ -19,10 +21,14 @@ __all__ = [
     "MAX_TURNS",
     "CollisionStop",
     "Dragon",
+    "MinPitch",
     "Motion",
+    "PathClearance",
     "Spiral",
     "centre_time",
     "coil_in",
     "collision_stop",
+    "min_pitch",
+    "path_clearance",
 ]
 __version__ = "0.1.0"

@@ -1,0 +1,709 @@
+r"""Question 3: the smallest pitch with which the head can coil in to the U-turn disc.
+
+For a pitch :math:`p` the head's front handle coils in along :math:`r = b\theta`,
+:math:`b = p / 2\pi`, from turn ``start_turn`` to the circle :math:`r = R` (the U-turn
+disc's boundary). The pitch is **feasible** when no two benches overlap at any moment
+on the way. Let :math:`g(p)` be the smallest separating-axis value
+(:func:`dragon_lib.collision.box_separation`: positive exactly when two benches are
+apart) over every pair of non-adjacent benches and every moment of the path. Then
+:math:`p` is feasible exactly when :math:`g(p) > 0`; :math:`g` is continuous in
+:math:`p`, and the smallest pitch is the root of :math:`g` (``scipy.optimize.brentq``).
+
+**One parameter per pair.** Every handle sits at a fixed spacing behind the one ahead,
+so the chain behind a handle is a function of that handle's polar angle alone. All
+body benches are alike, so body benches :math:`i` and :math:`i+m` are in the same
+relative position whenever handle :math:`i` is at the same angle, whatever :math:`i`
+is and whenever it happens. Over the whole motion the body-body pairs therefore sweep
+one family of shapes, "a body bench with front handle at angle :math:`\theta` and the
+bench :math:`m` behind it", for :math:`\theta` in the union of the angles the body
+handles pass; the head bench sweeps another as the head moves. Two one-parameter scans
+(the head's path, and one body handle's sweep) cover every pair at every moment.
+
+**No window slips between samples.** Each scan samples its parameter (the front
+handle's arc length :math:`\sigma`) every :data:`_STEP_M` and bounds how fast each
+pair's clearance can change: the benches are rigid, so with centre velocities
+:math:`v_A, v_B`, turn rates :math:`\omega_A, \omega_B` (per metre of :math:`\sigma`),
+half-diagonal :math:`\rho_B` and centre distance :math:`D`,
+
+.. math:: \Bigl|\frac{dc}{d\sigma}\Bigr| \le |v_B - v_A| + |\omega_B - \omega_A|\,\rho_B
+          + 2\,|\omega_A|\,D =: L .
+
+Where two samples :math:`h` apart have separations :math:`c_0, c_1` (lower bounds of
+the clearance), the clearance in between is at least :math:`(c_0 + c_1 - L h)/2`.
+Steps where this bound does not clear the smallest separation seen so far are halved
+(a branch and bound) down to :data:`_MIN_WIDTH_M`, and the smallest value polished by
+bounded Brent minimisation. The rate bound is taken at the step's ends, with a 25 %
+margin for its change within a step.
+
+Explained in chapter "The smallest pitch" (``book/06_min_pitch.md``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+from scipy.optimize import brentq, minimize_scalar
+
+from .chain import spiral_chain
+from .coiling import MAX_TURNS
+from .collision import (
+    CORNERS,
+    Boxes,
+    Contact,
+    bench_boxes,
+    bench_outlines,
+    box_separation,
+    clearance,
+    contact_features,
+    min_separation,
+)
+from .dragon import CONTEST_DRAGON, Dragon
+from .kinematics import spiral_path_rates, spiral_velocities
+from .paths import Spiral
+
+__all__ = [
+    "MinPitch",
+    "PathClearance",
+    "boundary_pitch",
+    "clearance_along_path",
+    "min_pitch",
+    "path_clearance",
+]
+
+_STEP_M = 0.5  # coarse step of each scan, m of the front handle's path
+_MIN_WIDTH_M = 1e-3  # steps are halved down to this; then the valley is polished
+_SAFETY = 1.25  # margin on the rate bound, for its change within a step
+_CAP_M = 0.1  # separations above this are not resolved (reported as at least this)
+_TOL_M = 1e-4  # steps are not halved further once they cannot beat the best by this
+
+
+# --------------------------------------------------------------------------- checks
+
+
+def _check_positive(name: str, value, unit: str) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r} is invalid; valid range: {name} > 0 {unit}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value!r} {unit} is invalid; valid range: {name} > 0 (finite)")
+    return value
+
+
+def _check_path(pitch, turn_radius, start_turn) -> tuple[float, float, float]:
+    pitch = _check_positive("pitch", pitch, "m")
+    turn_radius = _check_positive("turn_radius", turn_radius, "m")
+    start_turn = _check_positive("start_turn", start_turn, "turns")
+    if start_turn > MAX_TURNS:
+        raise ValueError(
+            f"start_turn = {start_turn!r} turns is invalid; valid range: "
+            f"0 < start_turn <= {MAX_TURNS}"
+        )
+    if turn_radius >= start_turn * pitch:
+        raise ValueError(
+            f"turn_radius = {turn_radius!r} m is invalid for pitch {pitch!r} m and start_turn "
+            f"{start_turn!r}; valid range: 0 < turn_radius < start_turn * pitch = "
+            f"{start_turn * pitch:.6g} m (the head must start outside the U-turn disc)"
+        )
+    return pitch, turn_radius, start_turn
+
+
+# --------------------------------------------------------------- the chain behind a handle
+
+
+class _Benches(NamedTuple):
+    """Benches of a chain at ``n`` parameter values, with their rates of motion.
+
+    Rates are per metre of the front handle's arc length (``d/d sigma``).
+    """
+
+    boxes: Boxes  # fields (n, nb, ...)
+    centre_velocity: np.ndarray  # (n, nb, 2)
+    turn_rate: np.ndarray  # (n, nb), rad per m
+    rho: np.ndarray  # (nb,), half-diagonal, m
+    corner_speed: np.ndarray  # (n, nb), the fastest corner's speed, m per m
+
+
+def _benches(spiral: Spiral, sigma: np.ndarray, spacings: np.ndarray, dragon: Dragon) -> _Benches:
+    """The chain whose front handle is at arc length ``sigma`` (n,), with ``spacings``."""
+    theta, xy = spiral_chain(spiral.theta_at(sigma), spiral.b, spacings)
+    velocity = spiral_velocities(spiral, theta, spiral_path_rates(theta, 1.0))
+    boxes = bench_boxes(xy, dragon)
+    front, rear = velocity[:, :-1], velocity[:, 1:]
+    u = boxes.u
+    dv = front - rear
+    turn = (u[..., 0] * dv[..., 1] - u[..., 1] * dv[..., 0]) / spacings
+    rho = np.hypot(0.5 * spacings + dragon.hole_offset_m, 0.5 * dragon.width_m)
+    centre_velocity = 0.5 * (front + rear)
+    fastest = np.linalg.norm(centre_velocity, axis=-1) + np.abs(turn) * rho
+    return _Benches(boxes, centre_velocity, turn, rho, fastest)
+
+
+def _corner_rate(delta, dw, box, k, m):
+    """Largest ``|delta + dw J e|`` over the corner offsets ``e`` of bench ``m`` at ``k``."""
+    u = box.u[k, m]
+    n = np.stack([-u[..., 1], u[..., 0]], -1)
+    hu = box.half_length[k, m, None] * u
+    wn = box.half_width[k, m, None] * n
+    out = np.zeros(k.shape)
+    for e in (hu + wn, hu - wn, -hu + wn, -hu - wn):
+        je = np.stack([-e[..., 1], e[..., 0]], -1)
+        out = np.maximum(out, np.linalg.norm(delta + dw[..., None] * je, axis=-1))
+    return out
+
+
+def _pair_values(st: _Benches, k: np.ndarray, m: np.ndarray):
+    """Bounding-circle gap and clearance-rate bound of pairs (bench 0, bench ``m``) at
+    samples ``k`` (m, and m per m of the front handle's path).
+
+    While two rigid benches A and B are apart, their distance changes at the rate
+    ``n . w(q)``: ``w = v_B - v_A`` is the difference of their velocity fields, ``n`` the
+    unit vector between the nearest points and ``q`` the nearest point of B (the change
+    of ``q - p`` itself is along ``n`` and drops out). ``w`` is affine in ``q``, so its
+    largest length over B is at a corner of B; the bound is the smaller of that and the
+    same over the corners of A.
+    """
+    bx = st.boxes
+    c0, cm = bx.centre[k, 0], bx.centre[k, m]
+    dc = cm - c0
+    gap = np.linalg.norm(dc, axis=-1) - st.rho[0] - st.rho[m]
+    w0, wm = st.turn_rate[k, 0], st.turn_rate[k, m]
+    dv = st.centre_velocity[k, m] - st.centre_velocity[k, 0]
+    jdc = np.stack([-dc[..., 1], dc[..., 0]], -1)
+    dw = wm - w0
+    zero = np.zeros_like(k)
+    on_b = _corner_rate(dv - w0[..., None] * jdc, dw, bx, k, m)
+    on_a = _corner_rate(dv - wm[..., None] * jdc, dw, bx, k, zero)
+    return gap, np.minimum(on_a, on_b)
+
+
+def _separations(st: _Benches, k: np.ndarray, m: np.ndarray) -> np.ndarray:
+    bx = st.boxes
+    a = Boxes(bx.centre[k, 0], bx.u[k, 0], bx.half_length[k, 0], bx.half_width[k, 0])
+    b = Boxes(bx.centre[k, m], bx.u[k, m], bx.half_length[k, m], bx.half_width[k, m])
+    return box_separation(a, b)
+
+
+class _Valley(NamedTuple):
+    value: float  # smallest separation found, m
+    sigma: float  # where: the front handle's arc length, m
+    m: int  # the pair (front bench, bench m behind it)
+    lower_bound: float  # everywhere not polished, every pair's clearance exceeds this
+    evaluations: int  # pair evaluations made
+
+
+def _threshold(best: float) -> float:
+    """Steps whose lower bound exceeds this cannot hold a smaller separation worth finding.
+
+    Within ``_TOL_M`` of the best value found, except that a step is only dropped for
+    being clear (bound > 0) while the best is still positive: so a positive result is a
+    proof that every pair stays apart.
+    """
+    if 0 < best < _TOL_M:
+        return 0.0
+    return best - _TOL_M
+
+
+def _scan(
+    spiral: Spiral,
+    spacings: np.ndarray,
+    dragon: Dragon,
+    lo: float,
+    hi: float,
+    breaks: np.ndarray,
+    valid,
+    cap: float,
+    best: float = math.inf,
+) -> _Valley | None:
+    """Smallest separation of pairs (front bench, bench ``m`` behind), ``m >= 2``, as the
+    front handle sweeps arc lengths ``[lo, hi]`` (a branch and bound, see module doc).
+
+    ``valid(sigma, m)`` says which pairs exist at which parameter values; it must be
+    constant between consecutive ``breaks``. Separations above ``cap`` are not resolved;
+    ``best`` is a separation already found elsewhere (steps that cannot beat it are dropped).
+    """
+    nb = spacings.size
+    ms = np.arange(2, nb)
+    if ms.size == 0 or hi <= lo:
+        return None
+    n = max(2, math.ceil((hi - lo) / _STEP_M) + 1)
+    inner = breaks[(breaks > lo) & (breaks < hi)]
+    nodes = np.unique(np.concatenate([np.linspace(lo, hi, n), inner]))
+    nodes = nodes[np.r_[True, np.diff(nodes) > 1e-9]]
+    st = _benches(spiral, nodes, spacings, dragon)
+    # Stage 1, on the grid: bounding circles (a lower bound of the clearance) and the sum
+    # of the two benches' fastest corner speeds (a bound on its rate).
+    centre = st.boxes.centre
+    gap = np.linalg.norm(centre[:, 2:] - centre[:, :1], axis=-1) - st.rho[0] - st.rho[2:]
+    speed = st.corner_speed[:, :1] + st.corner_speed[:, 2:]
+    h = np.diff(nodes)[:, None]
+    bound = 0.5 * (gap[:-1] + gap[1:] - _SAFETY * np.maximum(speed[:-1], speed[1:]) * h)
+    mid = 0.5 * (nodes[:-1] + nodes[1:])
+    keep = (bound <= cap) & valid(mid[:, None], ms[None, :])
+    kk, col = np.nonzero(keep)
+    mm = ms[col]
+    rate = _SAFETY * np.maximum(_pair_values(st, kk, mm)[1], _pair_values(st, kk + 1, mm)[1])
+    # Stage 2: separations at both ends and the pair's own rate bound; then halve steps.
+    s0, s1 = _separations(st, kk, mm), _separations(st, kk + 1, mm)
+    a, b = nodes[kk], nodes[kk + 1]
+    evaluations = 2 * int(kk.size)
+    seen = [(a, mm, s0), (b, mm, s1)]
+    best = min(best, cap, float(s0.min(initial=cap)), float(s1.min(initial=cap)))
+    lower = cap
+    runs = []  # steps that could not be cleared down to the smallest width
+    while a.size:
+        bound = 0.5 * (s0 + s1 - rate * (b - a))
+        prune = bound > _threshold(best)
+        lower = min(lower, float(bound[prune].min(initial=cap)))
+        small = ~prune & ((b - a) <= _MIN_WIDTH_M)
+        runs.append((a[small], b[small], mm[small]))
+        live = ~prune & ~small
+        a, b, s0, s1, mm, rate = a[live], b[live], s0[live], s1[live], mm[live], rate[live]
+        if a.size == 0:
+            break
+        c = 0.5 * (a + b)
+        st_mid = _benches(spiral, c, spacings[: int(mm.max()) + 1], dragon)
+        idx = np.arange(c.size)
+        sc = _separations(st_mid, idx, mm)
+        rate = np.maximum(rate, _SAFETY * _pair_values(st_mid, idx, mm)[1])
+        evaluations += c.size
+        seen.append((c, mm, sc))
+        best = min(best, float(sc.min()))
+        a, b = np.concatenate([a, c]), np.concatenate([c, b])
+        s0, s1 = np.concatenate([s0, sc]), np.concatenate([sc, s1])
+        mm, rate = np.concatenate([mm, mm]), np.concatenate([rate, rate])
+    sigma = np.concatenate([x[0] for x in seen])
+    pair = np.concatenate([x[1] for x in seen])
+    value = np.concatenate([x[2] for x in seen])
+    if value.size == 0 or value.min() >= cap:
+        return _Valley(cap, math.nan, -1, lower, evaluations)
+    # Polish (bounded Brent) every run of steps that could not be cleared, and the valley
+    # of every pair that came within _TOL_M of the best (between the neighbours of its
+    # lowest sample).
+    windows = []
+    ra = np.concatenate([r[0] for r in runs])
+    rb = np.concatenate([r[1] for r in runs])
+    rm = np.concatenate([r[2] for r in runs])
+    order = np.lexsort((ra, rm))
+    ra, rb, rm = ra[order], rb[order], rm[order]
+    if ra.size:
+        first = np.flatnonzero(np.r_[True, (rm[1:] != rm[:-1]) | (ra[1:] > rb[:-1] + 1e-12)])
+        last = np.r_[first[1:], ra.size] - 1
+        windows += [
+            (float(ra[f]), float(rb[e]), int(rm[f])) for f, e in zip(first, last, strict=True)
+        ]
+    for m in np.unique(pair[value <= value.min() + _TOL_M]):
+        on = pair == m
+        x, order = np.unique(sigma[on], return_index=True)
+        k = int(np.argmin(value[on][order]))
+        windows.append((float(x[max(k - 1, 0)]), float(x[min(k + 1, x.size - 1)]), int(m)))
+    k = int(np.argmin(value))
+    found = [(float(value[k]), float(sigma[k]), int(pair[k]))]
+    for left, right, m in windows:
+
+        def sep(t: float, m: int = m) -> float:
+            one = _benches(spiral, np.array([t]), spacings[: m + 1], dragon)
+            return float(_separations(one, np.array([0]), np.array([m]))[0])
+
+        res = minimize_scalar(sep, bounds=(left, right), method="bounded", options={"xatol": 1e-9})
+        evaluations += int(res.nfev)
+        found.append((float(res.fun), float(res.x), m))
+    v, where, m = min(found)
+    return _Valley(min(v, cap), where, m, lower, evaluations)
+
+
+# ------------------------------------------------------------------- one pitch, whole path
+
+
+@dataclass(frozen=True)
+class PathClearance:
+    """The smallest separation of any two benches along the whole inward path, for one pitch.
+
+    Attributes
+    ----------
+    pitch_m, turn_radius_m : float
+        The spiral's pitch and the U-turn disc's radius, m.
+    value_m : float
+        Smallest separating-axis value over every pair of non-adjacent benches and every
+        moment from the start to the head reaching the disc, m: positive exactly when the
+        pitch is feasible. Values above ``cap_m`` are reported as ``cap_m``.
+    head_radius_m : float
+        The head's front handle's distance from the centre at that moment, m.
+    benches : tuple of int
+        The pair attaining it (0 is the head bench).
+    contact : Contact or None
+        Which corner of which bench is nearest which edge of the other (meaningful where
+        ``value_m`` is close to 0).
+    contact_point : numpy.ndarray, shape (2,)
+        That corner, m.
+    clearance_m : float
+        The exact clearance of the pair then, m (equal to ``value_m`` at contact).
+    xy : numpy.ndarray, shape (n_handles, 2)
+        Every handle at that moment, m.
+    lower_bound_m : float
+        Everywhere else on the path every pair's clearance exceeds this, m.
+    evaluations : int
+        Pair evaluations made (for the benchmarks).
+    """
+
+    pitch_m: float
+    turn_radius_m: float
+    value_m: float
+    head_radius_m: float
+    benches: tuple[int, int]
+    contact: Contact | None
+    contact_point: np.ndarray
+    clearance_m: float
+    xy: np.ndarray = field(repr=False)
+    lower_bound_m: float = math.inf
+    evaluations: int = 0
+
+    @property
+    def feasible(self) -> bool:
+        """True if no two benches overlap anywhere on the path."""
+        return self.value_m > 0
+
+
+def _membership(lo: np.ndarray, hi: np.ndarray, n_benches: int):
+    """``valid(sigma, m)`` for the body scan: some body bench ``i`` (1 <= i <= n - 1 - m)
+    has its front handle at arc length ``sigma`` at some moment (``lo[i-1] <= sigma <= hi[i-1]``)."""
+
+    def valid(sigma: np.ndarray, m: np.ndarray) -> np.ndarray:
+        sigma, m = np.broadcast_arrays(sigma, m)
+        count = np.searchsorted(
+            lo, sigma, side="right"
+        )  # benches 1..count start at or before sigma
+        i = np.minimum(count, n_benches - 1 - m)
+        ok = i >= 1
+        out = np.zeros(sigma.shape, bool)
+        out[ok] = hi[i[ok] - 1] >= sigma[ok]
+        return out
+
+    return valid
+
+
+def path_clearance(
+    pitch: float,
+    turn_radius: float = 4.5,
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    start_turn: float = 16,
+    cap_m: float = _CAP_M,
+) -> PathClearance:
+    """Smallest separation of any two benches as the head coils in to ``turn_radius``.
+
+    Parameters
+    ----------
+    pitch : float
+        Spiral pitch, m (> 0).
+    turn_radius : float
+        Radius of the U-turn disc, m (contest: 4.5); the head coils in until its front
+        handle reaches it.
+    dragon : Dragon
+        The dragon (default: the contest's).
+    start_turn : float
+        The head starts on this turn, at radius ``start_turn * pitch`` (> turn_radius).
+    cap_m : float
+        Separations above this are not resolved, m.
+
+    Returns
+    -------
+    PathClearance
+        ``.value_m`` (> 0 exactly when feasible), where it happens and which benches.
+
+    Raises
+    ------
+    ValueError
+        For a non-positive or non-finite pitch, radius or start turn, or a start inside
+        the disc.
+    """
+    pitch, turn_radius, start_turn = _check_path(pitch, turn_radius, start_turn)
+    cap_m = _check_positive("cap_m", cap_m, "m")
+    spiral = Spiral(pitch)
+    spacings = dragon.spacings_m
+    theta_ends = np.array([turn_radius / spiral.b, 2 * math.pi * start_turn])
+    theta, _ = spiral_chain(theta_ends, spiral.b, spacings)
+    sigma = spiral.arc_length(theta)  # (2, n_handles): each handle's arc length, end and start
+    head = _scan(
+        spiral,
+        spacings,
+        dragon,
+        sigma[0, 0],
+        sigma[1, 0],
+        np.empty(0),
+        lambda s, m: np.ones(np.broadcast_shapes(np.shape(s), np.shape(m)), bool),
+        cap_m,
+    )
+    nb = dragon.n_benches
+    body = None
+    if nb >= 4:  # body benches 1 and 3 are the first body pair that share no handle
+        lo, hi = sigma[0, 1:nb], sigma[1, 1:nb]  # body benches 1..nb-1
+        body = _scan(
+            spiral,
+            spacings[1:],
+            dragon,
+            lo[0],
+            hi[nb - 4],  # bench nb - 3 is the last with a non-adjacent bench behind it
+            np.concatenate([lo, hi]),
+            _membership(lo, hi, nb),
+            cap_m,
+            best=head.value if head is not None else math.inf,
+        )
+    found = [v for v in (head, body) if v is not None and v.m >= 0]
+    lower = min([cap_m] + [v.lower_bound for v in (head, body) if v is not None])
+    evaluations = sum(v.evaluations for v in (head, body) if v is not None)
+    if not found:  # no pair comes within cap_m (or the dragon is too short to have pairs)
+        return _path_result(
+            spiral, turn_radius, dragon, theta_ends[0], None, cap_m, lower, evaluations
+        )
+    best = min(found, key=lambda v: v.value)
+    if best is head:
+        theta_head, pair = float(spiral.theta_at(best.sigma)), (0, best.m)
+    else:
+        i = int(np.flatnonzero((lo <= best.sigma) & (best.sigma <= hi))[0]) + 1
+        theta_head = _head_angle_for(spiral, spacings, i, best.sigma, theta_ends)
+        pair = (i, i + best.m)
+    return _path_result(
+        spiral, turn_radius, dragon, theta_head, pair, best.value, lower, evaluations
+    )
+
+
+def _head_angle_for(spiral, spacings, i, sigma_i, theta_ends) -> float:
+    """The head's polar angle at the moment handle ``i`` is at arc length ``sigma_i``."""
+    target = float(spiral.theta_at(sigma_i))
+
+    def behind(theta_head: float) -> float:
+        theta, _ = spiral_chain(np.array([theta_head]), spiral.b, spacings[:i])
+        return float(theta[0, i]) - target
+
+    if behind(theta_ends[0]) >= 0:
+        return float(theta_ends[0])
+    if behind(theta_ends[1]) <= 0:
+        return float(theta_ends[1])
+    return float(brentq(behind, *theta_ends, xtol=1e-13, rtol=4 * np.finfo(float).eps))
+
+
+def _path_result(spiral, turn_radius, dragon, theta_head, pair, value, lower, evaluations):
+    _, xy = spiral_chain(np.array([theta_head]), spiral.b, dragon.spacings_m)
+    xy = xy[0]
+    if pair is None:
+        contact, point, exact = None, np.full(2, np.nan), math.nan
+    else:
+        corners = bench_outlines(xy, dragon)
+        i, j = pair
+        contact = contact_features(corners[i], corners[j], i, j)
+        point = corners[contact.corner_bench, CORNERS.index(contact.corner)]
+        exact = float(clearance(corners[i], corners[j]))
+    return PathClearance(
+        pitch_m=spiral.pitch_m,
+        turn_radius_m=turn_radius,
+        value_m=float(value),
+        head_radius_m=float(spiral.b * theta_head),
+        benches=pair if pair is not None else (),
+        contact=contact,
+        contact_point=point,
+        clearance_m=exact,
+        xy=xy,
+        lower_bound_m=float(lower),
+        evaluations=int(evaluations),
+    )
+
+
+# ---------------------------------------------------------------------- for the figures
+
+
+def clearance_along_path(
+    pitch: float,
+    head_radius_m: np.ndarray,
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    margin_m: float = 0.2,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Smallest separation over all non-adjacent pairs with the head at each radius.
+
+    A direct evaluation (every bench, a broad phase of ``margin_m``), for figures and
+    checks. Returns ``(value, i, j)`` as :func:`dragon_lib.collision.min_separation`.
+    """
+    spiral = Spiral(_check_positive("pitch", pitch, "m"))
+    r = np.atleast_1d(np.asarray(head_radius_m, dtype=float))
+    if r.ndim != 1 or not np.all(np.isfinite(r) & (r > 0)):
+        raise ValueError(
+            f"head_radius_m = {head_radius_m!r} is invalid; valid: finite radii > 0, m"
+        )
+    _, xy = spiral_chain(r / spiral.b, spiral.b, dragon.spacings_m)
+    return min_separation(bench_boxes(xy, dragon), margin_m)
+
+
+# ------------------------------------------------------------------------ the smallest pitch
+
+
+@dataclass(frozen=True)
+class MinPitch:
+    """The smallest feasible pitch and its critical contact.
+
+    Attributes
+    ----------
+    pitch_m : float
+        The smallest pitch, m, to about 1e-12 m: every pitch a little above it is
+        feasible, every pitch a little below is not.
+    turn_radius_m : float
+        The U-turn disc's radius, m.
+    critical : PathClearance
+        The path at that pitch: where the benches touch (``head_radius_m``,
+        ``benches``, ``contact``, ``contact_point``, ``xy``).
+    scanned : tuple of (float, float)
+        The pitches tried while bracketing the root, with their ``value_m``.
+    """
+
+    pitch_m: float
+    turn_radius_m: float
+    critical: PathClearance = field(repr=False)
+    scanned: tuple[tuple[float, float], ...] = field(repr=False, default=())
+
+    def describe(self) -> str:
+        """One sentence for a person."""
+        c = self.critical
+        name = CONTEST_DRAGON.bench_name if c.contact is None else _bench_namer(c)
+        contact = c.contact
+        where = (
+            f"the {contact.corner} corner of the {name(contact.corner_bench)} touches the "
+            f"{contact.edge} of {name(contact.edge_bench)}"
+            if contact is not None
+            else "no pair of benches comes close"
+        )
+        return (
+            f"smallest pitch for the {2 * self.turn_radius_m:g} m U-turn disc: "
+            f"{self.pitch_m:.9f} m; at that pitch {where} when the head is "
+            f"{c.head_radius_m:.6f} m from the centre"
+        )
+
+
+def _bench_namer(c: PathClearance):
+    n = (c.xy.shape[0]) - 1
+    return (
+        Dragon(n_benches=n).bench_name
+        if n != CONTEST_DRAGON.n_benches
+        else (CONTEST_DRAGON.bench_name)
+    )
+
+
+def _bracket(f, lo: float, step: float, hi_max: float, what: str):
+    """First pair of grid pitches ``lo, lo + step, ...`` with ``f`` <= 0 then > 0."""
+    scanned = []
+    p = lo
+    v = f(p)
+    scanned.append((p, v))
+    if v > 0:
+        raise ValueError(
+            f"pitch_range starts at {lo!r} m, where {what} is already feasible; valid: a "
+            "range whose lower end is infeasible (pass a smaller pitch_range[0])"
+        )
+    while True:
+        q = min(p + step, hi_max)
+        w = f(q)
+        scanned.append((q, w))
+        if w > 0:
+            return p, q, v, w, scanned
+        if q >= hi_max:
+            raise ValueError(
+                f"pitch_range ends at {hi_max!r} m, where {what} is still infeasible; valid: "
+                "a range whose upper end is feasible (pass a larger pitch_range[1])"
+            )
+        p, v = q, w
+
+
+def _pitch_range(pitch_range, dragon, turn_radius, start_turn):
+    if pitch_range is None:
+        lo = max(dragon.width_m, 1.001 * turn_radius / start_turn)
+        return lo, max(4 * lo, 2.0)
+    lo, hi = (float(x) for x in pitch_range)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise ValueError(
+            f"pitch_range = {pitch_range!r} is invalid; valid: (lo, hi) with 0 < lo < hi, m"
+        )
+    return lo, hi
+
+
+def min_pitch(
+    turn_radius: float = 4.5,
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    start_turn: float = 16,
+    pitch_range: tuple[float, float] | None = None,
+    scan_step_m: float = 0.05,
+) -> MinPitch:
+    """The smallest pitch with which the head coils in to the U-turn disc without collision.
+
+    Parameters
+    ----------
+    turn_radius : float
+        Radius of the U-turn disc, m (contest Q3: 4.5, the disc of diameter 9 m).
+    dragon : Dragon
+        The dragon (default: the contest's).
+    start_turn : float
+        The head starts on this turn of each spiral tried (contest: 16).
+    pitch_range : (float, float), optional
+        Pitches to search, m. Default: from the bench width (or the smallest pitch that
+        starts the head outside the disc) to four times that.
+    scan_step_m : float
+        The range is walked up in steps of this until the first feasible pitch; the root
+        is then found between the last infeasible and the first feasible one.
+
+    Returns
+    -------
+    MinPitch
+        ``.pitch_m`` (to about 1e-12 m) and ``.critical``: where and which benches touch.
+
+    Notes
+    -----
+    Feasibility is decided over the whole path (:func:`path_clearance`), so a contact that
+    comes and goes before the head reaches the disc counts. The walk up the range finds
+    the lowest change from infeasible to feasible on its grid: a feasible window narrower
+    than ``scan_step_m`` below it would be missed (the book's chapter "The smallest pitch"
+    shows the separation against the pitch for the contest's dragon; it is increasing).
+    """
+    turn_radius = _check_positive("turn_radius", turn_radius, "m")
+    scan_step_m = _check_positive("scan_step_m", scan_step_m, "m")
+    lo, hi = _pitch_range(pitch_range, dragon, turn_radius, start_turn)
+    _check_path(lo, turn_radius, start_turn)
+
+    def value(p: float) -> float:
+        return path_clearance(p, turn_radius, dragon=dragon, start_turn=start_turn).value_m
+
+    a, b, fa, fb, scanned = _bracket(value, lo, scan_step_m, hi, "the path")
+    p_star = brentq(value, a, b, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=200)
+    # Report the feasible side of the root (brentq's tolerance is 1e-13 m).
+    step = 1e-13
+    while True:
+        critical = path_clearance(p_star, turn_radius, dragon=dragon, start_turn=start_turn)
+        if critical.value_m > 0 or p_star >= b:
+            break
+        p_star, step = min(p_star + step, b), 2 * step
+    return MinPitch(float(p_star), turn_radius, critical, tuple(scanned))
+
+
+def boundary_pitch(
+    turn_radius: float = 4.5,
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    pitch_range: tuple[float, float] | None = None,
+    scan_step_m: float = 0.05,
+) -> float:
+    """The smallest pitch if only the moment the head reaches the disc were checked, m.
+
+    This is the tempting shortcut, and it is wrong: a contact on the way in can come and
+    go before the head reaches the boundary (chapter "The smallest pitch").
+    """
+    turn_radius = _check_positive("turn_radius", turn_radius, "m")
+    scan_step_m = _check_positive("scan_step_m", scan_step_m, "m")
+    lo, hi = _pitch_range(pitch_range, dragon, turn_radius, MAX_TURNS)
+
+    def value(p: float) -> float:
+        return float(clearance_along_path(p, [turn_radius], dragon=dragon, margin_m=_CAP_M)[0][0])
+
+    a, b, *_ = _bracket(value, lo, scan_step_m, hi, "the moment at the boundary")
+    p = brentq(value, a, b, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=200)
+    return float(p if value(p) > 0 else np.nextafter(p, np.inf))

@@ -1,0 +1,196 @@
+"""Question 3: the smallest pitch, checked against a slow independent chain, shapely, and a
+naive fixed-step scan of the whole path."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from shapely.geometry import Polygon
+
+import dragon_lib
+from dragon_lib.collision import bench_boxes, bench_outlines, box_separation, select_boxes
+from dragon_lib.pitch import boundary_pitch, clearance_along_path, min_pitch, path_clearance
+
+from reference import next_theta, point
+
+
+@pytest.fixture(scope="module")
+def answer():
+    return min_pitch()
+
+
+def _reference_corners(pitch, head_radius, spacings, offset=0.275, width=0.30):
+    """Bench rectangles from the slow brute-force chain (tests/reference.py), by hand."""
+    b = pitch / (2 * math.pi)
+    thetas = [head_radius / b]
+    for d in spacings:
+        thetas.append(next_theta(thetas[-1], b, d))
+    xy = np.array([point(t, b) for t in thetas])
+    out = []
+    for front, rear in zip(xy[:-1], xy[1:], strict=True):
+        u = (front - rear) / np.linalg.norm(front - rear)
+        n = np.array([-u[1], u[0]])
+        out.append(
+            [
+                front + offset * u + width / 2 * n,
+                front + offset * u - width / 2 * n,
+                rear - offset * u - width / 2 * n,
+                rear - offset * u + width / 2 * n,
+            ]
+        )
+    return np.array(out)
+
+
+def test_contest_answer_and_critical_contact(answer):
+    assert answer.pitch_m == pytest.approx(0.4503373930, abs=1e-9)
+    c = answer.critical
+    assert c.feasible and 0 <= c.value_m < 1e-9
+    assert c.benches == (0, 19)
+    assert (c.contact.corner_bench, c.contact.corner) == (0, "rear-left")
+    assert (c.contact.edge_bench, c.contact.edge) == (19, "right side")
+    assert 4.5 < c.head_radius_m < 4.6  # before the boundary: a window that closes again
+    assert abs(c.clearance_m) < 1e-9
+    assert "0.450337393 m" in answer.describe() and "body bench 19" in answer.describe()
+
+
+def test_critical_contact_with_an_independent_chain_and_shapely(answer):
+    c = answer.critical
+    spacings = dragon_lib.CONTEST_DRAGON.spacings_m[:20]
+    touching = _reference_corners(answer.pitch_m, c.head_radius_m, spacings)
+    assert Polygon(touching[0]).distance(Polygon(touching[19])) < 1e-9
+    # a hair smaller, the same head position overlaps; a hair larger, it is clear
+    below = _reference_corners(answer.pitch_m - 1e-8, c.head_radius_m, spacings)
+    above = _reference_corners(answer.pitch_m + 1e-8, c.head_radius_m, spacings)
+    assert Polygon(below[0]).intersects(Polygon(below[19]))
+    assert not Polygon(above[0]).intersects(Polygon(above[19]))
+    np.testing.assert_allclose(bench_outlines(c.xy)[:20], touching, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_whole_path_clear_above_the_answer_by_a_naive_scan(answer):
+    """All 24,753 pairs (through the broad phase) every 1 mm of head radius, from the start
+    (turn 16) to the disc: clear just above the answer, overlapping just below it."""
+    p = answer.pitch_m
+    radii = np.linspace(4.5, 16 * p, 2701)
+    above = np.concatenate(
+        [clearance_along_path(p + 1e-9, r)[0] for r in np.array_split(radii, 10)]
+    )
+    assert above.min() > 0
+    r_min = radii[np.argmin(above)]
+    assert abs(r_min - answer.critical.head_radius_m) < 2e-3
+    below = clearance_along_path(p - 1e-7, [answer.critical.head_radius_m])[0]
+    assert below[0] < 0
+
+
+def test_boundary_check_alone_gives_a_smaller_wrong_pitch(answer):
+    p_boundary = boundary_pitch()
+    assert 0.40 < p_boundary < answer.pitch_m - 0.02
+    # at the boundary-only pitch the head reaches the disc clear, but overlapped on the way
+    at_end = clearance_along_path(p_boundary + 1e-9, [4.5])[0][0]
+    assert at_end > 0
+    assert not path_clearance(p_boundary + 1e-9).feasible
+
+
+def test_value_matches_a_direct_minimisation():
+    """The path scan's smallest value against scipy minimising the direct all-pairs function."""
+    from scipy.optimize import minimize_scalar
+
+    for p in (0.44, 0.46, 0.5):
+        scan = path_clearance(p)
+
+        def direct(r, p=p):
+            return float(clearance_along_path(p, [r])[0][0])
+
+        res = minimize_scalar(
+            direct,
+            bounds=(scan.head_radius_m - 0.02, scan.head_radius_m + 0.02),
+            method="bounded",
+            options={"xatol": 1e-10},
+        )
+        assert scan.value_m == pytest.approx(res.fun, abs=1e-10)
+        assert scan.head_radius_m == pytest.approx(res.x, abs=1e-4)
+        assert scan.feasible == (p > 0.4503373930)
+
+
+def test_reported_state_reproduces_the_value():
+    scan = path_clearance(0.46)
+    boxes = bench_boxes(scan.xy)
+    i, j = scan.benches
+    assert float(box_separation(select_boxes(boxes, i), select_boxes(boxes, j))) == pytest.approx(
+        scan.value_m, abs=1e-12
+    )
+
+
+def _naive_min(pitch, radius, dragon, start_turn, step_m=0.02):
+    """Smallest separation on a fixed grid of head arc length (every pair, every moment)."""
+    spiral = dragon_lib.Spiral(pitch)
+    s_end = float(spiral.arc_length(radius / spiral.b))
+    s_start = float(spiral.arc_length(2 * math.pi * start_turn))
+    s = np.linspace(s_end, s_start, max(3, math.ceil((s_start - s_end) / step_m)))
+    r = spiral.b * spiral.theta_at(s)
+    return np.concatenate(
+        [
+            clearance_along_path(pitch, part, dragon=dragon, margin_m=1.0)[0]
+            for part in np.array_split(r, 20)
+        ]
+    )
+
+
+def test_body_pairs_through_the_one_parameter_reduction():
+    """A dragon with a short head, so that two body benches come closest: the body scan's
+    reduction (one sweep of one body handle) against a naive scan of every moment."""
+    dragon = dragon_lib.Dragon(n_benches=40, head_length_m=1.2)
+    scan = path_clearance(0.42, 2.0, dragon=dragon, start_turn=10)
+    assert scan.benches[0] >= 1  # a body-body pair
+    naive = _naive_min(0.42, 2.0, dragon, 10)
+    assert scan.value_m <= naive.min() + 1e-12
+    assert scan.value_m >= naive.min() - 0.02 * 0.5  # a grid misses at most rate * step / 2
+    boxes = bench_boxes(scan.xy, dragon)
+    i, j = scan.benches
+    assert float(box_separation(select_boxes(boxes, i), select_boxes(boxes, j))) == pytest.approx(
+        scan.value_m, abs=1e-9
+    )
+
+
+@given(
+    pitch=st.floats(0.32, 0.7),
+    n=st.integers(4, 30),
+    head=st.floats(1.0, 4.0),
+    radius=st.floats(1.5, 3.0),
+)
+def test_path_scan_never_above_a_naive_scan(pitch, n, head, radius):
+    dragon = dragon_lib.Dragon(n_benches=n, head_length_m=head)
+    start_turn = radius / pitch + 3
+    scan = path_clearance(pitch, radius, dragon=dragon, start_turn=start_turn, cap_m=1.0)
+    naive = _naive_min(pitch, radius, dragon, start_turn, step_m=0.05)
+    assert scan.value_m <= min(naive.min(), 1.0) + 1e-12
+    assert scan.value_m >= naive.min() - 0.05  # rate (< 2 m per m) * step / 2
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "word"),
+    [
+        ({"pitch": -0.4}, "pitch"),
+        ({"pitch": float("nan")}, "pitch"),
+        ({"pitch": 0.2, "turn_radius": 4.5}, "turn_radius"),
+        ({"pitch": 0.45, "turn_radius": 0.0}, "turn_radius"),
+        ({"pitch": 0.45, "start_turn": 2000}, "start_turn"),
+        ({"pitch": 0.45, "cap_m": -1}, "cap_m"),
+    ],
+)
+def test_path_clearance_rejects_bad_input(kwargs, word):
+    with pytest.raises(ValueError, match=word):
+        path_clearance(**kwargs)
+
+
+def test_min_pitch_rejects_bad_ranges():
+    with pytest.raises(ValueError, match="pitch_range"):
+        min_pitch(pitch_range=(0.5, 0.4))
+    with pytest.raises(ValueError, match="already feasible"):
+        min_pitch(pitch_range=(0.46, 0.6))
+    with pytest.raises(ValueError, match="still infeasible"):
+        min_pitch(pitch_range=(0.35, 0.44))
+    with pytest.raises(ValueError, match="turn_radius"):
+        min_pitch(turn_radius=-1)
