@@ -1,0 +1,104 @@
+"""The seed paper's limit-cycle model (eqs. 20-26): the ODE, the bisection as printed and
+corrected, and the sympy derivation that eq. (25) is not the derivative of eq. (22)."""
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.integrate import solve_ivp
+
+from dragon_lib.limit_cycle import LimitCycle, bisect_b, implicit_derivative
+
+
+def test_trajectory_matches_an_independent_integrator():
+    for reading in ("published", "inward"):
+        model = LimitCycle(lam=0.05, alpha=2.0, reading=reading)
+        theta, r = model.trajectory(0.06, n=401)
+        sign = 1 if reading == "published" else -1
+        ref = solve_ivp(
+            lambda t, y, sign=sign: sign * (0.06 - 0.05 / np.cosh(2.0 * (y - 4.5)) ** 2),
+            (0, 40 * math.pi),
+            [10.0],
+            t_eval=theta,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-12,
+        )
+        np.testing.assert_allclose(r, ref.y[0], atol=1e-7)
+
+
+def test_published_reading_coils_out():
+    """dr/dtheta = b - lambda sech^2 with r0 = 10 > rc: r grows for every b > lambda."""
+    model = LimitCycle()
+    for b in (0.06, 0.1, 1.0):
+        theta, r = model.trajectory(b)
+        assert np.all(np.diff(r) > 0)
+        assert r[-1] == pytest.approx(10 + b * 40 * math.pi, rel=1e-6)  # the control is ~0 there
+
+
+def test_published_bisection_only_moves_down():
+    result = bisect_b(LimitCycle(), b_low=0.01, b_high=0.5, rule="published")
+    highs = [h for _, h, _, _ in result.history]
+    lows = {lo for lo, _, _, _ in result.history}
+    assert lows == {0.01} and all(np.diff(highs) < 0)
+    assert result.b == pytest.approx(0.01, abs=1e-8)  # it returns its own starting b_low
+
+
+def test_corrected_inward_bisection_hits_rc_and_depends_on_lambda():
+    values = []
+    for lam in (0.0, 0.05, 0.1):
+        result = bisect_b(LimitCycle(lam=lam, alpha=0.5, reading="inward"), rule="corrected")
+        assert result.converged and result.final_radius_m == pytest.approx(4.5, abs=1e-6)
+        values.append(result.pitch_m)
+    # without the control term it is the plain spiral from 10 m to 4.5 m in 20 turns
+    assert values[0] == pytest.approx(5.5 / 20, abs=1e-7)
+    assert values[0] < values[1] < values[2]  # the answer is whatever lambda makes it
+
+
+def test_stall_radius_is_a_fixed_point():
+    model = LimitCycle(lam=0.1, alpha=2.0, reading="inward")
+    r_star = model.stall_radius(0.05)
+    assert model.rate(r_star, 0.05) == pytest.approx(0, abs=1e-14)
+    assert math.isnan(model.stall_radius(0.2))
+    _, r = model.trajectory(0.05, n=4001)
+    assert r.min() > r_star - 1e-9  # the inward spiral never gets inside the stall radius
+
+
+def test_eq25_is_not_the_derivative_of_eq22():
+    e = implicit_derivative()
+    theta, b, lam, alpha, rc = sp.symbols("theta b lambda alpha r_c", real=True)
+    x = sp.Symbol("x")
+    diff = e["difference"].subs(sp.Function("r")(theta), x)
+    value = diff.subs({b: 0.05, lam: 0.05, alpha: 2, rc: 4.5, x: 4.6})
+    assert abs(float(value)) > 1e-3
+    # the implicit derivative is b / (1 + lambda alpha sech^2)
+    expected = b / (1 + lam * alpha * sp.sech(alpha * (x - rc)) ** 2)
+    got = e["dr_dtheta_from_eq22"].subs(sp.Function("r")(theta), x)
+    assert float((got - expected).subs({b: 0.05, lam: 0.07, alpha: 2, rc: 4.5, x: 4.3})) == (
+        pytest.approx(0, abs=1e-15)
+    )
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "word"),
+    [
+        ({"lam": -1}, "lam"),
+        ({"alpha": 0}, "alpha"),
+        ({"r0": float("nan")}, "r0"),
+        ({"theta_max": -1}, "theta_max"),
+        ({"reading": "sideways"}, "reading"),
+    ],
+)
+def test_bad_parameters(kwargs, word):
+    with pytest.raises(ValueError, match=word):
+        LimitCycle(**kwargs)
+
+
+def test_bad_bisection_input():
+    with pytest.raises(ValueError, match="b_high"):
+        bisect_b(b_low=0.2, b_high=0.1)
+    with pytest.raises(ValueError, match="rule"):
+        bisect_b(rule="random")
+    with pytest.raises(ValueError, match="tol"):
+        bisect_b(tol=0)
