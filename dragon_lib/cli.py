@@ -27,6 +27,7 @@ from .contest import (
     write_motion_workbook,
     write_state_workbook,
 )
+from .pitch import boundary_pitch, check_positive, min_pitch
 from .stopping import collision_stop
 
 __all__ = ["main", "answers"]
@@ -75,9 +76,18 @@ def _parser() -> argparse.ArgumentParser:
         help="print the answers",
         description="Print the answers: Q1, positions and speeds of the head, body benches "
         "1, 51, 101, 151, 201 and the tail's rear handle at 0, 60, ..., 300 s; Q2, the "
-        "moment coiling in must stop, the benches that touch, and the same handles then.",
+        "moment coiling in must stop, the benches that touch, and the same handles then; "
+        "Q3, the smallest pitch with which the head reaches the U-turn disc (--pitch and "
+        "--head-speed do not enter it).",
     )
     common(p_answers)
+    p_answers.add_argument(
+        "--turn-radius",
+        type=float,
+        default=4.5,
+        metavar="M",
+        help="radius of the U-turn disc for Q3, m (default 4.5: the 9 m disc)",
+    )
     p_answers.add_argument(
         "--json", action="store_true", help="print one JSON object at full float precision"
     )
@@ -115,7 +125,9 @@ def _check_q1_window(pitch: float, head_speed: float, start_turn: float) -> None
         )
 
 
-def answers(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16) -> dict:
+def answers(
+    pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16, turn_radius: float = 4.5
+) -> dict:
     """All answers computed so far, as a JSON-ready dict of plain floats (full precision)."""
     _check_q1_window(pitch, head_speed, start_turn)
     q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
@@ -143,6 +155,24 @@ def answers(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16
         },
         "stop_time_s": stop.t if stop.collides else None,
         "q2": _state_json(stop),
+        **_min_pitch_json(turn_radius, start_turn),
+    }
+
+
+def _min_pitch_json(turn_radius: float, start_turn: float) -> dict:
+    """Question 3: ``min_pitch_m`` and the critical contact, full precision."""
+    q3 = min_pitch(turn_radius, start_turn=start_turn)
+    c = q3.critical
+    return {
+        "min_pitch_m": q3.pitch_m,
+        "q3": {
+            "turn_radius_m": q3.turn_radius_m,
+            "min_pitch_m": q3.pitch_m,
+            "head_radius_m": c.head_radius_m,
+            "benches": list(c.benches),
+            "contact": {**c.contact._asdict(), "point_m": c.contact_point.tolist()},
+            "boundary_only_pitch_m": boundary_pitch(turn_radius),
+        },
     }
 
 
@@ -169,8 +199,10 @@ def _state_json(stop) -> dict:
 
 
 def _print_answers(args: argparse.Namespace) -> None:
+    check_positive("turn_radius", args.turn_radius, "m")  # before anything is printed
     if args.json:
-        print(json.dumps(answers(args.pitch, args.head_speed, args.start_turn), ensure_ascii=False))
+        result = answers(args.pitch, args.head_speed, args.start_turn, args.turn_radius)
+        print(json.dumps(result, ensure_ascii=False))
         return
     _check_q1_window(args.pitch, args.head_speed, args.start_turn)
     q1 = coil_in(
@@ -189,6 +221,12 @@ def _print_answers(args: argparse.Namespace) -> None:
     print(position_table(stop.motion))
     print()
     print(speed_table(stop.motion))
+    q3 = min_pitch(args.turn_radius, start_turn=args.start_turn)
+    print(f"\nQ3  {q3.describe()}")
+    print(
+        f"    (checking only the moment the head reaches the disc would give "
+        f"{boundary_pitch(args.turn_radius):.9f} m, which is too small)"
+    )
 
 
 def _export(args: argparse.Namespace) -> None:

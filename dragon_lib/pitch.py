@@ -68,6 +68,7 @@ __all__ = [
     "MinPitch",
     "PathClearance",
     "boundary_pitch",
+    "check_positive",
     "clearance_along_path",
     "min_pitch",
     "path_clearance",
@@ -83,7 +84,8 @@ _TOL_M = 1e-4  # steps are not halved further once they cannot beat the best by 
 # --------------------------------------------------------------------------- checks
 
 
-def _check_positive(name: str, value, unit: str) -> float:
+def check_positive(name: str, value, unit: str) -> float:
+    """``value`` as a float if finite and > 0; else a ValueError naming ``name`` and the range."""
     try:
         value = float(value)
     except (TypeError, ValueError):
@@ -94,9 +96,9 @@ def _check_positive(name: str, value, unit: str) -> float:
 
 
 def _check_path(pitch, turn_radius, start_turn) -> tuple[float, float, float]:
-    pitch = _check_positive("pitch", pitch, "m")
-    turn_radius = _check_positive("turn_radius", turn_radius, "m")
-    start_turn = _check_positive("start_turn", start_turn, "turns")
+    pitch = check_positive("pitch", pitch, "m")
+    turn_radius = check_positive("turn_radius", turn_radius, "m")
+    start_turn = check_positive("start_turn", start_turn, "turns")
     if start_turn > MAX_TURNS:
         raise ValueError(
             f"start_turn = {start_turn!r} turns is invalid; valid range: "
@@ -421,7 +423,7 @@ def path_clearance(
         the disc.
     """
     pitch, turn_radius, start_turn = _check_path(pitch, turn_radius, start_turn)
-    cap_m = _check_positive("cap_m", cap_m, "m")
+    cap_m = check_positive("cap_m", cap_m, "m")
     spiral = Spiral(pitch)
     spacings = dragon.spacings_m
     theta_ends = np.array([turn_radius / spiral.b, 2 * math.pi * start_turn])
@@ -527,7 +529,7 @@ def clearance_along_path(
     A direct evaluation (every bench, a broad phase of ``margin_m``), for figures and
     checks. Returns ``(value, i, j)`` as :func:`dragon_lib.collision.min_separation`.
     """
-    spiral = Spiral(_check_positive("pitch", pitch, "m"))
+    spiral = Spiral(check_positive("pitch", pitch, "m"))
     r = np.atleast_1d(np.asarray(head_radius_m, dtype=float))
     if r.ndim != 1 or not np.all(np.isfinite(r) & (r > 0)):
         raise ValueError(
@@ -665,8 +667,8 @@ def min_pitch(
     than ``scan_step_m`` below it would be missed (the book's chapter "The smallest pitch"
     shows the separation against the pitch for the contest's dragon; it is increasing).
     """
-    turn_radius = _check_positive("turn_radius", turn_radius, "m")
-    scan_step_m = _check_positive("scan_step_m", scan_step_m, "m")
+    turn_radius = check_positive("turn_radius", turn_radius, "m")
+    scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     lo, hi = _pitch_range(pitch_range, dragon, turn_radius, start_turn)
     _check_path(lo, turn_radius, start_turn)
 
@@ -697,8 +699,8 @@ def boundary_pitch(
     This is the tempting shortcut, and it is wrong: a contact on the way in can come and
     go before the head reaches the boundary (chapter "The smallest pitch").
     """
-    turn_radius = _check_positive("turn_radius", turn_radius, "m")
-    scan_step_m = _check_positive("scan_step_m", scan_step_m, "m")
+    turn_radius = check_positive("turn_radius", turn_radius, "m")
+    scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     lo, hi = _pitch_range(pitch_range, dragon, turn_radius, MAX_TURNS)
 
     def value(p: float) -> float:

@@ -122,6 +122,10 @@ def test_answers_json_is_full_precision(capsys):
     assert data["stop_time_s"] == stop.t  # full precision
     assert data["q2"]["contact"]["edge_bench"] == 8
     assert data["q2"]["handles"][-1]["speed_m_s"] == float(stop.speed[223])
+    q3 = dragon_lib.min_pitch()
+    assert data["min_pitch_m"] == q3.pitch_m == data["q3"]["min_pitch_m"]  # full precision
+    assert data["q3"]["benches"] == [0, 19] and data["q3"]["contact"]["corner"] == "rear-left"
+    assert data["q3"]["boundary_only_pitch_m"] < q3.pitch_m
 
 
 def test_answers_text(capsys):
@@ -129,6 +133,7 @@ def test_answers_text(capsys):
     out = capsys.readouterr().out
     assert "Q1" in out and "body 201 x (m)" in out and "0.999311" in out
     assert "Q2" in out and "412.473838 s" in out and "0.972938" in out
+    assert "Q3" in out and "0.450337393 m" in out and "body bench 19" in out
 
 
 @pytest.mark.parametrize(
@@ -155,6 +160,8 @@ def test_answers_text(capsys):
             "are invalid together: the head reaches the spiral's centre at 15.7316 s",
         ),
         (["export", "{tmp}/file.txt"], "output directory = "),
+        (["answers", "--turn-radius", "-1"], "turn_radius = -1.0 m is invalid"),
+        (["answers", "--turn-radius", "nan"], "turn_radius = nan m is invalid"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, argv, message):
