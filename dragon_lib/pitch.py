@@ -129,9 +129,13 @@ class _Benches(NamedTuple):
     corner_speed: np.ndarray  # (n, nb), the fastest corner's speed, m per m
 
 
-def _benches(spiral: Spiral, sigma: np.ndarray, spacings: np.ndarray, dragon: Dragon) -> _Benches:
-    """The chain whose front handle is at arc length ``sigma`` (n,), with ``spacings``."""
-    theta, xy = spiral_chain(spiral.theta_at(sigma), spiral.b, spacings)
+def _benches(
+    spiral: Spiral, sigma: np.ndarray | None, spacings: np.ndarray, dragon: Dragon, theta=None
+) -> _Benches:
+    """The chain whose front handle is at arc length ``sigma`` (n,) (or polar angle
+    ``theta``), with ``spacings``."""
+    front = spiral.theta_at(sigma) if theta is None else np.asarray(theta, dtype=float)
+    theta, xy = spiral_chain(front, spiral.b, spacings)
     velocity = spiral_velocities(spiral, theta, spiral_path_rates(theta, 1.0))
     boxes = bench_boxes(xy, dragon)
     front, rear = velocity[:, :-1], velocity[:, 1:]
@@ -219,6 +223,7 @@ def _scan(
     valid,
     cap: float,
     best: float = math.inf,
+    quick: bool = False,
 ) -> _Valley | None:
     """Smallest separation of pairs (front bench, bench ``m`` behind), ``m >= 2``, as the
     front handle sweeps arc lengths ``[lo, hi]`` (a branch and bound, see module doc).
@@ -226,6 +231,7 @@ def _scan(
     ``valid(sigma, m)`` says which pairs exist at which parameter values; it must be
     constant between consecutive ``breaks``. Separations above ``cap`` are not resolved;
     ``best`` is a separation already found elsewhere (steps that cannot beat it are dropped).
+    ``quick``: return at the first sampled overlap (its value is then only a witness).
     """
     nb = spacings.size
     ms = np.arange(2, nb)
@@ -254,6 +260,9 @@ def _scan(
     evaluations = 2 * int(kk.size)
     seen = [(a, mm, s0), (b, mm, s1)]
     best = min(best, cap, float(s0.min(initial=cap)), float(s1.min(initial=cap)))
+    if quick and best < 0:
+        k = int(np.argmin(s0))
+        return _Valley(float(s0[k]), float(a[k]), int(mm[k]), -math.inf, evaluations)
     lower = cap
     runs = []  # steps that could not be cleared down to the smallest width
     while a.size:
@@ -424,6 +433,10 @@ def path_clearance(
     """
     pitch, turn_radius, start_turn = _check_path(pitch, turn_radius, start_turn)
     cap_m = check_positive("cap_m", cap_m, "m")
+    return _path_clearance(pitch, turn_radius, dragon, start_turn, cap_m)
+
+
+def _path_clearance(pitch, turn_radius, dragon, start_turn, cap_m, quick=False) -> PathClearance:
     spiral = Spiral(pitch)
     spacings = dragon.spacings_m
     theta_ends = np.array([turn_radius / spiral.b, 2 * math.pi * start_turn])
@@ -438,10 +451,12 @@ def path_clearance(
         np.empty(0),
         lambda s, m: np.ones(np.broadcast_shapes(np.shape(s), np.shape(m)), bool),
         cap_m,
+        quick=quick,
     )
     nb = dragon.n_benches
     body = None
-    if nb >= 4:  # body benches 1 and 3 are the first body pair that share no handle
+    skip = quick and head is not None and head.value < 0  # an overlap is already seen
+    if nb >= 4 and not skip:  # body benches 1 and 3: the first body pair sharing no handle
         lo, hi = sigma[0, 1:nb], sigma[1, 1:nb]  # body benches 1..nb-1
         body = _scan(
             spiral,
@@ -453,6 +468,7 @@ def path_clearance(
             _membership(lo, hi, nb),
             cap_m,
             best=head.value if head is not None else math.inf,
+            quick=quick,
         )
     found = [v for v in (head, body) if v is not None and v.m >= 0]
     lower = min([cap_m] + [v.lower_bound for v in (head, body) if v is not None])
@@ -672,19 +688,67 @@ def min_pitch(
     lo, hi = _pitch_range(pitch_range, dragon, turn_radius, start_turn)
     _check_path(lo, turn_radius, start_turn)
 
-    def value(p: float) -> float:
-        return path_clearance(p, turn_radius, dragon=dragon, start_turn=start_turn).value_m
+    def full(p: float, quick: bool = False) -> PathClearance:
+        return _path_clearance(p, turn_radius, dragon, start_turn, _CAP_M, quick=quick)
 
-    a, b, fa, fb, scanned = _bracket(value, lo, scan_step_m, hi, "the path")
-    p_star = brentq(value, a, b, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=200)
-    # Report the feasible side of the root (brentq's tolerance is 1e-13 m).
-    step = 1e-13
+    # Walk up to the first feasible pitch; below it only the sign matters (quick).
+    walked = {}
+
+    def sign_value(p: float) -> float:
+        walked[p] = full(p, quick=True)
+        return walked[p].value_m
+
+    a, b, _, _, scanned = _bracket(sign_value, lo, scan_step_m, hi, "the path")
+    # Root: on the critical valley at b alone (cheap), then the whole path is checked at
+    # the root; if another valley turns out lower there, the root is sought again.
+    clear = walked[b]
     while True:
-        critical = path_clearance(p_star, turn_radius, dragon=dragon, start_turn=start_turn)
-        if critical.value_m > 0 or p_star >= b:
+        local = _Tracked(clear, turn_radius, dragon)
+        f = local if local(a) < 0 < local(b) else (lambda p: full(p).value_m)
+        p_star = brentq(f, a, b, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=200)
+        step = 1e-13
+        while f(p_star) <= 0 and p_star < b:  # the feasible side of the root
+            p_star, step = min(p_star + step, b), 2 * step
+        critical = full(p_star)
+        if critical.feasible:
             break
-        p_star, step = min(p_star + step, b), 2 * step
+        a, clear = p_star, full(b)  # another valley is lower at p_star: bracket again
     return MinPitch(float(p_star), turn_radius, critical, tuple(scanned))
+
+
+class _Tracked:
+    """The separation at one pitch of the pair that is critical in ``clear``, minimised over
+    positions near where it was critical (bounded Brent on the front handle's radius)."""
+
+    def __init__(self, clear: PathClearance, turn_radius: float, dragon: Dragon):
+        i, j = clear.benches
+        self.m, self.turn_radius, self.dragon = j - i, turn_radius, dragon
+        self.spacings = dragon.spacings_m[i:] if i == 0 else dragon.spacings_m[1:]
+        self.spacings = self.spacings[: self.m + 1]
+        self.head = i == 0
+        self.r = float(np.hypot(*clear.xy[i]))
+
+    def __call__(self, pitch: float) -> float:
+        spiral = Spiral(pitch)
+        idx = np.array([0])
+
+        def sep(r: float) -> float:
+            one = _benches(spiral, None, self.spacings, self.dragon, theta=[r / spiral.b])
+            return float(_separations(one, idx, np.array([self.m]))[0])
+
+        width = 0.05
+        for _ in range(6):
+            lo = self.r - width
+            if self.head:  # the head stops at the disc
+                lo = max(lo, self.turn_radius)
+            res = minimize_scalar(
+                sep, bounds=(lo, self.r + width), method="bounded", options={"xatol": 1e-12}
+            )
+            inside = res.x < self.r + width - 1e-6 and (res.x > lo + 1e-6 or lo > self.r - width)
+            if inside:
+                return float(res.fun)
+            width *= 2
+        return float(res.fun)
 
 
 def boundary_pitch(
