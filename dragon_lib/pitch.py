@@ -21,19 +21,34 @@ handles pass; the head bench sweeps another as the head moves. Two one-parameter
 
 **No window slips between samples.** Each scan samples its parameter (the front
 handle's arc length :math:`\sigma`) every :data:`_STEP_M` and bounds how fast each
-pair's clearance can change: the benches are rigid, so with centre velocities
-:math:`v_A, v_B`, turn rates :math:`\omega_A, \omega_B` (per metre of :math:`\sigma`),
-half-diagonal :math:`\rho_B` and centre distance :math:`D`,
+pair's clearance can change. The benches are rigid: bench :math:`X` moves with the
+velocity field :math:`v_X(q) = v_{X,c} + \omega_X J (q - c_X)` (centre velocity, turn
+rate, :math:`J` the quarter turn; rates per metre of :math:`\sigma`). While benches
+:math:`A` and :math:`B` are apart, their distance changes at the rate
+:math:`n \cdot (v_B - v_A)(q)`, with :math:`n` the unit vector between their nearest
+points and :math:`q` the nearest point of :math:`B`. :math:`v_B - v_A` is affine in
+:math:`q`, so its length over the rectangle :math:`B` is largest at a corner:
 
-.. math:: \Bigl|\frac{dc}{d\sigma}\Bigr| \le |v_B - v_A| + |\omega_B - \omega_A|\,\rho_B
-          + 2\,|\omega_A|\,D =: L .
+.. math:: \Bigl|\frac{dc}{d\sigma}\Bigr| \le L = \min\Bigl(\max_{q \in \text{corners}(B)},
+          \max_{q \in \text{corners}(A)}\Bigr) \bigl|(v_B - v_A)(q)\bigr| .
 
-Where two samples :math:`h` apart have separations :math:`c_0, c_1` (lower bounds of
-the clearance), the clearance in between is at least :math:`(c_0 + c_1 - L h)/2`.
-Steps where this bound does not clear the smallest separation seen so far are halved
-(a branch and bound) down to :data:`_MIN_WIDTH_M`, and the smallest value polished by
-bounded Brent minimisation. The rate bound is taken at the step's ends, with a 25 %
-margin for its change within a step.
+Benches side by side on neighbouring turns move almost as one rigid coil, so :math:`L`
+is small (about 0.12 for the contest's critical pair, against 2 for the sum of the
+corner speeds). Where two samples :math:`h` apart have separations :math:`c_0, c_1`
+(lower bounds of the clearance), the clearance in between is at least
+:math:`(c_0 + c_1 - L h)/2`. Steps where this bound does not clear the smallest
+separation seen so far (less :data:`_TOL_M`; and zero, while that is positive) are
+halved, a branch and bound, down to :data:`_MIN_WIDTH_M`; what remains is polished by
+bounded Brent minimisation. A positive result is therefore a proof that no two benches
+touch anywhere on the path, up to the rate bound, which is taken at the ends of each
+step with a 25 % margin for its change within the step (steps are at most 0.5 m, and
+the velocities change over metres).
+
+**The root.** :func:`min_pitch` walks the pitch up in steps of 5 cm until the path is
+feasible, finds the root of the separation of the pair that is critical there (a
+continuous function of the pitch, minimised over the positions near its valley) with
+``brentq``, and then checks the whole path again at the root: feasible just above it,
+the critical pair overlapping just below.
 
 Explained in chapter "The smallest pitch" (``book/06_min_pitch.md``).
 """

@@ -194,3 +194,44 @@ def test_min_pitch_rejects_bad_ranges():
         min_pitch(pitch_range=(0.35, 0.44))
     with pytest.raises(ValueError, match="turn_radius"):
         min_pitch(turn_radius=-1)
+
+
+@pytest.mark.parametrize("front", ["head", "body"])
+def test_rate_bound_holds_against_finite_differences(front):
+    """The certificate's premise: |d clearance / d sigma| <= L for every pair that is apart,
+    checked by central differences of the exact clearance (corner-to-edge distance)."""
+    from dragon_lib.collision import clearance, outlines
+    from dragon_lib.pitch import _benches, _pair_values
+
+    dragon = dragon_lib.CONTEST_DRAGON
+    spacings = dragon.spacings_m if front == "head" else dragon.spacings_m[1:]
+    spacings = spacings[:60]
+    worst = 0.0
+    for pitch in (0.35, 0.45, 0.55):
+        spiral = dragon_lib.Spiral(pitch)
+        sigma = np.linspace(
+            spiral.arc_length(4.0 / spiral.b), spiral.arc_length(9.0 / spiral.b), 41
+        )
+        h = 1e-5
+        states = [_benches(spiral, sigma + d, spacings, dragon) for d in (-h, 0.0, h)]
+
+        def corners(st):
+            c, u = st.boxes.centre, st.boxes.u
+            half = st.boxes.half_length[..., None] * u
+            return outlines(
+                c + half - dragon.hole_offset_m * u,
+                c - half + dragon.hole_offset_m * u,
+                dragon.hole_offset_m,
+                dragon.width_m,
+            )
+
+        cm, c0, cp = (corners(st) for st in states)
+        k, m = np.meshgrid(np.arange(sigma.size), np.arange(2, spacings.size), indexing="ij")
+        k, m = k.ravel(), m.ravel()
+        value = clearance(c0[k, 0], c0[k, m])
+        slope = (clearance(cp[k, 0], cp[k, m]) - clearance(cm[k, 0], cm[k, m])) / (2 * h)
+        _, rate = _pair_values(states[1], k, m)
+        apart = value > 1e-3
+        assert np.all(np.abs(slope[apart]) <= rate[apart] * (1 + 1e-6) + 1e-7)
+        worst = max(worst, float(np.max(np.abs(slope[apart]) / rate[apart])))
+    assert worst > 0.3  # the bound is not vacuous: some pair uses a good part of it
