@@ -235,3 +235,8 @@ def test_rate_bound_holds_against_finite_differences(front):
         assert np.all(np.abs(slope[apart]) <= rate[apart] * (1 + 1e-6) + 1e-7)
         worst = max(worst, float(np.max(np.abs(slope[apart]) / rate[apart])))
     assert worst > 0.3  # the bound is not vacuous: some pair uses a good part of it
+
+
+def test_answer_does_not_depend_on_where_the_head_starts(answer):
+    for start_turn in (12, 24):
+        assert min_pitch(start_turn=start_turn).pitch_m == pytest.approx(answer.pitch_m, abs=1e-12)
