@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .coiling import centre_time, coil_in
+from .coiling import centre_time, check_positive, coil_in
 from .contest import (
     KEY_HANDLES,
     check_digits,
@@ -27,7 +27,7 @@ from .contest import (
     write_motion_workbook,
     write_state_workbook,
 )
-from .pitch import boundary_pitch, check_positive, min_pitch
+from .pitch import boundary_pitch, min_pitch
 from .stopping import collision_stop
 
 __all__ = ["main", "answers"]

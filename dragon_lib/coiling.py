@@ -23,7 +23,7 @@ from .dragon import CONTEST_DRAGON, Dragon
 from .kinematics import spiral_path_rates, spiral_velocities
 from .paths import Spiral
 
-__all__ = ["MAX_TURNS", "Motion", "coil_in", "centre_time"]
+__all__ = ["MAX_TURNS", "Motion", "check_positive", "coil_in", "centre_time"]
 
 
 @dataclass(frozen=True)
@@ -67,7 +67,9 @@ class Motion:
         return spiral_velocities(self.spiral, self.theta, self.ds_dt)
 
 
-def _check_finite_positive(name: str, value: float, unit: str) -> float:
+def check_positive(name: str, value: float, unit: str) -> float:
+    """``value`` as a float if finite and > 0; else a ValueError naming ``name``, the value
+    and the valid range (``unit`` is printed after the value)."""
     try:
         value = float(value)
     except (TypeError, ValueError):
@@ -84,9 +86,9 @@ turns their rounding (``eps * theta``) moves a handle by more than 1e-9 m."""
 
 def centre_time(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16) -> float:
     """The moment the head's front handle would reach the spiral's centre, s."""
-    spiral = Spiral(_check_finite_positive("pitch", pitch, "m"))
-    head_speed = _check_finite_positive("head_speed", head_speed, "m/s")
-    start_turn = _check_finite_positive("start_turn", start_turn, "turns")
+    spiral = Spiral(check_positive("pitch", pitch, "m"))
+    head_speed = check_positive("head_speed", head_speed, "m/s")
+    start_turn = check_positive("start_turn", start_turn, "turns")
     if start_turn > MAX_TURNS:
         raise ValueError(
             f"start_turn = {start_turn!r} turns is invalid; valid range: "

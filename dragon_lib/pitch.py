@@ -63,7 +63,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .chain import spiral_chain
-from .coiling import MAX_TURNS
+from .coiling import MAX_TURNS, check_positive
 from .collision import (
     CORNERS,
     Boxes,
@@ -83,7 +83,6 @@ __all__ = [
     "MinPitch",
     "PathClearance",
     "boundary_pitch",
-    "check_positive",
     "clearance_along_path",
     "min_pitch",
     "path_clearance",
@@ -97,17 +96,6 @@ _TOL_M = 1e-4  # steps are not halved further once they cannot beat the best by 
 
 
 # --------------------------------------------------------------------------- checks
-
-
-def check_positive(name: str, value, unit: str) -> float:
-    """``value`` as a float if finite and > 0; else a ValueError naming ``name`` and the range."""
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r} is invalid; valid range: {name} > 0 {unit}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} = {value!r} {unit} is invalid; valid range: {name} > 0 (finite)")
-    return value
 
 
 def _check_path(pitch, turn_radius, start_turn) -> tuple[float, float, float]:
