@@ -31,7 +31,7 @@ import numpy as np
 
 from .symbolic import spiral_functions
 
-__all__ = ["spiral_chain"]
+__all__ = ["path_chain", "spiral_chain"]
 
 _NEWTON_MAX_ITER = 100
 _FAST_NEWTON_STEPS = 2
@@ -64,6 +64,17 @@ def _newton_steps(theta1: np.ndarray, b: float, d: float, steps: int) -> np.ndar
         value, slope = f.F_and_dF(theta1, x, b, d)
         x = x - value / slope
     return x
+
+
+def _newton_steps_inward(theta1: np.ndarray, b: float, d: float, steps: int) -> np.ndarray:
+    """Angle step to the handle a chord ``d`` INSIDE ``theta1`` (at ``theta1 - delta``), by
+    ``steps`` Newton steps on the inward constraint (checked by the caller)."""
+    f = spiral_functions().F_inward_and_dF
+    delta = _initial_guess(np.maximum(theta1 - d / (b * np.sqrt(1 + theta1 * theta1)), 0.0), b, d)
+    for _ in range(steps):
+        F, dF = f(theta1, delta, b, d)
+        delta = delta - F / dF
+    return delta
 
 
 def _safeguarded_root(theta1: np.ndarray, b: float, d: float) -> np.ndarray:
@@ -202,3 +213,127 @@ def spiral_chain(
         if not redo.any():
             break
     return theta, xy
+
+
+def _path_newton(path, ahead, x, d, lo=None, hi=None, steps=_NEWTON_MAX_ITER, tol=None):
+    """Newton's method on ``h(q) = |P(q) - ahead| - d`` (nearly linear in arc length), kept
+    inside ``[lo, hi]`` when a bracket is given; at most ``steps`` evaluations. Returns
+    ``(q, h, (P, unit tangent, ds/dq))`` at the last point evaluated."""
+    for k in range(steps):
+        frame = path._frame(x)
+        p, t, ds = frame
+        diff = p - ahead
+        dist = np.sqrt(np.sum(diff * diff, axis=-1))
+        h = dist - d
+        if lo is not None:
+            lo = np.where(h >= 0, x, lo)
+            hi = np.where(h < 0, x, hi)
+            if np.all((np.abs(h) <= 1e-14 * d) | (hi - lo <= 4e-16 * (1.0 + np.abs(x)))):
+                break
+        if k == steps - 1 or (tol is not None and np.all(np.abs(h) <= tol)):
+            break
+        with np.errstate(divide="ignore", invalid="ignore"):
+            new = x - h * dist / (np.sum(diff * t, axis=-1) * ds)
+        if lo is not None:
+            bad = ~((new > lo) & (new < hi)) | ~np.isfinite(new)
+            new = np.where(bad, 0.5 * (lo + hi), new)
+        x = new
+    return x, h, frame
+
+
+def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Path parameters and positions of all handles on a general path (the U-turn's).
+
+    Handle ``i + 1`` is the nearest point behind handle ``i`` along ``path`` (smaller path
+    parameter ``q``) at the straight-line distance ``spacings_m[i]``. For each handle, all
+    moments at once: a first guess one spacing of arc length behind, and three Newton steps
+    on the distance (nearly linear in arc length). A result is accepted if the spacing is
+    right and the arc to it is less than 1.6 spacings (so it is the nearest root: no path
+    here bends tighter than that allows). Rows that fail are solved again safely: march
+    back by half spacings until the chord is long enough (a chord is never longer than
+    its arc, so the first crossing is then bracketed), then Newton kept inside the
+    bracket. Benches that straddle a junction of the path's pieces are solved like any
+    other. Every spacing is checked afterwards from the positions.
+
+    Parameters
+    ----------
+    q_head : numpy.ndarray, shape (n,)
+        The head's path parameter at each moment.
+    path : UTurnPath
+        Any object with ``_frame(q) -> (xy, unit tangent, ds/dq)`` and ``arc_length(q)``.
+    spacings_m : numpy.ndarray, shape (n_benches,)
+        Handle spacing of each bench, head first, m.
+
+    Returns
+    -------
+    q : numpy.ndarray, shape (n, n_benches + 1)
+    xy : numpy.ndarray, shape (n, n_benches + 1, 2)
+    """
+    q_head = np.asarray(q_head, dtype=float).reshape(-1)
+    spacings_m = np.asarray(spacings_m, dtype=float)
+    q = np.empty((q_head.size, spacings_m.size + 1))
+    xy = np.empty(q.shape + (2,))
+    q[:, 0] = q_head
+    xy[:, 0], _, ds_dq = path._frame(q_head)
+    b, theta_a = path.spiral.b, path.theta_a
+    r1, r2 = path.radii
+    phi = path.turn_angle
+    for i, d in enumerate(spacings_m):
+        ahead, qa = xy[:, i], q[:, i]
+        x = qa - d / ds_dq  # first guess: one spacing of arc behind
+        # Rows whose bench lies on one piece: the coil-in spiral (its chain solver), the
+        # coil-out spiral (the same, looking inwards) or an arc (exact).
+        single = np.zeros(qa.shape, dtype=bool)
+        for on, step in (
+            (qa <= 0, lambda qq, d=d: _newton_steps(theta_a - qq, b, d, _FAST_NEWTON_STEPS)),
+            (qa >= 2 * phi, lambda qq, d=d: _newton_steps_inward(theta_a + qq - 2 * phi, b, d, 3)),
+        ):
+            if on.any():
+                delta = step(qa[on])
+                x[on] = qa[on] - delta
+                single[on] = (delta > 0) & (delta <= math.pi)
+        single &= (qa <= 0) | (x >= 2 * phi)  # coil-out rows must stay on it
+        for lo_q, hi_q, r in ((0.0, phi, r1), (phi, 2 * phi, r2)):
+            on = (qa > lo_q) & (qa <= hi_q) & (d < 2 * r)
+            if on.any():
+                x[on] = qa[on] - 2 * np.arcsin(d / (2 * r))
+                single[on] = x[on] >= lo_q
+        p, _, ds_new = path._frame(x)
+        h = np.sqrt(np.sum((p - ahead) ** 2, axis=-1)) - d
+        # positions carry rounding of about eps * |xy| * theta: accept that, as spiral_chain
+        tol = 0.1 * _SPACING_TOL_M * (1.0 + np.abs(ahead).sum(axis=-1))
+        polish = np.flatnonzero(~single | ~(np.abs(h) <= tol))
+        if polish.size:  # benches across a junction: Newton on the distance
+            xs, hs, (ps, _, dss) = _path_newton(
+                path, ahead[polish], x[polish], d, steps=6, tol=tol[polish]
+            )
+            arc = path.arc_length(qa[polish]) - path.arc_length(xs)
+            bad = ~(np.abs(hs) <= tol[polish]) | ~(arc > 0) | ~(arc < 1.6 * d)
+            if bad.any():  # not converged, or not the nearest root: bracket it
+                k = polish[bad]
+                xs[bad], (ps[bad], _, dss[bad]) = _bracketed(path, ahead[k], qa[k], d, ds_dq[k])
+            x[polish], p[polish], ds_new[polish] = xs, ps, dss
+        q[:, i + 1], xy[:, i + 1], ds_dq = x, p, ds_new
+    error = _spacing_error(xy, spacings_m)
+    if np.any(error > 0):
+        raise RuntimeError(f"path_chain: a handle spacing is off by {error.max():.3g} m")
+    return q, xy
+
+
+def _bracketed(path, ahead, q_ahead, d, ds_dq):
+    """The first crossing behind ``q_ahead``, bracketed by marching back, then Newton."""
+    hi = q_ahead.copy()
+    lo = hi - d / ds_dq
+    p_lo, _, ds_lo = path._frame(lo)
+    short = np.sum((p_lo - ahead) ** 2, axis=-1) < d * d
+    for _ in range(1000):
+        if not short.any():
+            break
+        hi[short] = lo[short]
+        lo[short] = lo[short] - 0.5 * d / ds_lo[short]
+        p_lo[short], _, ds_lo[short] = path._frame(lo[short])
+        short = np.sum((p_lo - ahead) ** 2, axis=-1) < d * d
+    else:  # pragma: no cover - the path is unbounded behind
+        raise RuntimeError("path_chain: no handle position found behind")
+    x, _, frame = _path_newton(path, ahead, 0.5 * (lo + hi), d, lo, hi)
+    return x, frame

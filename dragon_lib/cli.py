@@ -29,10 +29,12 @@ from .contest import (
 )
 from .pitch import boundary_pitch, min_pitch
 from .stopping import collision_stop
+from .uturn import max_head_speed, u_turn
 
 __all__ = ["main", "answers"]
 
 SUMMARY_TIMES_S = (0.0, 60.0, 120.0, 180.0, 240.0, 300.0)
+U_TURN_TIMES_S = (-100.0, -50.0, 0.0, 50.0, 100.0)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -71,6 +73,22 @@ def _parser() -> argparse.ArgumentParser:
             help="the head starts on this turn of the spiral, on the +x axis (default 16)",
         )
 
+    def u_turn_options(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--u-turn-pitch",
+            type=float,
+            default=1.7,
+            metavar="M",
+            help="pitch of the spirals of the U-turn, Q4 and Q5, m (default 1.7)",
+        )
+        p.add_argument(
+            "--ratio",
+            type=float,
+            default=2.0,
+            metavar="K",
+            help="radius of the S-curve's first arc over its second's (default 2)",
+        )
+
     p_answers = sub.add_parser(
         "answers",
         help="print the answers",
@@ -78,7 +96,8 @@ def _parser() -> argparse.ArgumentParser:
         "1, 51, 101, 151, 201 and the tail's rear handle at 0, 60, ..., 300 s; Q2, the "
         "moment coiling in must stop, the benches that touch, and the same handles then; "
         "Q3, the smallest pitch with which the head reaches the U-turn disc (--pitch and "
-        "--head-speed do not enter it).",
+        "--head-speed do not enter it); Q4, the S-curve's radii and length and the same "
+        "handles at -100, -50, 0, 50, 100 s of the U-turn; Q5, the largest head speed.",
     )
     common(p_answers)
     p_answers.add_argument(
@@ -86,7 +105,15 @@ def _parser() -> argparse.ArgumentParser:
         type=float,
         default=4.5,
         metavar="M",
-        help="radius of the U-turn disc for Q3, m (default 4.5: the 9 m disc)",
+        help="radius of the U-turn disc for Q3, Q4 and Q5, m (default 4.5: the 9 m disc)",
+    )
+    u_turn_options(p_answers)
+    p_answers.add_argument(
+        "--speed-limit",
+        type=float,
+        default=2.0,
+        metavar="M_S",
+        help="Q5: no handle may move faster than this, m/s (default 2)",
     )
     p_answers.add_argument(
         "--json", action="store_true", help="print one JSON object at full float precision"
@@ -96,11 +123,13 @@ def _parser() -> argparse.ArgumentParser:
         "export",
         help="write the contest's answer files into a directory",
         description="Write DIR/result1.xlsx (every handle, every second from 0 s to "
-        "--duration) and DIR/result2.xlsx (every handle at the moment coiling in must "
-        "stop) in the layout of the contest's templates.",
+        "--duration), DIR/result2.xlsx (every handle at the moment coiling in must "
+        "stop) and DIR/result4.xlsx (every handle, every second from -100 s to 100 s of "
+        "the U-turn) in the layout of the contest's templates.",
     )
     p_export.add_argument("directory", metavar="DIR", help="output directory (created if missing)")
     common(p_export)
+    u_turn_options(p_export)
     p_export.add_argument(
         "--digits", type=int, default=6, metavar="N", help="decimals written (default 6)"
     )
@@ -126,7 +155,13 @@ def _check_q1_window(pitch: float, head_speed: float, start_turn: float) -> None
 
 
 def answers(
-    pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16, turn_radius: float = 4.5
+    pitch: float = 0.55,
+    head_speed: float = 1.0,
+    start_turn: float = 16,
+    turn_radius: float = 4.5,
+    u_turn_pitch: float = 1.7,
+    ratio: float = 2.0,
+    speed_limit: float = 2.0,
 ) -> dict:
     """All answers computed so far, as a JSON-ready dict of plain floats (full precision)."""
     _check_q1_window(pitch, head_speed, start_turn)
@@ -156,6 +191,46 @@ def answers(
         "stop_time_s": stop.t if stop.collides else None,
         "q2": _state_json(stop),
         **_min_pitch_json(turn_radius, start_turn),
+        **_u_turn_json(u_turn_pitch, ratio, turn_radius, speed_limit),
+    }
+
+
+def _u_turn_json(pitch: float, ratio: float, turn_radius: float, limit: float) -> dict:
+    """Questions 4 and 5: the S-curve, the summary handles, the largest head speed."""
+    motion = u_turn(U_TURN_TIMES_S, pitch, ratio=ratio, turn_radius=turn_radius)
+    path = motion.path
+    names = key_handle_names(motion.dragon, "en")
+    q5 = max_head_speed(limit, pitch, ratio=ratio, turn_radius=turn_radius)
+    return {
+        "u_turn_length_m": path.length,
+        "u_turn_radii_m": list(path.radii),
+        "max_head_speed_m_s": q5.speed_m_s,
+        "q4": {
+            "pitch_m": float(pitch),
+            "ratio": float(ratio),
+            "turn_radius_m": float(turn_radius),
+            "arc_lengths_m": list(path.arc_lengths),
+            "turn_angle_rad": path.turn_angle,
+            "times_s": list(U_TURN_TIMES_S),
+            "handles": [
+                {
+                    "index": i,
+                    "name": name,
+                    "x_m": motion.xy[:, i, 0].tolist(),
+                    "y_m": motion.xy[:, i, 1].tolist(),
+                    "speed_m_s": motion.speed[:, i].tolist(),
+                }
+                for i, name in zip(KEY_HANDLES, names, strict=True)
+            ],
+        },
+        "q5": {
+            "speed_limit_m_s": q5.limit_m_s,
+            "max_head_speed_m_s": q5.speed_m_s,
+            "peak_ratio": q5.peak_ratio,
+            "handles": list(q5.handles),
+            "head_arc_m": q5.head_arc_m,
+            "t_s": q5.t_s,
+        },
     }
 
 
@@ -199,9 +274,21 @@ def _state_json(stop) -> dict:
 
 
 def _print_answers(args: argparse.Namespace) -> None:
-    check_positive("turn_radius", args.turn_radius, "m")  # before anything is printed
+    # checked before anything is printed
+    check_positive("turn_radius", args.turn_radius, "m")
+    check_positive("u_turn_pitch", args.u_turn_pitch, "m")
+    check_positive("ratio", args.ratio, "")
+    check_positive("speed_limit", args.speed_limit, "m/s")
     if args.json:
-        result = answers(args.pitch, args.head_speed, args.start_turn, args.turn_radius)
+        result = answers(
+            args.pitch,
+            args.head_speed,
+            args.start_turn,
+            args.turn_radius,
+            args.u_turn_pitch,
+            args.ratio,
+            args.speed_limit,
+        )
         print(json.dumps(result, ensure_ascii=False))
         return
     _check_q1_window(args.pitch, args.head_speed, args.start_turn)
@@ -227,6 +314,22 @@ def _print_answers(args: argparse.Namespace) -> None:
         f"    (checking only the moment the head reaches the disc would give "
         f"{boundary_pitch(args.turn_radius):.9f} m, which is too small)"
     )
+    motion = u_turn(
+        U_TURN_TIMES_S, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
+    )
+    path = motion.path
+    r1, r2 = path.radii
+    print(
+        f"\nQ4  the U-turn (pitch {args.u_turn_pitch:g} m): S-curve of arcs {r1:.6f} m and "
+        f"{r2:.6f} m, length {path.length:.6f} m (the same for every radius ratio)\n"
+    )
+    print(position_table(motion))
+    print()
+    print(speed_table(motion))
+    q5 = max_head_speed(
+        args.speed_limit, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
+    )
+    print(f"\nQ5  {q5.describe()}")
 
 
 def _export(args: argparse.Namespace) -> None:
@@ -240,12 +343,14 @@ def _export(args: argparse.Namespace) -> None:
     times = np.arange(0.0, math.floor(args.duration) + 1.0)
     motion = coil_in(times, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
     stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
+    turn = u_turn(np.arange(-100.0, 101.0), args.u_turn_pitch, ratio=args.ratio)
     directory = check_output_dir(args.directory)  # only once there is something to write
     writers = {
         "result1.xlsx": lambda path: write_motion_workbook(motion, path, digits),
         "result2.xlsx": lambda path: write_state_workbook(
             stop.xy, stop.speed, stop.motion.dragon, path, digits
         ),
+        "result4.xlsx": lambda path: write_motion_workbook(turn, path, digits),
     }
     for name, write in writers.items():
         try:

@@ -61,6 +61,12 @@ class Motion:
     spiral: Spiral = field(repr=False)
     dragon: Dragon = field(repr=False)
 
+    @property
+    def path(self):
+        """The path the handles are on (the same object as ``.spiral``; for the U-turn a
+        :class:`~dragon_lib.paths.UTurnPath`, whose ``theta`` are path parameters)."""
+        return self.spiral
+
     @cached_property
     def velocity(self) -> np.ndarray:
         """Handle velocities, m/s, shape (n, n_handles, 2): ``ds/dt`` times the unit tangent."""

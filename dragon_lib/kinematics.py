@@ -22,7 +22,7 @@ import numpy as np
 from .paths import Spiral
 from .symbolic import spiral_functions
 
-__all__ = ["spiral_path_rates", "spiral_velocities"]
+__all__ = ["path_rates", "spiral_path_rates", "spiral_velocities"]
 
 
 def spiral_path_rates(theta: np.ndarray, head_rate_m_s: float | np.ndarray) -> np.ndarray:
@@ -52,3 +52,30 @@ def spiral_path_rates(theta: np.ndarray, head_rate_m_s: float | np.ndarray) -> n
 def spiral_velocities(spiral: Spiral, theta: np.ndarray, rates: np.ndarray) -> np.ndarray:
     """Velocity vectors ``ds/dt * unit tangent``, m/s, shape ``theta.shape + (2,)``."""
     return rates[..., None] * spiral.tangent(theta)
+
+
+def path_rates(tangent: np.ndarray, xy: np.ndarray, head_rate_m_s) -> np.ndarray:
+    """Signed path speeds ``ds/dt`` of every handle on a general path, m/s.
+
+    Both handles of a rigid bench have the same velocity component along it:
+    ``v_{k+1} T_{k+1} . e = v_k T_k . e`` with ``e`` the unit vector along the bench and
+    ``T`` the unit tangents of the path in the direction of travel, so
+    ``v_{k+1} = v_k (T_k . e) / (T_{k+1} . e)``. Exact, no finite differences.
+
+    Parameters
+    ----------
+    tangent : numpy.ndarray, shape (n, n_handles, 2)
+        Unit tangents at the handles (direction of travel).
+    xy : numpy.ndarray, shape (n, n_handles, 2)
+        Handle positions, m.
+    head_rate_m_s : float or numpy.ndarray of shape (n,)
+        The head's ``ds/dt``, m/s.
+    """
+    e = xy[:, :-1] - xy[:, 1:]
+    e /= np.linalg.norm(e, axis=-1, keepdims=True)
+    ratio = np.sum(tangent[:, :-1] * e, axis=-1) / np.sum(tangent[:, 1:] * e, axis=-1)
+    rates = np.empty(xy.shape[:2])
+    rates[:, 0] = head_rate_m_s
+    np.cumprod(ratio, axis=1, out=rates[:, 1:])
+    rates[:, 1:] *= rates[:, :1]
+    return rates

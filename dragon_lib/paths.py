@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from .symbolic import spiral_functions
 
-__all__ = ["Spiral"]
+__all__ = ["Spiral", "UTurnPath"]
 
 
 @dataclass(frozen=True)
@@ -89,3 +90,188 @@ class Spiral:
         else:  # pragma: no cover - Newton on a convex increasing function always converges
             raise RuntimeError("Spiral.theta_at did not converge")
         return theta
+
+
+@dataclass(frozen=True)
+class UTurnPath:
+    r"""The U-turn path of question 4: coil-in spiral, arc 1, arc 2, coil-out spiral.
+
+    The coil-in spiral has pitch ``pitch_m``; the coil-out spiral is the coil-in spiral
+    turned half a turn about the centre. The S-curve (``dragon_lib.symbolic``
+    :func:`~dragon_lib.symbolic.s_curve_expressions`) leaves the coil-in spiral at its point
+    ``A`` on the circle ``r = turn_radius_m``, turns right along arc 1 (radius
+    ``r1 = ratio * r2``), then left along arc 2 (radius ``r2``), and joins the coil-out
+    spiral at ``B = -A``, tangent at every junction.
+
+    Points are addressed by one path parameter ``q``, increasing in the direction of
+    travel (the head's arc length ``s`` is a cheap monotone function of it):
+
+    * ``q <= 0``: coil-in spiral, polar angle ``theta_A - q`` (``s < 0``);
+    * ``0 <= q <= phi``: arc 1, turned through ``q`` (``s = r1 q``);
+    * ``phi <= q <= 2 phi``: arc 2, turned through ``q - phi`` (``s = r1 phi + r2 (q - phi)``);
+    * ``q >= 2 phi``: coil-out spiral, polar angle ``theta_A + q - 2 phi``.
+
+    Parameters
+    ----------
+    pitch_m : float
+        Pitch of both spirals, m (> 0). Contest Q4: 1.7.
+    turn_radius_m : float
+        Where the S-curve starts and ends: the radius of ``A`` and ``B``, m (> 0).
+        Contest: 4.5, the boundary of the U-turn disc.
+    ratio : float
+        ``r1 / r2`` (> 0). Contest: 2.
+
+    Explained in chapter "The U-turn" (``book/08_u_turn.md``).
+    """
+
+    pitch_m: float = 1.7
+    turn_radius_m: float = 4.5
+    ratio: float = 2.0
+
+    def __post_init__(self) -> None:
+        for name, unit in (("pitch_m", "m"), ("turn_radius_m", "m"), ("ratio", "")):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float, np.floating)) and math.isfinite(v) and v > 0):
+                raise ValueError(
+                    f"{name} = {v!r} {unit} is invalid; valid range: {name} > 0 (finite)".replace(
+                        "  ", " "
+                    )
+                )
+
+    # --- the S-curve's construction (from the sympy derivation)
+    @property
+    def spiral(self) -> Spiral:
+        return Spiral(self.pitch_m)
+
+    @property
+    def theta_a(self) -> float:
+        """Polar angle of ``A`` on the coil-in spiral, rad."""
+        return self.turn_radius_m / self.spiral.b
+
+    @cached_property
+    def _geometry(self):
+        from .symbolic import s_curve_functions
+
+        f = s_curve_functions()
+        args = (self.theta_a, self.turn_radius_m, self.ratio)
+        r1, r2, phi = float(f.r1(*args)), float(f.r2(*args)), float(f.phi(*args))
+        spiral = self.spiral
+        a = spiral.position(self.theta_a)
+        t_hat = spiral.tangent(self.theta_a)
+        n = np.array([-t_hat[1], t_hat[0]])  # J T_hat: towards the inside of arc 1
+        c1, c2 = a + r1 * n, -a - r2 * n
+        pts = {"A": a, "B": -a, "C1": c1, "C2": c2, "T": c1 + r1 * (c2 - c1) / (r1 + r2)}
+        start1 = math.atan2(*(a - c1)[::-1])
+        start2 = math.atan2(*(pts["T"] - c2)[::-1])
+        sigma_a = float(spiral.arc_length(self.theta_a))
+        return (r1, r2, phi), pts, (start1, start2), sigma_a, spiral
+
+    def _s_curve(self):
+        return self._geometry[0]
+
+    @property
+    def radii(self) -> tuple[float, float]:
+        """``(r1, r2)``, m."""
+        r1, r2, _ = self._s_curve()
+        return r1, r2
+
+    @property
+    def turn_angle(self) -> float:
+        """``phi``: the angle each arc turns through, rad."""
+        return self._s_curve()[2]
+
+    @property
+    def arc_lengths(self) -> tuple[float, float]:
+        """Lengths of arc 1 and arc 2, m."""
+        r1, r2, phi = self._s_curve()
+        return r1 * phi, r2 * phi
+
+    @property
+    def length(self) -> float:
+        """Length of the S-curve, m."""
+        return sum(self.arc_lengths)
+
+    @property
+    def points(self) -> dict[str, np.ndarray]:
+        """``A``, ``B``, the centres ``C1``, ``C2`` and the tangent point ``T`` of the arcs, m."""
+        return {k: v.copy() for k, v in self._geometry[1].items()}
+
+    # --- evaluation on arrays of the path parameter q
+    def _pieces(self, q: np.ndarray):
+        phi = self._geometry[0][2]
+        return q <= 0, (q > 0) & (q <= phi), (q > phi) & (q < 2 * phi), q >= 2 * phi
+
+    def _frame(self, q: np.ndarray):
+        """Positions, unit tangents (direction of travel) and ds/dq at ``q``."""
+        q = np.asarray(q, dtype=float)
+        (r1, r2, phi), pts, starts, _, spiral = self._geometry
+        b = spiral.b
+        xy = np.empty(q.shape + (2,))
+        tangent = np.empty(q.shape + (2,))
+        ds_dq = np.empty(q.shape)
+        inward, arc1, arc2, outward = self._pieces(q)
+        for mask, sign in ((inward, 1.0), (outward, -1.0)):
+            if mask.any():  # coil-out: coil-in turned by pi, travelled outwards
+                th = self.theta_a - q[mask] if sign > 0 else self.theta_a + q[mask] - 2 * phi
+                c, s = np.cos(th), np.sin(th)
+                root = np.sqrt(1.0 + th * th)
+                r = sign * b * th
+                xy[mask, 0], xy[mask, 1] = r * c, r * s
+                tangent[mask, 0], tangent[mask, 1] = (th * s - c) / root, -(s + th * c) / root
+                ds_dq[mask] = b * root
+        for mask, centre, r, a0, sign, offset in (
+            (arc1, pts["C1"], r1, starts[0], -1.0, 0.0),
+            (arc2, pts["C2"], r2, starts[1], 1.0, phi),
+        ):
+            if mask.any():  # arc 1 turns right (clockwise) from A, arc 2 left into B
+                ang = a0 + sign * (q[mask] - offset)
+                c, s = np.cos(ang), np.sin(ang)
+                xy[mask, 0], xy[mask, 1] = centre[0] + r * c, centre[1] + r * s
+                tangent[mask, 0], tangent[mask, 1] = -sign * s, sign * c
+                ds_dq[mask] = r
+        return xy, tangent, ds_dq
+
+    def position(self, q: np.ndarray) -> np.ndarray:
+        """Points at path parameters ``q``, shape ``q.shape + (2,)``, m."""
+        return self._frame(q)[0]
+
+    def tangent(self, q: np.ndarray) -> np.ndarray:
+        """Unit tangents in the direction of travel (increasing ``q``)."""
+        return self._frame(q)[1]
+
+    def arc_length(self, q: np.ndarray) -> np.ndarray:
+        """The head's arc length at ``q``, m: 0 at ``A``, negative on the coil-in spiral."""
+        q = np.asarray(q, dtype=float)
+        (r1, r2, phi), _, _, sigma_a, spiral = self._geometry
+        inward, arc1, arc2, outward = self._pieces(q)
+        s = np.empty(q.shape)
+        s[inward] = sigma_a - spiral.arc_length(self.theta_a - q[inward])
+        s[arc1] = r1 * q[arc1]
+        s[arc2] = r1 * phi + r2 * (q[arc2] - phi)
+        s[outward] = (
+            (r1 + r2) * phi + spiral.arc_length(self.theta_a + q[outward] - 2 * phi) - sigma_a
+        )
+        return s
+
+    def q_at(self, arc_length_m: np.ndarray) -> np.ndarray:
+        """Path parameter at the head's arc length ``arc_length_m`` (m, 0 at ``A``).
+
+        Raises
+        ------
+        ValueError
+            For a non-finite arc length, or one past the coil-in spiral's centre.
+        """
+        s = np.asarray(arc_length_m, dtype=float)
+        if not np.all(np.isfinite(s)):
+            raise ValueError(f"arc_length = {arc_length_m!r} m is invalid; valid: finite values")
+        (r1, r2, phi), _, _, sigma_a, spiral = self._geometry
+        total = (r1 + r2) * phi
+        q = np.empty(s.shape)
+        inward, outward = s <= 0, s >= total
+        arc1 = ~inward & (s <= r1 * phi)
+        arc2 = ~inward & ~arc1 & ~outward
+        q[inward] = self.theta_a - spiral.theta_at(sigma_a - s[inward])
+        q[arc1] = s[arc1] / r1
+        q[arc2] = phi + (s[arc2] - r1 * phi) / r2
+        q[outward] = 2 * phi + spiral.theta_at(sigma_a + s[outward] - total) - self.theta_a
+        return q

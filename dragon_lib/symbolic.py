@@ -13,6 +13,11 @@ with sympy, and turns into numpy functions with ``sympy.lambdify(..., cse=True)`
   :math:`v_2/v_1 = -\dfrac{\partial F/\partial\theta_1}{\partial F/\partial\theta_2}
   \dfrac{\sqrt{1+\theta_2^2}}{\sqrt{1+\theta_1^2}}`.
 
+It also derives the U-turn's S-curve (:func:`s_curve_expressions`): two circular arcs,
+the first of radius :math:`k` times the second, tangent to each other, to the coil-in
+spiral at its point :math:`A` on the circle :math:`r = R` and to the coil-out spiral (the
+coil-in spiral turned half a turn about the centre) at :math:`B = -A`.
+
 The chapter "Deriving the formulas" (``book/03_formulas.md``) displays these very
 expressions; the numeric code (``dragon_lib.chain``, ``dragon_lib.kinematics``) calls
 the lambdified functions below, so book and code cannot drift apart.
@@ -25,7 +30,7 @@ from types import SimpleNamespace
 
 import sympy as sp
 
-__all__ = ["spiral_expressions", "spiral_functions"]
+__all__ = ["s_curve_expressions", "s_curve_functions", "spiral_expressions", "spiral_functions"]
 
 
 @cache
@@ -39,7 +44,9 @@ def spiral_expressions() -> SimpleNamespace:
         ``x, y`` (position), ``ds_dtheta`` (arc-length element, m/rad), ``s`` (arc
         length from the centre, m), ``chord2`` (squared distance between two points of
         the spiral, m^2), ``F`` (chord constraint, m^2, in ``theta1, delta``),
-        ``dF_ddelta``, ``dtheta2_dtheta1`` (angular-rate ratio across a bench) and
+        ``dF_ddelta``, ``F_inward`` (the constraint with the other handle at
+        ``theta1 - delta``, inside) and ``dF_inward_ddelta``, ``dtheta2_dtheta1``
+        (angular-rate ratio across a bench) and
         ``speed_ratio`` (speed of the rear handle over the front one).
     """
     theta, theta1, theta2, delta = sp.symbols("theta theta_1 theta_2 Delta", nonnegative=True)
@@ -66,6 +73,11 @@ def spiral_expressions() -> SimpleNamespace:
     dF_ddelta = sp.diff(F, delta).subs(sp.sin(delta / 2) * sp.cos(delta / 2), sp.sin(delta) / 2)
 
     # d/dt F(theta1(t), theta2(t)) = 0  =>  theta2' / theta1' = -F_1 / F_2.
+    # The same constraint seen from the outer handle (the coil-out spiral is travelled
+    # outwards, so there the handle behind is the inner one, at theta1 - delta).
+    F_inward = sp.expand(F.subs(theta1, theta1 - delta), trig=False)
+    dF_inward_ddelta = sp.diff(F_inward, delta)
+
     G = chord2 - d**2
     dtheta2_dtheta1 = sp.simplify(-sp.diff(G, theta1) / sp.diff(G, theta2))
     speed_ratio = sp.simplify(
@@ -85,6 +97,8 @@ def spiral_expressions() -> SimpleNamespace:
         chord2=chord2,
         F=F,
         dF_ddelta=dF_ddelta,
+        F_inward=F_inward,
+        dF_inward_ddelta=dF_inward_ddelta,
         dtheta2_dtheta1=dtheta2_dtheta1,
         speed_ratio=speed_ratio,
     )
@@ -100,6 +114,7 @@ def spiral_functions() -> SimpleNamespace:
         ``s(theta, b)`` and ``ds_dtheta(theta, b)`` (m, m/rad);
         ``F(theta1, delta, b, d)`` and ``dF_ddelta(theta1, delta, b, d)`` (m^2), and
         ``F_and_dF`` returning both at once (sharing the sine and cosine);
+        ``F_inward_and_dF`` the same with the other handle inside, at ``theta1 - delta``;
         ``speed_ratio(theta1, theta2)`` (dimensionless, > 0 on a monotone branch).
     """
     e = spiral_expressions()
@@ -113,5 +128,92 @@ def spiral_functions() -> SimpleNamespace:
         F=fn((e.theta1, e.delta, e.b, e.d), e.F),
         dF_ddelta=fn((e.theta1, e.delta, e.b, e.d), e.dF_ddelta),
         F_and_dF=fn((e.theta1, e.delta, e.b, e.d), (e.F, e.dF_ddelta)),
+        F_inward_and_dF=fn((e.theta1, e.delta, e.b, e.d), (e.F_inward, e.dF_inward_ddelta)),
         speed_ratio=fn((e.theta1, e.theta2), e.speed_ratio),
     )
+
+
+@cache
+def s_curve_expressions() -> SimpleNamespace:
+    r"""Derive the U-turn's S-curve of two tangent arcs (question 4).
+
+    The head meets the circle :math:`r = R` at :math:`A`, polar angle
+    :math:`\theta_A = R/b`, moving inwards along :math:`-\hat T` (:math:`\hat T`: the unit
+    tangent towards increasing :math:`\theta`). The coil-out spiral is the coil-in spiral
+    turned by :math:`\pi`; the head leaves the disc at :math:`B = -A`, moving along
+    :math:`-\hat T(\theta_A)` again (the half turn maps the inward tangent at :math:`A` to
+    the outward one at :math:`B`). Arc 1 (radius :math:`r_1`) turns right from :math:`A`
+    about :math:`C_1 = A + r_1 n` with :math:`n = J\hat T` (:math:`J` the quarter turn
+    anticlockwise; :math:`n` points to the inside of the turn); arc 2 (radius
+    :math:`r_2`) turns left into :math:`B` about :math:`C_2 = B - r_2 n`. Tangency of the
+    arcs, :math:`|C_1 - C_2| = r_1 + r_2`, is linear in :math:`r_1 + r_2`:
+
+    .. math:: |2A + (r_1 + r_2)\,n|^2 = (r_1 + r_2)^2 \iff
+              r_1 + r_2 = -\frac{|A|^2}{A \cdot n} = \frac{R\sqrt{1+\theta_A^2}}{\theta_A},
+
+    whatever the ratio :math:`k = r_1/r_2`. Both arcs turn through the same angle
+    :math:`\varphi` (the head leaves in the direction it came), with
+    :math:`\cos\varphi = (1-\theta_A^2)/(1+\theta_A^2)`, i.e.
+    :math:`\varphi = 2\arctan\theta_A`; so the length :math:`(r_1 + r_2)\varphi` does not
+    depend on :math:`k` either.
+
+    Returns
+    -------
+    types.SimpleNamespace
+        Symbols ``R, b, k, theta_A``; vectors ``A, T_hat, n``; expressions ``A_dot_n``,
+        ``radius_sum`` (= r1 + r2, m), ``r1``, ``r2`` (m), ``cos_phi``, ``phi`` (rad, as
+        ``2 atan(theta_A)``), ``length`` (m), ``dlength_dk`` (= 0), and ``tangency``
+        (the tangency condition, zero for the derived radii).
+    """
+    R, b, k = sp.symbols("R b k", positive=True)
+    theta_a = R / b
+    th = sp.Symbol("theta_A", positive=True)
+    A = sp.Matrix([R * sp.cos(th), R * sp.sin(th)])
+    T = sp.Matrix([sp.cos(th) - th * sp.sin(th), sp.sin(th) + th * sp.cos(th)])  # d/dtheta / b
+    T_hat = T / sp.sqrt(sp.simplify(T.dot(T)))
+    n = sp.Matrix([-T_hat[1], T_hat[0]])
+    A_dot_n = sp.simplify(A.dot(n))
+    radius_sum = sp.simplify(-A.dot(A) / A_dot_n)
+    r1, r2 = sp.simplify(k * radius_sum / (1 + k)), sp.simplify(radius_sum / (1 + k))
+    C1 = A + r1 * n
+    C2 = -A - r2 * n
+    gap = C1 - C2
+    tangency = sp.simplify(sp.expand(gap.dot(gap) - (r1 + r2) ** 2))
+    # the angle arc 1 turns: between C1 -> A (= -n) and C1 -> C2 (through the tangent point)
+    cos_phi = sp.simplify((-n).dot(C2 - C1) / radius_sum)
+    phi = 2 * sp.atan(th)
+    if sp.simplify(sp.cos(phi) - cos_phi) != 0:  # pragma: no cover - a derivation error
+        raise AssertionError("the turning angle of the S-curve is not 2 atan(theta_A)")
+    length = sp.simplify((r1 + r2) * phi)
+    return SimpleNamespace(
+        R=R,
+        b=b,
+        k=k,
+        theta_A=th,
+        theta_A_of_R=theta_a,
+        A=A,
+        T_hat=T_hat,
+        n=n,
+        A_dot_n=A_dot_n,
+        radius_sum=radius_sum,
+        r1=r1,
+        r2=r2,
+        tangency=tangency,
+        cos_phi=cos_phi,
+        phi=phi,
+        length=length,
+        dlength_dk=sp.simplify(sp.diff(length, k)),
+    )
+
+
+@cache
+def s_curve_functions() -> SimpleNamespace:
+    """Numpy functions from :func:`s_curve_expressions`, of ``(theta_A, R, k)``:
+    ``r1``, ``r2`` (m), ``phi`` (rad) and ``length`` (m)."""
+    e = s_curve_expressions()
+    args = (e.theta_A, e.R, e.k)
+
+    def fn(expr):
+        return sp.lambdify(args, expr, modules="numpy", cse=True)
+
+    return SimpleNamespace(r1=fn(e.r1), r2=fn(e.r2), phi=fn(e.phi), length=fn(e.length))

@@ -67,6 +67,21 @@ def test_result2_has_the_templates_layout_and_the_stop_state(result1, contest_di
     np.testing.assert_array_equal(values, rounded(np.column_stack([stop.xy, stop.speed]), 6))
 
 
+def test_result4_has_the_templates_layout_and_the_u_turn(result1, contest_dir):
+    result4 = result1.parent / "result4.xlsx"
+    ours, template = _layout(result4), _layout(contest_dir / "result4-template.xlsx")
+    assert list(ours) == list(template) == ["位置", "速度"]
+    for sheet in template:
+        assert ours[sheet] == template[sheet]  # header '-100 s' ... '100 s' and row labels
+    assert template["位置"][0][1] == "-100 s" and template["位置"][0][-1] == "100 s"
+    motion = dragon_lib.u_turn(np.arange(-100.0, 101.0))
+    book = openpyxl.load_workbook(result4, read_only=True)
+    pos = np.array([r[1:] for r in book["位置"].iter_rows(min_row=2, values_only=True)], float)
+    speed = np.array([r[1:] for r in book["速度"].iter_rows(min_row=2, values_only=True)], float)
+    np.testing.assert_array_equal(pos, rounded(motion.xy, 6).transpose(1, 2, 0).reshape(448, 201))
+    np.testing.assert_array_equal(speed, rounded(motion.speed, 6).T)
+
+
 def test_digits_option(tmp_path):
     assert main(["export", str(tmp_path), "--digits", "9", "--duration", "3"]) == 0
     sheet = openpyxl.load_workbook(tmp_path / "result1.xlsx")["速度"]
@@ -126,6 +141,12 @@ def test_answers_json_is_full_precision(capsys):
     assert data["min_pitch_m"] == q3.pitch_m == data["q3"]["min_pitch_m"]  # full precision
     assert data["q3"]["benches"] == [0, 19] and data["q3"]["contact"]["corner"] == "rear-left"
     assert data["q3"]["boundary_only_pitch_m"] < q3.pitch_m
+    path = dragon_lib.UTurnPath()
+    assert data["u_turn_length_m"] == path.length
+    assert data["u_turn_radii_m"] == list(path.radii)
+    assert data["max_head_speed_m_s"] == dragon_lib.max_head_speed().speed_m_s
+    turn = dragon_lib.u_turn([-100.0, -50.0, 0.0, 50.0, 100.0])
+    assert data["q4"]["handles"][3]["x_m"] == turn.xy[:, 101, 0].tolist()
 
 
 def test_answers_text(capsys):
@@ -134,6 +155,8 @@ def test_answers_text(capsys):
     assert "Q1" in out and "body 201 x (m)" in out and "0.999311" in out
     assert "Q2" in out and "412.473838 s" in out and "0.972938" in out
     assert "Q3" in out and "0.450337393 m" in out and "body bench 19" in out
+    assert "Q4" in out and "13.621245 m" in out and "-2.711856" in out and "-100 s" in out
+    assert "Q5" in out and "1.246266358 m/s" in out
 
 
 @pytest.mark.parametrize(
@@ -162,6 +185,9 @@ def test_answers_text(capsys):
         (["export", "{tmp}/file.txt"], "output directory = "),
         (["answers", "--turn-radius", "-1"], "turn_radius = -1.0 m is invalid"),
         (["answers", "--turn-radius", "nan"], "turn_radius = nan m is invalid"),
+        (["answers", "--ratio", "0"], "ratio = 0.0  is invalid"),
+        (["answers", "--u-turn-pitch", "-1"], "u_turn_pitch = -1.0 m is invalid"),
+        (["answers", "--speed-limit", "0"], "speed_limit = 0.0 m/s is invalid"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, argv, message):

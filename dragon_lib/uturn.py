@@ -1,0 +1,404 @@
+r"""Questions 4 and 5: the U-turn along an S-curve, and the largest head speed.
+
+The path (:class:`dragon_lib.paths.UTurnPath`): the coil-in spiral of pitch 1.7 m, an arc
+of radius :math:`r_1`, an arc of radius :math:`r_2 = r_1/k` turning the other way, and the
+coil-out spiral (the coil-in one turned half a turn about the centre), tangent at every
+junction. The head moves along it at a constant speed, :math:`t = 0` when it reaches the
+start of the S-curve; every other handle follows from the chain constraint on the path
+(:func:`dragon_lib.chain.path_chain`) and every speed from the rigid-bench constraint
+(:func:`dragon_lib.kinematics.path_rates`).
+
+Each handle's speed is the head's times a ratio that depends only on where the head is
+(the constraints are scale-free in time), so the largest head speed keeping every handle
+at or below a limit is the limit over the largest ratio, taken over the whole motion:
+:func:`max_head_speed` finds it by a dense scan of the head's position and a local
+maximisation around the best samples.
+
+Explained in chapters "The U-turn" (``book/08_u_turn.md``) and "How fast can the head go"
+(``book/09_head_speed.md``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq, minimize_scalar
+
+from .chain import path_chain
+from .coiling import MAX_TURNS, Motion, check_positive
+from .dragon import CONTEST_DRAGON, Dragon
+from .kinematics import path_rates
+from .paths import UTurnPath
+
+__all__ = [
+    "HeadSpeed",
+    "UTurnClearance",
+    "max_head_speed",
+    "tail_exit_arc_m",
+    "u_turn",
+    "u_turn_clearance",
+]
+
+_BLOCK = 2048  # moments per block of the head-speed scan
+_REFINED = 4  # local maxima of the sampled peak ratio polished
+_SAFETY = 1.25  # margin on a rate bound taken at the samples
+
+
+def _path(pitch, ratio, turn_radius) -> UTurnPath:
+    return UTurnPath(
+        check_positive("pitch", pitch, "m"),
+        check_positive("turn_radius", turn_radius, "m"),
+        check_positive("ratio", ratio, ""),
+    )
+
+
+def _arc_range(path: UTurnPath, dragon: Dragon) -> tuple[float, float]:
+    """The head arc lengths allowed: the tail on the coil-in spiral, and the head on the
+    coil-out one, within MAX_TURNS turns (where angles still carry 1e-9 m precision)."""
+    spiral = path.spiral
+    far = float(spiral.arc_length(2 * math.pi * MAX_TURNS))
+    sigma_a = float(spiral.arc_length(path.theta_a))
+    return sigma_a - far + 1.6 * float(dragon.spacings_m.sum()), path.length + far - sigma_a
+
+
+def _state(path: UTurnPath, s_head: np.ndarray, dragon: Dragon, head_speed: float):
+    q_head = path.q_at(np.asarray(s_head, dtype=float))
+    q, xy = path_chain(q_head, path, dragon.spacings_m)
+    rates = path_rates(path.tangent(q), xy, head_speed)
+    return q, xy, rates
+
+
+def u_turn(
+    times: np.ndarray | float,
+    pitch: float = 1.7,
+    *,
+    ratio: float = 2.0,
+    turn_radius: float = 4.5,
+    head_speed: float = 1.0,
+    dragon: Dragon = CONTEST_DRAGON,
+) -> Motion:
+    """Positions and speeds of all handles through the U-turn (contest Q4).
+
+    Parameters
+    ----------
+    times : array_like, shape (n,) or scalar
+        Moments, s; ``t = 0`` when the head reaches the start of the S-curve (negative:
+        still coiling in).
+    pitch : float
+        Pitch of the coil-in and coil-out spirals, m (> 0). Contest: 1.7.
+    ratio : float
+        Radius of the first arc over the second's (> 0). Contest: 2.
+    turn_radius : float
+        Radius at which the S-curve starts and ends, m (> 0). Contest: 4.5.
+    head_speed : float
+        The head's constant speed along the path, m/s (> 0). Contest: 1.
+    dragon : Dragon
+        The dragon (default: the contest's).
+
+    Returns
+    -------
+    Motion
+        As :func:`dragon_lib.coil_in` returns: ``.t``, ``.xy`` (n, n_handles, 2) in m,
+        ``.speed`` (n, n_handles) in m/s, ``.ds_dt`` (signed, positive in the direction of
+        travel), ``.velocity``; ``.theta`` holds the path parameters and ``.path`` the
+        :class:`~dragon_lib.paths.UTurnPath` (``.radii``, ``.length``, ``.points``).
+
+    Raises
+    ------
+    ValueError
+        For a non-positive or non-finite pitch, ratio, radius or head speed, a NaN or
+        infinite time, or a time so early that the head is past the coil-in spiral's
+        centre or the tail beyond turn ``MAX_TURNS``.
+
+    Examples
+    --------
+    >>> import dragon_lib
+    >>> m = dragon_lib.u_turn([-100, 0, 100])
+    >>> m.xy.shape, [round(r, 6) for r in m.path.radii]
+    ((3, 224, 2), [3.005418, 1.502709])
+    """
+    path = _path(pitch, ratio, turn_radius)
+    head_speed = check_positive("head_speed", head_speed, "m/s")
+    t = np.atleast_1d(np.asarray(times, dtype=float))
+    if t.ndim != 1:
+        raise ValueError(f"times has shape {t.shape}; valid: a scalar or a 1-d array")
+    first, last = _arc_range(path, dragon)
+    bad = ~np.isfinite(t) | (head_speed * t < first) | (head_speed * t > last)
+    if bad.any():
+        raise ValueError(
+            f"times = {float(t[bad][0])!r} s is invalid; valid range: "
+            f"{first / head_speed:.6g} s <= t <= {last / head_speed:.6g} s (finite): beyond, "
+            f"the dragon would reach past turn {MAX_TURNS} of a spiral"
+        )
+    q, xy, rates = _state(path, head_speed * t, dragon, head_speed)
+    return Motion(t=t, xy=xy, speed=np.abs(rates), ds_dt=rates, theta=q, spiral=path, dragon=dragon)
+
+
+def tail_exit_arc_m(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON) -> float:
+    """The head's arc length (m, 0 at the S-curve's start) when the tail's rear handle
+    leaves the S-curve (reaches its end ``B``)."""
+    end_q = 2 * path.turn_angle
+
+    def behind(s: float) -> float:
+        q, _ = path_chain(path.q_at(np.array([s])), path, dragon.spacings_m)
+        return float(q[0, -1]) - end_q
+
+    lo = path.length + float(dragon.spacings_m.sum())  # an arc is never shorter than its chord
+    hi = path.length + 1.6 * float(dragon.spacings_m.sum())  # arcs are at most 1.6 chords
+    return float(brentq(behind, lo, hi, xtol=1e-12, rtol=4 * np.finfo(float).eps))
+
+
+@dataclass(frozen=True)
+class HeadSpeed:
+    """The largest constant head speed with every handle at or below a limit (Q5).
+
+    Attributes
+    ----------
+    speed_m_s : float
+        The largest head speed, m/s.
+    limit_m_s : float
+        The limit on every handle's speed, m/s.
+    peak_ratio : float
+        The largest handle speed over the head's, over the whole motion.
+    handle : int
+        The first handle that attains it (0 the head's front handle).
+    handles : tuple of int
+        Every handle within 1e-9 of the peak ratio then (handles on one arc move equally
+        fast).
+    head_arc_m : float
+        Where the head is then, m of path from the S-curve's start.
+    t_s : float
+        The moment, at the head speed ``speed_m_s``, s.
+    window_m : tuple of float
+        The head's arc lengths scanned, m: from ``start_arc_m`` to the first sample after
+        the tail's rear handle has left the S-curve.
+    scan : tuple of numpy.ndarray
+        ``(head_arc_m, largest ratio over the handles, which handle)`` at every sample.
+    """
+
+    speed_m_s: float
+    limit_m_s: float
+    peak_ratio: float
+    handle: int
+    handles: tuple[int, ...]
+    head_arc_m: float
+    t_s: float
+    window_m: tuple[float, float]
+    scan: tuple[np.ndarray, np.ndarray, np.ndarray] = field(repr=False)
+
+    def describe(self, dragon: Dragon = CONTEST_DRAGON) -> str:
+        """One sentence for a person."""
+        names = dragon.handle_names()
+        who = names[self.handles[0]]
+        if len(self.handles) > 1:
+            who = f"{who} to {names[self.handles[-1]]} (on one arc, equally fast)"
+        return (
+            f"largest head speed {self.speed_m_s:.9f} m/s: then {who} reach "
+            f"{self.limit_m_s:g} m/s, {self.peak_ratio:.9f} times the head's speed, when the "
+            f"head is {self.head_arc_m:.6f} m along the path from the S-curve's start"
+        )
+
+
+def max_head_speed(
+    limit: float = 2.0,
+    pitch: float = 1.7,
+    *,
+    ratio: float = 2.0,
+    turn_radius: float = 4.5,
+    dragon: Dragon = CONTEST_DRAGON,
+    start_arc_m: float = -100.0,
+    scan_step_m: float = 0.1,
+) -> HeadSpeed:
+    """The largest constant head speed for which no handle exceeds ``limit`` (contest Q5).
+
+    Parameters
+    ----------
+    limit : float
+        Largest speed allowed for any handle, m/s (> 0). Contest: 2.
+    pitch, ratio, turn_radius, dragon
+        The path and the dragon, as in :func:`u_turn`.
+    start_arc_m : float
+        The motion considered starts with the head this far along the path (m; negative:
+        before the S-curve, on the coil-in spiral) and ends when the tail's rear handle
+        leaves the S-curve. Default: -100 m, where question 4's table starts.
+    scan_step_m : float
+        Step of the dense scan of the head's position, m (> 0).
+
+    Returns
+    -------
+    HeadSpeed
+        ``.speed_m_s`` (to about 1e-12 relative), the handle and moment of the peak, and the
+        scan.
+
+    Notes
+    -----
+    The ratio of each handle's speed to the head's is a function of the head's position
+    only. It is scanned every ``scan_step_m`` over the window; around the four best local
+    maxima of the sampled peak ratio, the ratio of the handle that peaks there is
+    maximised with bounded Brent over the two neighbouring steps. The tests hold the
+    result against a scan ten times denser.
+    """
+    limit = check_positive("limit", limit, "m/s")
+    scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
+    path = _path(pitch, ratio, turn_radius)
+    first, _ = _arc_range(path, dragon)
+    if not (math.isfinite(start_arc_m) and first <= start_arc_m < path.length):
+        raise ValueError(
+            f"start_arc_m = {start_arc_m!r} m is invalid; valid range: {first:.6g} <= "
+            f"start_arc_m < {path.length:.6g} m (before the end of the S-curve, finite)"
+        )
+    # The scan, in blocks, until the tail's rear handle has passed the S-curve's end.
+    end_q = 2 * path.turn_angle
+    arcs, best, which = [], [], []
+    lo = start_arc_m
+    while True:
+        s = lo + scan_step_m * np.arange(_BLOCK)
+        q, _, rates = _state(path, s, dragon, 1.0)
+        ratios = np.abs(rates)
+        out = np.flatnonzero(q[:, -1] >= end_q)
+        n = int(out[0]) + 1 if out.size else s.size
+        k = np.argmax(ratios[:n], axis=1)
+        arcs.append(s[:n])
+        which.append(k)
+        best.append(ratios[np.arange(n), k])
+        if out.size:
+            break
+        lo = s[-1] + scan_step_m
+    s, best, which = np.concatenate(arcs), np.concatenate(best), np.concatenate(which)
+    # Around the best local maxima of the sampled peak ratio: bounded Brent on the ratio
+    # of the handle that peaks there, over the two neighbouring steps.
+    interior = np.r_[True, best[1:] >= best[:-1]] & np.r_[best[:-1] >= best[1:], True]
+    candidates = np.flatnonzero(interior)
+    candidates = candidates[np.argsort(best[candidates])[::-1][:_REFINED]]
+    peak = (0.0, 0, math.nan)
+    for k in candidates:
+        handle = int(which[k])
+        prefix = _prefix(dragon, handle)
+
+        def minus_ratio(x: float, handle: int = handle, prefix: Dragon = prefix) -> float:
+            _, _, rates = _state(path, np.array([x]), prefix, 1.0)
+            return -abs(float(rates[0, handle]))
+
+        a, b = s[max(k - 1, 0)], s[min(k + 1, s.size - 1)]
+        res = minimize_scalar(
+            minus_ratio, bounds=(a, b), method="bounded", options={"xatol": 1e-10}
+        )
+        value, where = (-res.fun, res.x) if -res.fun > best[k] else (best[k], s[k])
+        if value > peak[0]:
+            peak = (float(value), handle, float(where))
+    value, handle, where = peak
+    _, _, rates = _state(path, np.array([where]), dragon, 1.0)
+    ties = np.flatnonzero(np.abs(rates[0]) >= value - 1e-9)
+    speed = limit / value
+    return HeadSpeed(
+        speed_m_s=speed,
+        limit_m_s=limit,
+        peak_ratio=value,
+        handle=int(ties[0]),
+        handles=tuple(int(h) for h in ties),
+        head_arc_m=where,
+        t_s=where / speed,
+        window_m=(float(start_arc_m), float(s[-1])),
+        scan=(s, best, which),
+    )
+
+
+def _prefix(dragon: Dragon, handle: int) -> Dragon:
+    """The shortest front part of ``dragon`` that holds ``handle``."""
+    if handle >= dragon.n_handles - 1:
+        return dragon
+    return Dragon(
+        n_benches=max(2, handle),
+        head_length_m=dragon.head_length_m,
+        body_length_m=dragon.body_length_m,
+        width_m=dragon.width_m,
+        hole_offset_m=dragon.hole_offset_m,
+    )
+
+
+@dataclass(frozen=True)
+class UTurnClearance:
+    """The smallest separation of any two non-adjacent benches over the U-turn motion.
+
+    Attributes
+    ----------
+    value_m : float
+        Smallest sampled separating-axis value, m (capped at the broad phase's 0.5 m).
+    head_arc_m : float
+        Where the head is then, m from the S-curve's start.
+    benches : tuple of int
+        The pair.
+    lower_bound_m : float
+        A lower bound of every pair's clearance at every moment in between the samples,
+        m: the samples' values less the largest change a step allows (twice the fastest
+        bench corner's speed, per metre of the head's path, with a 25 % margin).
+    window_m : tuple of float
+        The head's arc lengths scanned, m.
+    """
+
+    value_m: float
+    head_arc_m: float
+    benches: tuple[int, int]
+    lower_bound_m: float
+    window_m: tuple[float, float]
+
+    @property
+    def clear(self) -> bool:
+        """True if no two benches ever touch (the lower bound is positive)."""
+        return self.lower_bound_m > 0
+
+
+def u_turn_clearance(
+    pitch: float = 1.7,
+    *,
+    ratio: float = 2.0,
+    turn_radius: float = 4.5,
+    dragon: Dragon = CONTEST_DRAGON,
+    start_arc_m: float = -100.0,
+    scan_step_m: float = 0.05,
+) -> UTurnClearance:
+    """Check that no two benches overlap at any moment of the U-turn (question 4).
+
+    The head's position is scanned every ``scan_step_m`` from ``start_arc_m`` until the
+    tail has left the S-curve; at each sample every pair of non-adjacent benches within
+    0.5 m is measured (:func:`dragon_lib.collision.min_separation`). Between two samples a
+    pair's clearance changes by at most the step times twice the fastest corner speed, so
+    ``lower_bound_m > 0`` proves the benches stay apart throughout.
+    """
+    from .collision import bench_boxes, min_separation
+
+    scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
+    path = _path(pitch, ratio, turn_radius)
+    end_q = 2 * path.turn_angle
+    rho = np.hypot(0.5 * dragon.spacings_m + dragon.hole_offset_m, 0.5 * dragon.width_m)
+    found = (math.inf, math.nan, (-1, -1))
+    lower = math.inf
+    previous = None
+    lo = float(start_arc_m)
+    while True:
+        s = lo + scan_step_m * np.arange(_BLOCK // 4)
+        q, xy, rates = _state(path, s, dragon, 1.0)
+        g, i, j = min_separation(bench_boxes(xy, dragon), 0.5)
+        v = rates[..., None] * path.tangent(q)
+        centre = 0.5 * np.linalg.norm(v[:, :-1] + v[:, 1:], axis=-1)
+        turn = np.linalg.norm(v[:, :-1] - v[:, 1:], axis=-1) / dragon.spacings_m
+        fastest = (centre + rho * turn).max(axis=1)
+        out = np.flatnonzero(q[:, -1] >= end_q)
+        n = int(out[0]) + 1 if out.size else s.size
+        g, fastest = g[:n], fastest[:n]
+        if previous is not None:  # the step joining this block to the last
+            g, fastest = np.r_[previous[0], g], np.r_[previous[1], fastest]
+        rate = 2 * _SAFETY * np.maximum(fastest[1:], fastest[:-1])
+        lower = min(lower, float(np.min(0.5 * (g[1:] + g[:-1] - rate * scan_step_m))))
+        k = int(np.argmin(g[-n:]))
+        if g[-n:][k] < found[0]:
+            found = (float(g[-n:][k]), float(s[k]), (int(i[k]), int(j[k])))
+        previous = (g[-1], fastest[-1])
+        if out.size:
+            break
+        lo = s[-1] + scan_step_m
+    return UTurnClearance(
+        found[0], found[1], found[2], lower, (float(start_arc_m), float(s[n - 1]))
+    )

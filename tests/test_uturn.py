@@ -1,0 +1,213 @@
+"""Questions 4 and 5: the S-curve, the chain through the U-turn, the speeds and the peak,
+against an independent construction and a brute-force chain written here."""
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.optimize import brentq, fsolve
+
+import dragon_lib
+from dragon_lib.paths import UTurnPath
+from dragon_lib.symbolic import s_curve_expressions
+from dragon_lib.uturn import max_head_speed, tail_exit_arc_m, u_turn, u_turn_clearance
+
+from reference import arc_between
+
+PITCH, R, K = 1.7, 4.5, 2.0
+B = PITCH / (2 * math.pi)
+
+
+# ----------------------------------------------------------- an independent construction
+
+
+def _spiral_point(theta):
+    return np.array([B * theta * math.cos(theta), B * theta * math.sin(theta)])
+
+
+def _reference_s_curve(k=K, radius=R):
+    """Radii and centres by solving the tangency condition numerically (no sympy)."""
+    th = radius / B
+    a = _spiral_point(th)
+    tangent = np.array([math.cos(th) - th * math.sin(th), math.sin(th) + th * math.cos(th)])
+    tangent /= np.linalg.norm(tangent)
+    n = np.array([-tangent[1], tangent[0]])  # towards the inside of the first arc
+    (r2,) = fsolve(lambda r: np.linalg.norm((a + k * r * n) - (-a - r * n)) - (k + 1) * r, 1.0)
+    c1, c2 = a + k * r2 * n, -a - r2 * n
+    tp = c1 + k * r2 * (c2 - c1) / np.linalg.norm(c2 - c1)
+    phi1 = math.acos(np.dot(a - c1, tp - c1) / (k * r2) ** 2)
+    phi2 = math.acos(np.dot(tp - c2, -a - c2) / r2**2)
+    return k * r2, r2, c1, c2, a, tp, phi1, phi2
+
+
+def _reference_point(s, ref):
+    """The path point at head arc length s (0 at A), by quadrature on the spirals."""
+    r1, r2, c1, c2, a, tp, phi1, phi2 = ref
+    th_a = R / B
+    l1, l2 = r1 * phi1, r2 * phi2
+    if s <= 0:  # coil-in, further out: arc length -s beyond A
+        th = brentq(lambda t: arc_between(th_a, t, B) + s, th_a, th_a + 200)
+        return _spiral_point(th)
+    if s <= l1:
+        ang = math.atan2(*(a - c1)[::-1]) - s / r1
+        return c1 + r1 * np.array([math.cos(ang), math.sin(ang)])
+    if s <= l1 + l2:
+        ang = math.atan2(*(tp - c2)[::-1]) + (s - l1) / r2
+        return c2 + r2 * np.array([math.cos(ang), math.sin(ang)])
+    th = brentq(lambda t: arc_between(th_a, t, B) - (s - l1 - l2), th_a, th_a + 200)
+    return -_spiral_point(th)
+
+
+def _reference_chain(t, spacings, ref, step=0.01):
+    """Each handle: scan back along the path for the first point a spacing away, brentq."""
+    s = [t]
+    pts = [_reference_point(t, ref)]
+    for d in spacings:
+
+        def gap(x, p=pts[-1], d=d):
+            return np.linalg.norm(_reference_point(x, ref) - p) - d
+
+        lo = s[-1] - d  # the chord is shorter than its arc
+        while gap(lo) < 0:
+            lo -= step
+        x = brentq(gap, lo, lo + step if lo + step < s[-1] else s[-1], xtol=1e-14, rtol=1e-15)
+        s.append(x)
+        pts.append(_reference_point(x, ref))
+    return np.array(pts)
+
+
+# ------------------------------------------------------------------------------- tests
+
+
+def test_s_curve_matches_the_contest_construction():
+    path = UTurnPath()
+    r1, r2, c1, c2, a, tp, phi1, phi2 = _reference_s_curve()
+    assert path.radii == pytest.approx((r1, r2), abs=1e-12)
+    assert path.turn_angle == pytest.approx(phi1, abs=1e-12) and phi1 == pytest.approx(
+        phi2, abs=1e-12
+    )
+    pts = path.points
+    for name, value in (("A", a), ("C1", c1), ("C2", c2), ("T", tp)):
+        np.testing.assert_allclose(pts[name], value, atol=1e-12)
+    assert path.length == pytest.approx(r1 * phi1 + r2 * phi2, abs=1e-12)
+    assert path.radii[0] == pytest.approx(3.005418, abs=1e-6)
+    assert path.length == pytest.approx(13.621245, abs=1e-6)
+
+
+def test_length_does_not_depend_on_the_ratio():
+    e = s_curve_expressions()
+    assert e.dlength_dk == 0 and e.tangency == 0
+    assert sp.simplify(e.r1 / e.r2 - e.k) == 0
+    lengths = [UTurnPath(ratio=k).length for k in (0.5, 1.0, 2.0, 3.0, 7.0)]
+    np.testing.assert_allclose(lengths, lengths[0], rtol=1e-14)
+    for k in (0.5, 3.0):  # the independent construction agrees
+        r1, r2, *_, phi1, phi2 = _reference_s_curve(k)
+        assert r1 * phi1 + r2 * phi2 == pytest.approx(lengths[0], abs=1e-10)
+
+
+def test_path_is_continuous_and_tangent_at_every_junction():
+    path = UTurnPath()
+    phi = path.turn_angle
+    for q0 in (0.0, phi, 2 * phi):
+        xy, tangent, _ = path._frame(np.array([q0 - 1e-12, q0 + 1e-12]))
+        np.testing.assert_allclose(xy[0], xy[1], atol=1e-11)
+        np.testing.assert_allclose(tangent[0], tangent[1], atol=1e-11)
+    q = np.linspace(-20, 20, 4001)
+    q = q[np.min(np.abs(q[:, None] - np.array([0, phi, 2 * phi])), axis=1) > 1e-3]
+    h = 1e-6
+    xy, tangent, ds = path._frame(q)
+    fd = (path.position(q + h) - path.position(q - h)) / (2 * h)
+    np.testing.assert_allclose(fd, tangent * ds[:, None], atol=1e-7)
+    s = np.linspace(-80, 90, 171)
+    np.testing.assert_allclose(path.arc_length(path.q_at(s)), s, atol=1e-12)
+
+
+@pytest.mark.parametrize("t", [-100.0, -3.0, 0.0, 4.0, 9.5, 13.0, 50.0, 100.0])
+def test_positions_match_an_independent_brute_force_chain(t):
+    spacings = dragon_lib.CONTEST_DRAGON.spacings_m[:30]
+    ref = _reference_chain(t, spacings, _reference_s_curve())
+    dragon = dragon_lib.Dragon(n_benches=30)
+    got = u_turn([t], dragon=dragon).xy[0]
+    np.testing.assert_allclose(got, ref, atol=1e-9, rtol=0)
+
+
+def test_speeds_match_finite_differences_also_across_junctions():
+    times = np.linspace(-5.0, 60.0, 131)
+    path = UTurnPath()
+    h = 1e-4
+    motion = u_turn(times)
+    ahead = u_turn(times + h).xy
+    behind = u_turn(times - h).xy
+    fd = (ahead - behind) / (2 * h)
+    # skip handles with a handle ahead (or themselves) crossing a junction within +-h:
+    # a handle's acceleration jumps when one ahead of it crosses (the curvature jumps)
+    s = path.arc_length(motion.theta)
+    joins = np.array([0.0, path.arc_lengths[0], path.length])
+    near = np.min(np.abs(s[..., None] - joins), axis=-1) < 2 * h * 1.7
+    near = np.logical_or.accumulate(near, axis=1)
+    err = np.linalg.norm(fd - motion.velocity, axis=-1)[~near]
+    assert err.max() < 1e-7
+    # and benches straddling a junction were among those checked
+    straddle = np.any((s[:, :-1, None] > joins) & (s[:, 1:, None] < joins), axis=-1)
+    assert straddle.sum() > 100
+    np.testing.assert_allclose(np.linalg.norm(motion.velocity, axis=-1), motion.speed, rtol=1e-12)
+
+
+def test_rigid_benches_and_spacings():
+    motion = u_turn(np.arange(-100.0, 101.0))
+    d = dragon_lib.CONTEST_DRAGON.spacings_m
+    np.testing.assert_allclose(
+        np.linalg.norm(np.diff(motion.xy, axis=1), axis=-1),
+        np.broadcast_to(d, (201, d.size)),
+        atol=1e-11,
+    )
+    e = motion.xy[:, :-1] - motion.xy[:, 1:]
+    e /= np.linalg.norm(e, axis=-1, keepdims=True)
+    v = motion.velocity
+    np.testing.assert_allclose(np.sum(v[:, :-1] * e, -1), np.sum(v[:, 1:] * e, -1), atol=1e-12)
+    assert motion.xy[100, 0] == pytest.approx(UTurnPath().points["A"], abs=1e-12)
+
+
+def test_contest_summary_values():
+    m = u_turn([-100.0, 0.0, 100.0])
+    np.testing.assert_allclose(m.xy[1, 0], (-2.711856, -3.591078), atol=5e-7)
+    np.testing.assert_allclose(m.xy[0, 0], (7.778034, 3.717164), atol=5e-7)
+    assert np.all(m.speed[:, 0] == 1.0)
+
+
+def test_peak_head_speed_against_a_ten_times_denser_scan():
+    result = max_head_speed()
+    dense = max_head_speed(scan_step_m=0.01)
+    assert result.peak_ratio == pytest.approx(dense.peak_ratio, rel=1e-12)
+    assert result.peak_ratio >= dense.scan[1].max()  # no sample of the dense scan is higher
+    assert result.speed_m_s == pytest.approx(2.0 / result.peak_ratio, rel=1e-15)
+    # at that head speed the fastest handle moves at exactly the limit
+    m = u_turn([result.t_s], head_speed=result.speed_m_s)
+    assert m.speed.max() == pytest.approx(2.0, rel=1e-9)
+    assert result.handles[0] == result.handle and len(result.handles) >= 1
+    assert result.window_m[1] >= tail_exit_arc_m(UTurnPath())
+
+
+@pytest.mark.slow
+def test_no_benches_overlap_during_the_u_turn():
+    result = u_turn_clearance()
+    assert result.clear and result.lower_bound_m > 0.1
+
+
+@pytest.mark.parametrize(
+    ("call", "word"),
+    [
+        (lambda: u_turn([0.0], pitch=-1), "pitch"),
+        (lambda: u_turn([0.0], ratio=0), "ratio"),
+        (lambda: u_turn([float("nan")]), "times"),
+        (lambda: u_turn([-1e9]), "times"),
+        (lambda: u_turn([0.0], head_speed=0), "head_speed"),
+        (lambda: max_head_speed(limit=-2), "limit"),
+        (lambda: max_head_speed(start_arc_m=50.0), "start_arc_m"),
+        (lambda: UTurnPath(turn_radius_m=float("inf")), "turn_radius_m"),
+    ],
+)
+def test_bad_input(call, word):
+    with pytest.raises(ValueError, match=word):
+        call()
