@@ -9,3 +9,5 @@ chapters:
   - file: book/03_formulas
   - file: book/04_coiling_in
   - file: book/05_collision
+  - file: book/06_min_pitch
+  - file: book/07_limit_cycle

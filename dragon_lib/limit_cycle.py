@@ -114,8 +114,10 @@ class LimitCycle:
 
     def rate(self, r: np.ndarray, b: float) -> np.ndarray:
         """:math:`dr/d\\theta` at radius ``r`` for pitch coefficient ``b``, m/rad."""
-        x = self.alpha * (np.asarray(r, dtype=float) - self.rc)
-        value = b - self.lam / np.cosh(np.clip(x, -700, 700)) ** 2
+        x = np.abs(self.alpha * (np.asarray(r, dtype=float) - self.rc))
+        e = np.exp(-x)
+        sech = 2 * e / (1 + e * e)  # no overflow for large |x|
+        value = b - self.lam * sech**2
         return value if self.reading == "published" else -value
 
     def trajectory(self, b: float, n: int = 2001) -> tuple[np.ndarray, np.ndarray]:
@@ -130,7 +132,18 @@ class LimitCycle:
         if int(n) < 2:
             raise ValueError(f"n = {n!r} is invalid; valid range: n >= 2")
         theta = np.linspace(0.0, self.theta_max, int(n))
-        r = odeint(lambda r, _t: self.rate(r, b), self.r0, theta, rtol=1e-10, atol=1e-12)[:, 0]
+        # The control term lives in a band of width ~1/alpha around rc, crossed in about
+        # 1/(alpha |b|) radians: cap the step below that, or odeint can stride over it.
+        hmax = min(1.0, 0.1 / (self.alpha * max(abs(b), 1e-6)))
+        r = odeint(
+            lambda r, _t: self.rate(r, b),
+            self.r0,
+            theta,
+            rtol=1e-10,
+            atol=1e-12,
+            hmax=hmax,
+            mxstep=int(10 * self.theta_max / hmax) + 500,
+        )[:, 0]
         return theta, r
 
     def final_radius(self, b: float) -> float:

@@ -33,7 +33,7 @@ points and :math:`q` the nearest point of :math:`B`. :math:`v_B - v_A` is affine
           \max_{q \in \text{corners}(A)}\Bigr) \bigl|(v_B - v_A)(q)\bigr| .
 
 Benches side by side on neighbouring turns move almost as one rigid coil, so :math:`L`
-is small (about 0.12 for the contest's critical pair, against 2 for the sum of the
+is small (about 0.1 for the contest's critical pair, against 2.5 for the sum of the
 corner speeds). Where two samples :math:`h` apart have separations :math:`c_0, c_1`
 (lower bounds of the clearance), the clearance in between is at least
 :math:`(c_0 + c_1 - L h)/2`. Steps where this bound does not clear the smallest
@@ -86,6 +86,7 @@ __all__ = [
     "clearance_along_path",
     "min_pitch",
     "path_clearance",
+    "rate_bounds",
 ]
 
 _STEP_M = 0.5  # coarse step of each scan, m of the front handle's path
@@ -534,6 +535,26 @@ def _path_result(spiral, turn_radius, dragon, theta_head, pair, value, lower, ev
 
 
 # ---------------------------------------------------------------------- for the figures
+
+
+def rate_bounds(
+    pitch: float, head_radius_m: float, bench: int, *, dragon: Dragon = CONTEST_DRAGON
+) -> tuple[float, float]:
+    """The two bounds on how fast the clearance of the head bench and ``bench`` can change,
+    per metre of the head's path, with the head at ``head_radius_m``: the one the scans use
+    (the relative velocity field at the corners) and the cruder sum of the two benches'
+    fastest corner speeds. For chapter "The smallest pitch"."""
+    spiral = Spiral(check_positive("pitch", pitch, "m"))
+    r = check_positive("head_radius_m", head_radius_m, "m")
+    if not (isinstance(bench, (int, np.integer)) and 2 <= bench < dragon.n_benches):
+        raise ValueError(
+            f"bench = {bench!r} is invalid; valid range: 2 <= bench < {dragon.n_benches}"
+        )
+    st = _benches(spiral, None, dragon.spacings_m[: bench + 1], dragon, theta=[r / spiral.b])
+    k, m = np.array([0]), np.array([bench])
+    tight = float(_pair_values(st, k, m)[1][0])
+    crude = float(st.corner_speed[0, 0] + st.corner_speed[0, bench])
+    return tight, crude
 
 
 def clearance_along_path(

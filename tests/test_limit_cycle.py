@@ -102,3 +102,25 @@ def test_bad_bisection_input():
         bisect_b(rule="random")
     with pytest.raises(ValueError, match="tol"):
         bisect_b(tol=0)
+
+
+def test_sharp_control_terms_are_not_stepped_over():
+    """A large alpha makes the control band thin; the integrator must not stride over it.
+    Reference: the separable ODE integrated exactly, theta(r) = int dr / |rate|."""
+    from scipy.integrate import quad
+    from scipy.optimize import brentq
+
+    model = LimitCycle(lam=0.1, alpha=5.0, reading="inward")
+    r_star = model.stall_radius(0.065)  # b < lambda: it stalls just outside the disc
+    assert r_star < model.final_radius(0.065) < r_star + 1e-6
+    b = 0.102  # b > lambda: it squeezes through the band, slowly
+
+    def angle_to(r):
+        return quad(
+            lambda x: 1.0 / abs(float(model.rate(x, b))), r, 10.0, limit=500, points=[model.rc]
+        )[0]
+
+    expected = brentq(lambda r: angle_to(r) - model.theta_max, 0.01, 9.99, xtol=1e-13)
+    assert model.final_radius(b) == pytest.approx(expected, abs=1e-7)
+    with_b = bisect_b(LimitCycle(lam=0.07, alpha=5.0, reading="inward"), rule="corrected")
+    assert with_b.final_radius_m == pytest.approx(4.5, abs=1e-6)

@@ -1,0 +1,170 @@
+"""The figures, tables and widget of chapter "The paper's limit cycle"
+(dragon_lib.limit_cycle_plots): lines at the computed trajectories, markers at the
+bisection results, the widget's controls."""
+
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from dragon_lib import limit_cycle_plots as lcp  # noqa: E402
+from dragon_lib.limit_cycle import PAPER_MIN_PITCH_CM, LimitCycle, bisect_b  # noqa: E402
+
+MODEL = LimitCycle()
+INWARD = MODEL.with_(reading="inward")
+
+
+def _lines(ax):
+    return {ln.get_label(): ln for ln in ax.get_lines()}
+
+
+def test_corrected_pitch_is_the_inward_corrected_bisection():
+    direct = bisect_b(INWARD, rule="corrected")
+    via = lcp.corrected_pitch(MODEL)  # the published model: its reading is replaced
+    assert via.b == direct.b and via.pitch_m == pytest.approx(2 * math.pi * direct.b)
+    # without the control term: the plain spiral from 10 m to 4.5 m in 20 turns
+    assert lcp.corrected_pitch(MODEL, lam=0.0).pitch_m == pytest.approx(5.5 / 20, abs=1e-8)
+
+
+def test_pitch_sweep_follows_lambda_and_the_setup():
+    pitch = lcp.pitch_sweep(MODEL, "lam", [0.0, 0.05, 0.1], tol=1e-7)
+    assert pitch[0] == pytest.approx(0.275, abs=1e-6)
+    assert np.all(np.diff(pitch) > 0) and pitch[2] > 2 * math.pi * 0.1  # just past 2 pi lam
+    by_r0 = lcp.pitch_sweep(MODEL.with_(lam=0.0), "r0", [8.0, 12.0], tol=1e-9)
+    np.testing.assert_allclose(by_r0, 2 * math.pi * (np.array([8.0, 12.0]) - 4.5) / (40 * math.pi))
+
+
+def test_bisection_table_holds_the_history():
+    result = bisect_b(MODEL, rule="published")
+    table = lcp.bisection_table(result, rows=5)
+    assert table.rows == tuple(f"step {k}" for k in range(1, 6))
+    np.testing.assert_array_equal(table.values, np.array(result.history[:5]))
+    assert "0.125000" in str(table)  # b_mid of step 2 (bracket [0, 0.25])
+
+
+def test_trajectories_are_drawn_at_the_computed_spirals():
+    bs = [0.03, 0.08]
+    fig = lcp.plot_trajectories([MODEL, INWARD], bs, n=501)
+    assert isinstance(fig, Figure) and len(fig.axes) == 4
+    for row, model in enumerate((MODEL, INWARD)):
+        ax_r, ax_xy = fig.axes[2 * row], fig.axes[2 * row + 1]
+        lines = _lines(ax_r)
+        for k, b in enumerate(bs):
+            theta, r = model.trajectory(b, n=501)
+            line = lines[f"b = {b:.4g} m/rad"]
+            np.testing.assert_allclose(line.get_xdata(), theta / (2 * math.pi))
+            np.testing.assert_allclose(line.get_ydata(), r)
+            plane = [ln for ln in ax_xy.get_lines() if len(ln.get_xdata()) == 501][k]
+            np.testing.assert_allclose(
+                plane.get_xydata(), np.c_[r * np.cos(theta), r * np.sin(theta)]
+            )
+        assert lines["$r_c$ = 4.5 m"].get_ydata()[0] == 4.5
+        assert ax_xy.patches[0].get_radius() == 4.5  # the disc
+    # as printed it coils out; inward, b = 0.03 < lambda stalls at the dotted radius
+    assert "coils out" in fig.axes[0].get_title() and "coils in" in fig.axes[2].get_title()
+    dotted = [ln for ln in fig.axes[2].get_lines() if ln.get_linestyle() == ":"]
+    assert len(dotted) == 1
+    assert dotted[0].get_ydata()[0] == pytest.approx(INWARD.stall_radius(0.03))
+
+
+def test_bisection_figure_shows_each_step():
+    printed = bisect_b(MODEL, rule="published")
+    corrected = bisect_b(INWARD, rule="corrected")
+    fig = lcp.plot_bisection(printed, corrected)
+    assert len(fig.axes) == 4
+    for col, result in enumerate((printed, corrected)):
+        history = np.array(result.history)
+        top = _lines(fig.axes[col])  # the 2 x 2 grid, row-major: top row first
+        for k, name in enumerate(("$b_{low}$", "$b_{high}$", "$b_{mid}$")):
+            np.testing.assert_array_equal(top[name].get_ydata(), history[:, k])
+            np.testing.assert_array_equal(top[name].get_xdata(), np.arange(1, len(history) + 1))
+        bottom = _lines(fig.axes[2 + col])
+        np.testing.assert_array_equal(bottom[r"$r(\theta_{max})$"].get_ydata(), history[:, 3])
+    printed_top = _lines(fig.axes[0])
+    assert set(printed_top["$b_{low}$"].get_ydata()) == {0.0}  # b_low never moves
+    assert np.all(np.diff(printed_top["$b_{high}$"].get_ydata()) < 0)  # b_high only falls
+    assert _lines(fig.axes[3])[r"$r(\theta_{max})$"].get_ydata()[-1] == pytest.approx(4.5, abs=1e-7)
+
+
+def test_final_radius_figure_marks_the_bisection_results():
+    alphas = [1.0, 2.0]
+    results = [lcp.corrected_pitch(MODEL, alpha=a) for a in alphas]
+    bs = np.linspace(0.01, 0.09, 9)
+    fig = lcp.plot_final_radius(MODEL, bs, alphas, results)
+    ax, zoom = fig.axes
+    for a, res in zip(alphas, results, strict=True):
+        curve = _lines(ax)[f"α = {a:g} 1/m"]
+        m = INWARD.with_(alpha=a)
+        np.testing.assert_allclose(curve.get_ydata(), [m.final_radius(b) for b in bs])
+        for axes in (ax, zoom):
+            dot = _lines(axes)[f"bisection, α = {a:g}"]
+            assert dot.get_xdata()[0] == res.b and dot.get_ydata()[0] == res.final_radius_m
+            assert res.final_radius_m == pytest.approx(4.5, abs=1e-7)
+    plain = _lines(ax)[r"plain spiral $r_0 - b\theta_{max}$"]
+    np.testing.assert_allclose(plain.get_ydata(), 10 - bs * 40 * math.pi)
+    x0, x1 = zoom.get_xlim()
+    assert x0 < MODEL.lam < x1
+
+
+def test_pitch_dependence_draws_the_sweeps_and_the_reference_pitches():
+    lams = [0.0, 0.05]
+    by_alpha = {2.0: lcp.pitch_sweep(MODEL, "lam", lams, tol=1e-6)}
+    r0s, turns = [8.0, 12.0], [10.0, 20.0]
+    by_r0 = lcp.pitch_sweep(MODEL, "r0", r0s, tol=1e-6)
+    by_turns = lcp.pitch_sweep(MODEL, "theta_max", 2 * math.pi * np.array(turns), tol=1e-6)
+    fig = lcp.plot_pitch_dependence(
+        lams, by_alpha, r0s, by_r0, turns, by_turns, collision_pitch_m=0.4503373930, model=MODEL
+    )
+    ax_l, ax_r0, ax_t = fig.axes
+    np.testing.assert_array_equal(_lines(ax_l)["α = 2 1/m"].get_ydata(), by_alpha[2.0])
+    np.testing.assert_allclose(_lines(ax_l)["2π λ"].get_ydata(), 2 * math.pi * np.array(lams))
+    np.testing.assert_array_equal(_lines(ax_r0)["bisection"].get_ydata(), by_r0)
+    np.testing.assert_array_equal(_lines(ax_t)["bisection"].get_ydata(), by_turns)
+    np.testing.assert_allclose(_lines(ax_t)["λ = 0"].get_ydata(), 5.5 / np.array(turns))
+    for ax in fig.axes:
+        lines = _lines(ax)
+        assert lines["collision-based pitch 0.4503 m"].get_ydata()[0] == 0.4503373930
+        assert lines['printed "R = 45.03 cm"'].get_ydata()[0] == PAPER_MIN_PITCH_CM / 100
+
+
+def test_trajectory_text_reports_end_and_stall():
+    text = lcp.trajectory_text(INWARD, 0.03)
+    assert f"{INWARD.final_radius(0.03):.4f} m, outside" in text
+    assert f"stalls at {INWARD.stall_radius(0.03):.4f} m" in text
+    assert "inside" in lcp.trajectory_text(INWARD, 0.08) and "stalls" not in (
+        lcp.trajectory_text(INWARD, 0.08)
+    )
+    assert "stalls" not in lcp.trajectory_text(MODEL, 0.03)  # as printed it never stalls
+    b_star = lcp.corrected_pitch(MODEL).b
+    assert "on the boundary of the disc" in lcp.trajectory_text(INWARD, b_star)
+
+
+def test_explorer_has_the_controls_and_redraws(capsys):
+    pytest.importorskip("ipywidgets")
+    import ipywidgets as widgets
+
+    explorer = lcp.trajectory_explorer(INWARD.with_(lam=0.06), b=0.04)
+    controls = {w.description: w for w in explorer.kwargs_widgets}
+    assert list(controls) == [
+        "b (m/rad)",
+        "λ (m/rad)",
+        "α (1/m)",
+        "r0 (m)",
+        "θ_max / 2π (turns)",
+        "reading",
+    ]
+    sliders = [w for w in explorer.kwargs_widgets if isinstance(w, widgets.FloatSlider)]
+    assert len(sliders) == 5
+    assert controls["b (m/rad)"].value == 0.04 and controls["λ (m/rad)"].value == 0.06
+    assert controls["α (1/m)"].max == lcp.ALPHA_CHECKED_MAX
+    assert controls["θ_max / 2π (turns)"].value == pytest.approx(20.0)
+    assert controls["reading"].value == "inward"
+    assert isinstance(controls["reading"], widgets.Dropdown)
+    controls["r0 (m)"].value = 12.0
+    controls["reading"].value = "published"
+    assert explorer.kwargs["r0"] == 12.0 and explorer.kwargs["reading"] == "published"

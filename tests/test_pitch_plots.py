@@ -1,0 +1,246 @@
+"""The figures, animation and widget of chapter "The smallest pitch"
+(dragon_lib.pitch_plots): they draw the computed values, where they should."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.collections import PolyCollection  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+from dragon_lib import CONTEST_DRAGON, coil_in  # noqa: E402
+from dragon_lib import pitch_plots as pp  # noqa: E402
+from dragon_lib.collision import bench_outlines  # noqa: E402
+from dragon_lib.collision_plots import PAIR_COLOURS  # noqa: E402
+from dragon_lib.paths import Spiral  # noqa: E402
+from dragon_lib.pitch import clearance_along_path, min_pitch, path_clearance  # noqa: E402
+from dragon_lib.plotting import CoilInAnimation  # noqa: E402
+
+pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
+
+
+@pytest.fixture(scope="module")
+def answer():
+    return min_pitch()
+
+
+def _by_label(ax):
+    return {ln.get_label(): ln for ln in ax.get_lines()}
+
+
+# --- states and curves ----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("pitch", [0.43, 0.55])
+def test_motion_at_radius_puts_the_head_there(pitch):
+    radii = np.array([16 * pitch, 6.0, 4.5])
+    m = pp.motion_at_radius(pitch, radii)
+    np.testing.assert_allclose(np.hypot(*m.xy[:, 0].T), radii, atol=1e-9)
+    assert m.t[0] == pytest.approx(0.0, abs=1e-9) and np.all(np.diff(m.t) > 0)
+    # the same chain as coil_in at those times, and the arc covered equals the time (1 m/s)
+    spiral = Spiral(pitch)
+    arc = spiral.arc_length(m.theta[0, 0]) - spiral.arc_length(m.theta[:, 0])
+    np.testing.assert_allclose(arc, m.t, atol=1e-9)
+    np.testing.assert_allclose(coil_in(m.t, pitch).xy, m.xy)
+
+
+def test_motion_at_the_critical_radius_is_the_critical_state(answer):
+    c = answer.critical
+    m = pp.motion_at_radius(answer.pitch_m, [c.head_radius_m])
+    np.testing.assert_allclose(m.xy[0], c.xy, atol=1e-9)
+
+
+def test_clearance_curves_are_clearance_along_path():
+    curves = pp.clearance_curves([0.44, 0.47], n_path=20, n_zoom=15)
+    assert curves.zoom_value_m.shape == (2, 15)
+    assert curves.path_r_m[1][0] == 4.5 and curves.path_r_m[1][-1] == pytest.approx(16 * 0.47)
+    np.testing.assert_allclose(
+        curves.zoom_value_m[0], clearance_along_path(0.44, curves.zoom_r_m)[0]
+    )
+    np.testing.assert_allclose(
+        curves.path_value_m[1], clearance_along_path(0.47, curves.path_r_m[1])[0]
+    )
+    assert curves.zoom_r_m[-1] == pytest.approx(5.5)
+
+
+# --- the figures ----------------------------------------------------------------------------
+
+
+def test_clearance_curves_figure(answer):
+    p = answer.pitch_m
+    curves = pp.clearance_curves([0.43, p], n_path=30, n_zoom=120)
+    fig = pp.plot_clearance_curves(curves, answer_pitch=p)
+    ax, zoom = fig.axes
+    lines = _by_label(zoom)
+    black = lines[f"p = {p:.4f} m (smallest)"]
+    np.testing.assert_allclose(black.get_ydata(), 100 * curves.zoom_value_m[1])  # cm
+    assert black.get_color() == pp.ANSWER_COLOUR
+    np.testing.assert_allclose(
+        _by_label(ax)["p = 0.4300 m"].get_ydata(), 100 * curves.path_value_m[0]
+    )
+    # the boundary line at 4.5 m, the x axis running inwards
+    assert any(np.all(ln.get_xdata() == 4.5) for ln in zoom.get_lines())
+    x0, x1 = zoom.get_xlim()
+    assert x0 > x1
+    # the star at the critical dip, at zero, near the critical radius
+    (star,) = [ln for ln in zoom.get_lines() if ln.get_marker() == "*"]
+    assert star.get_ydata()[0] == 0
+    assert abs(star.get_xdata()[0] - answer.critical.head_radius_m) < 0.01
+    # dots at the boundary values
+    dots = [ln for ln in zoom.get_lines() if ln.get_marker() == "o"]
+    np.testing.assert_allclose(
+        sorted(d.get_ydata()[0] for d in dots), sorted(100 * curves.zoom_value_m[:, 0])
+    )
+    # overlap shaded only for 0.43 m (the answer's curve never goes below zero)
+    assert curves.zoom_value_m[0].min() < 0 <= curves.zoom_value_m[1].min() + 1e-9
+    shaded = [c for c in zoom.collections if len(c.get_paths())]
+    assert len(shaded) == 1
+    lowest = min(v[1] for path in shaded[0].get_paths() for v in path.vertices)
+    assert lowest == pytest.approx(100 * curves.zoom_value_m[0].min())
+
+
+def test_separation_vs_pitch_marks_both_roots():
+    pitches = [0.40, 0.45, 0.50]
+    path = [-0.05, -0.0003, 0.05]
+    boundary = [-0.02, 0.02, 0.07]
+    fig = pp.plot_separation_vs_pitch(
+        pitches, path, boundary, answer_pitch=0.4503, boundary_pitch_m=0.4202
+    )
+    ax = fig.axes[0]
+    lines = _by_label(ax)
+    np.testing.assert_allclose(lines["whole path g(p)"].get_ydata(), [-5, -0.03, 5])
+    np.testing.assert_allclose(lines["at the boundary only"].get_ydata(), [-2, 2, 7])
+    star = lines["smallest pitch 0.450300 m"]
+    diamond = lines["boundary-only pitch 0.420200 m"]
+    assert (star.get_xdata()[0], star.get_ydata()[0]) == (0.4503, 0)
+    assert (diamond.get_xdata()[0], diamond.get_ydata()[0]) == (0.4202, 0)
+    (span,) = [p for p in ax.patches if p.get_label().startswith("clear at the boundary")]
+    x0, x1 = span.get_x(), span.get_x() + span.get_width()
+    assert (x0, x1) == (pytest.approx(0.4202), pytest.approx(0.4503))
+
+
+def test_critical_contact_figure(answer):
+    c = answer.critical
+    fig = pp.plot_critical_contact(answer)
+    overview, zoom = fig.axes[:2]
+    # the disc, diameter 9 m
+    (disc,) = [p for p in overview.patches if isinstance(p, Circle)]
+    assert disc.get_radius() == 4.5
+    # the touching pair highlighted red and blue, at the critical state
+    highlighted = [p for p in overview.patches if isinstance(p, Polygon)]
+    assert len(highlighted) == 2
+    corners = bench_outlines(c.xy)
+    for patch, k, colour in zip(highlighted, c.benches, PAIR_COLOURS, strict=True):
+        np.testing.assert_allclose(patch.get_xy()[:4], corners[k])
+        np.testing.assert_allclose(patch.get_facecolor(), matplotlib.colors.to_rgba(colour))
+    # the contact corner starred in both panels; the zoom is centred on it and says touching
+    for ax in (overview, zoom):
+        (star,) = [ln for ln in ax.get_lines() if ln.get_marker() == "*"]
+        np.testing.assert_allclose(np.ravel(star.get_xydata()), c.contact_point)
+    x0, x1 = zoom.get_xlim()
+    assert (x0 + x1) / 2 == pytest.approx(c.contact_point[0]) and x1 - x0 == pytest.approx(2.0)
+    assert "touching" in zoom.get_title() and "body bench 19" in zoom.get_title()
+    assert f"{answer.pitch_m:.6f}" in overview.get_title()
+
+
+def test_boundary_shortcut_shows_overlap_then_clear():
+    worst = path_clearance(0.435)
+    assert worst.value_m < 0
+    fig = pp.plot_boundary_shortcut(worst)
+    a, b = fig.axes[:2]
+    assert "overlapping" in a.get_title() and f"{worst.head_radius_m:.4f}" in a.get_title()
+    assert "clearance" in b.get_title() and "head 4.5000 m" in b.get_title()
+    c_boundary = clearance_along_path(0.435, [4.5])[0][0]
+    assert c_boundary > 0
+    (star,) = [ln for ln in a.get_lines() if ln.get_marker() == "*"]
+    np.testing.assert_allclose(np.ravel(star.get_xydata()), worst.contact_point)
+    assert not [ln for ln in b.get_lines() if ln.get_marker() == "*"]
+
+
+def test_envelope_from_outside():
+    d = np.array([6.0, 6.5, 7.0, 7.5, 8.0])
+    q = np.array([0.50, 0.47, 0.49, 0.44, 0.45])
+    envelope, where = pp.envelope_from_outside(d, q)
+    np.testing.assert_array_equal(envelope, [0.50, 0.49, 0.49, 0.45, 0.45])
+    np.testing.assert_array_equal(where, [6.0, 7.0, 7.0, 8.0, 8.0])
+    with pytest.raises(ValueError, match="increase"):
+        pp.envelope_from_outside(d[::-1], q)
+
+
+def test_min_pitch_vs_diameter_figure(answer):
+    bd = np.array([8.9, 9.0, 9.1, 9.2])
+    bq = np.array([0.43, 0.42, 0.445, 0.44])
+    fig = pp.plot_min_pitch_vs_diameter(
+        [9.0], [answer], boundary_diameters_m=bd, boundary_pitches_m=bq
+    )
+    ax = fig.axes[0]
+    lines = _by_label(ax)
+    assert lines["min_pitch"].get_ydata().tolist() == [answer.pitch_m]
+    np.testing.assert_array_equal(lines["checking only at the boundary"].get_ydata(), bq)
+    np.testing.assert_array_equal(
+        lines["largest boundary-only pitch further out"].get_ydata(), [0.445, 0.445, 0.445, 0.44]
+    )
+    assert [t.get_text() for t in ax.texts] == ["19"]  # the outer bench touched
+
+
+def test_pitch_state_figure():
+    r = np.linspace(4.5, 5.0, 40)
+    v = clearance_along_path(0.44, r)[0]
+    fig = pp.plot_pitch_state(0.44, 4.6, curve=(r, v))
+    curve_ax, turns, zoom = fig.axes[:3]
+    np.testing.assert_allclose(curve_ax.get_lines()[0].get_ydata(), 100 * v)
+    value, i, j = clearance_along_path(0.44, [4.6], margin_m=0.3)
+    (dot,) = [ln for ln in curve_ax.get_lines() if ln.get_marker() == "o"]
+    assert dot.get_xdata()[0] == 4.6 and dot.get_ydata()[0] == pytest.approx(100 * value[0])
+    assert f"{100 * value[0]:+.2f} cm" in curve_ax.get_title()
+    (benches,) = [c for c in turns.collections if isinstance(c, PolyCollection)]
+    assert len(benches.get_paths()) == CONTEST_DRAGON.n_benches
+    assert any(isinstance(p, Circle) and p.get_radius() == 4.5 for p in turns.patches)
+    names = CONTEST_DRAGON.bench_name
+    assert f"{names(int(i[0]))} and {names(int(j[0]))}" in zoom.get_title()
+
+
+# --- the animation and the widget -----------------------------------------------------------
+
+
+def test_critical_passage_animation(answer):
+    anim = pp.animate_critical_passage(answer, frames=5, from_radius_m=4.7)
+    assert isinstance(anim, CoilInAnimation)
+    html = anim.to_jshtml()
+    assert html.count("data:image/jpeg;base64") == 5  # 4 evenly spaced + the critical moment
+    assert len(html) < 5 * 80_000
+    ax = anim._fig.axes[0]  # after the last frame: the head at the boundary
+    assert "head 4.500 m" in ax.get_title()
+    (dot,) = [ln for ln in ax.get_lines() if ln.get_marker() == "o"]
+    assert dot.get_ydata()[0] == pytest.approx(
+        100 * clearance_along_path(answer.pitch_m, [4.5])[0][0]
+    )
+
+
+def test_critical_passage_stars_one_frame(answer):
+    anim = pp.animate_critical_passage(answer, frames=4, from_radius_m=4.7)
+    view = anim._fig.axes[1]
+    starred = []
+    for k in range(4):
+        anim._func(k)  # draw frame k
+        stars = [ln for ln in view.get_lines() if ln.get_marker() == "*"]
+        if stars:
+            starred.append(k)
+            np.testing.assert_allclose(
+                np.ravel(stars[0].get_xydata()), answer.critical.contact_point
+            )
+            assert "touching" in view.get_title()
+    assert len(starred) == 1
+
+
+def test_pitch_explorer_builds_and_redraws():
+    pytest.importorskip("ipywidgets")
+    explorer = pp.pitch_explorer(pitch=0.44, radius_span_m=0.5, radius_step_m=0.05)
+    pitch, radius = explorer.kwargs_widgets
+    assert (pitch.min, pitch.max, pitch.value) == (0.40, 0.55, 0.44)
+    assert (radius.min, radius.max, radius.value) == (4.5, 5.0, 4.5)
+    assert pitch.description == "pitch (m)"
+    radius.value = 4.6  # redraws: no error
+    assert explorer.kwargs == {"pitch": 0.44, "head_radius": 4.6}
