@@ -41,7 +41,7 @@ def _arc(theta: float) -> float:
 
 
 def _theta_at(sigma: float) -> float:
-    return fsolve(lambda th: _arc(th[0]) - sigma, [math.sqrt(2 * sigma / B)], xtol=1e-13)[0]
+    return fsolve(lambda th: _arc(th[0]) - sigma, [math.sqrt(2 * sigma / B)], xtol=1e-12)[0]
 
 
 def point_and_tangent(s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -78,7 +78,7 @@ def naive_table() -> tuple[np.ndarray, np.ndarray]:
             def chord(x, ahead=ahead, d=d):
                 return np.linalg.norm(point_and_tangent(x[0])[0] - ahead) - d
 
-            s.append(fsolve(chord, [s[-1] - d], xtol=1e-13)[0])
+            s.append(fsolve(chord, [s[-1] - d], xtol=1e-12)[0])
             p, tan = point_and_tangent(s[-1])
             pts.append(p)
             tans.append(tan)

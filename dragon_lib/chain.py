@@ -286,7 +286,7 @@ def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.nda
         single = np.zeros(qa.shape, dtype=bool)
         for on, step in (
             (qa <= 0, lambda qq, d=d: _newton_steps(theta_a - qq, b, d, _FAST_NEWTON_STEPS)),
-            (qa >= 2 * phi, lambda qq, d=d: _newton_steps_inward(theta_a + qq - 2 * phi, b, d, 3)),
+            (qa >= 2 * phi, lambda qq, d=d: _newton_steps_inward(theta_a + qq - 2 * phi, b, d, 2)),
         ):
             if on.any():
                 delta = step(qa[on])

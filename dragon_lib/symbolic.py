@@ -75,8 +75,10 @@ def spiral_expressions() -> SimpleNamespace:
     # d/dt F(theta1(t), theta2(t)) = 0  =>  theta2' / theta1' = -F_1 / F_2.
     # The same constraint seen from the outer handle (the coil-out spiral is travelled
     # outwards, so there the handle behind is the inner one, at theta1 - delta).
-    F_inward = sp.expand(F.subs(theta1, theta1 - delta), trig=False)
-    dF_inward_ddelta = sp.diff(F_inward, delta)
+    F_inward = F.subs(theta1, theta1 - delta)
+    dF_inward_ddelta = sp.diff(F_inward, delta).subs(
+        sp.sin(delta / 2) * sp.cos(delta / 2), sp.sin(delta) / 2
+    )
 
     G = chord2 - d**2
     dtheta2_dtheta1 = sp.simplify(-sp.diff(G, theta1) / sp.diff(G, theta2))
