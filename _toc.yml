@@ -11,3 +11,5 @@ chapters:
   - file: book/05_collision
   - file: book/06_min_pitch
   - file: book/07_limit_cycle
+  - file: book/08_u_turn
+  - file: book/09_head_speed

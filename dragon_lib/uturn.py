@@ -70,6 +70,41 @@ def _state(path: UTurnPath, s_head: np.ndarray, dragon: Dragon, head_speed: floa
     return q, xy, rates
 
 
+class _Continuity:
+    """Watches a scan of the head's position for a handle that leaps along the path.
+
+    Each handle sits at the nearest point one spacing behind the handle ahead. When the
+    S-curve is too tight for a bench (arc 2 narrower than the head bench, say), a nearer
+    point appears and the handle behind leaps to it: no continuous motion follows the
+    head. Between two samples ``h`` apart a handle moving continuously advances by about
+    its speed ratio times ``h``; three times that (plus 1e-9 m) counts as a leap.
+    """
+
+    def __init__(self, path: UTurnPath, step_m: float):
+        self.path, self.step, self.last = path, step_m, None
+
+    def check(self, s_head: np.ndarray, q: np.ndarray, ratios: np.ndarray) -> None:
+        arc = self.path.arc_length(q)
+        if self.last is not None:
+            s_head = np.r_[self.last[0], s_head]
+            arc, ratios = np.vstack([self.last[1], arc]), np.vstack([self.last[2], ratios])
+        self.last = (s_head[-1], arc[-1], ratios[-1])
+        move = np.diff(arc, axis=0)
+        allowed = 3 * self.step * np.maximum(ratios[1:], ratios[:-1]) + 1e-9
+        bad = np.argwhere((np.abs(move) > allowed) | (move < -1e-9))
+        if bad.size:
+            k, h = (int(v) for v in bad[0])
+            r1, r2 = self.path.radii
+            raise ValueError(
+                f"turn_radius = {self.path.turn_radius_m!r} m and ratio = {self.path.ratio!r} "
+                f"are invalid for this dragon: the chain cannot follow the S-curve "
+                f"continuously. Handle {h} leaps {move[k, h]:.3g} m along the path while the "
+                f"head moves {self.step:g} m (head at {s_head[k]:.6g} m). The arcs "
+                f"(radii {r1:.4g} m, {r2:.4g} m) are too tight for the benches; valid: a "
+                "larger turn_radius or a ratio closer to 1"
+            )
+
+
 def u_turn(
     times: np.ndarray | float,
     pitch: float = 1.7,
@@ -111,6 +146,14 @@ def u_turn(
         For a non-positive or non-finite pitch, ratio, radius or head speed, a NaN or
         infinite time, or a time so early that the head is past the coil-in spiral's
         centre or the tail beyond turn ``MAX_TURNS``.
+
+    Notes
+    -----
+    Each moment is solved on its own: every handle at the nearest point one spacing
+    behind the handle ahead. If the S-curve is too tight for the benches (for the
+    contest's dragon: an entry radius below about 4.27 m, or a ratio above about 2.15),
+    that nearest point jumps at some moments and the motion is not continuous;
+    :func:`max_head_speed` and :func:`u_turn_clearance` detect this and raise.
 
     Examples
     --------
@@ -232,6 +275,14 @@ def max_head_speed(
         ``.speed_m_s`` (to about 1e-12 relative), the handle and moment of the peak, and the
         scan.
 
+    Raises
+    ------
+    ValueError
+        For a non-positive limit or step, a start outside the path, or an S-curve too
+        tight for the dragon: if a handle leaps along the path between two samples (the
+        nearest point behind the handle ahead jumps), no continuous motion exists and no
+        head speed is safe.
+
     Notes
     -----
     The ratio of each handle's speed to the head's is a function of the head's position
@@ -253,10 +304,12 @@ def max_head_speed(
     end_q = 2 * path.turn_angle
     arcs, best, which = [], [], []
     lo = start_arc_m
+    continuity = _Continuity(path, scan_step_m)
     while True:
         s = lo + scan_step_m * np.arange(_BLOCK)
         q, _, rates = _state(path, s, dragon, 1.0)
         ratios = np.abs(rates)
+        continuity.check(s, q, ratios)
         out = np.flatnonzero(q[:, -1] >= end_q)
         n = int(out[0]) + 1 if out.size else s.size
         k = np.argmax(ratios[:n], axis=1)
@@ -366,6 +419,12 @@ def u_turn_clearance(
     0.5 m is measured (:func:`dragon_lib.collision.min_separation`). Between two samples a
     pair's clearance changes by at most the step times twice the fastest corner speed, so
     ``lower_bound_m > 0`` proves the benches stay apart throughout.
+
+    Raises
+    ------
+    ValueError
+        For an S-curve too tight for the dragon (a handle leaps along the path between
+        two samples: no continuous motion exists), or a non-positive step.
     """
     from .collision import bench_boxes, min_separation
 
@@ -377,9 +436,11 @@ def u_turn_clearance(
     lower = math.inf
     previous = None
     lo = float(start_arc_m)
+    continuity = _Continuity(path, scan_step_m)
     while True:
         s = lo + scan_step_m * np.arange(_BLOCK // 4)
         q, xy, rates = _state(path, s, dragon, 1.0)
+        continuity.check(s, q, np.abs(rates))
         g, i, j = min_separation(bench_boxes(xy, dragon), 0.5)
         v = rates[..., None] * path.tangent(q)
         centre = 0.5 * np.linalg.norm(v[:, :-1] + v[:, 1:], axis=-1)

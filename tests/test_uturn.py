@@ -206,6 +206,9 @@ def test_no_benches_overlap_during_the_u_turn():
         (lambda: max_head_speed(limit=-2), "limit"),
         (lambda: max_head_speed(start_arc_m=50.0), "start_arc_m"),
         (lambda: UTurnPath(turn_radius_m=float("inf")), "turn_radius_m"),
+        (lambda: max_head_speed(turn_radius=3.0), "cannot follow the S-curve"),
+        (lambda: max_head_speed(ratio=3.0, start_arc_m=0.0), "cannot follow the S-curve"),
+        (lambda: u_turn_clearance(ratio=2.4, start_arc_m=0.0), "cannot follow the S-curve"),
     ],
 )
 def test_bad_input(call, word):

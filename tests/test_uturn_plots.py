@@ -1,0 +1,259 @@
+"""The figures, animation and widget of chapter "The U-turn" (dragon_lib.uturn_plots):
+they draw the computed values, where they should."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.collections import PolyCollection  # noqa: E402
+
+from dragon_lib import CONTEST_DRAGON  # noqa: E402
+from dragon_lib import uturn_plots as up  # noqa: E402
+from dragon_lib.collision import bench_boxes, bench_outlines, min_separation  # noqa: E402
+from dragon_lib.collision_plots import PAIR_COLOURS  # noqa: E402
+from dragon_lib.paths import UTurnPath  # noqa: E402
+from dragon_lib.plotting import HEAD_COLOUR, CoilInAnimation  # noqa: E402
+from dragon_lib.uturn import UTurnClearance, max_head_speed, u_turn  # noqa: E402
+
+pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
+
+
+def _by_gid(ax):
+    return {ln.get_gid(): ln for ln in ax.get_lines() if ln.get_gid()}
+
+
+def _by_label(ax):
+    return {ln.get_label(): ln for ln in ax.get_lines()}
+
+
+# --- the construction ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("ratio", "radius"), [(2.0, 4.5), (0.7, 3.8)])
+def test_construction_draws_the_arcs_about_their_centres(ratio, radius):
+    path = UTurnPath(1.7, radius, ratio)
+    fig = up.plot_construction(path)
+    ax = fig.axes[0]
+    lines = _by_gid(ax)
+    pts = path.points
+    r1, r2 = path.radii
+    for name in ("A", "B", "T", "C1", "C2"):  # each point marked where it is
+        np.testing.assert_allclose(np.ravel(lines[name].get_xydata()), pts[name], atol=1e-12)
+    arc1, arc2 = lines["arc 1"].get_xydata(), lines["arc 2"].get_xydata()
+    np.testing.assert_allclose(np.linalg.norm(arc1 - pts["C1"], axis=1), r1, atol=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(arc2 - pts["C2"], axis=1), r2, atol=1e-9)
+    np.testing.assert_allclose(arc1[[0, -1]], [pts["A"], pts["T"]], atol=1e-9)
+    np.testing.assert_allclose(arc2[[0, -1]], [pts["T"], pts["B"]], atol=1e-9)
+    # the spirals: coil-in ends at A, coil-out starts at B and is the coil-in turned by pi
+    coil_in, coil_out = lines["coil-in"].get_xydata(), lines["coil-out"].get_xydata()
+    np.testing.assert_allclose(coil_in[-1], pts["A"], atol=1e-9)
+    np.testing.assert_allclose(coil_out[0], pts["B"], atol=1e-9)
+    np.testing.assert_allclose(coil_out, -coil_in[::-1], atol=1e-9)
+    b = 1.7 / (2 * np.pi)
+    theta = np.unwrap(np.arctan2(coil_in[:, 1], coil_in[:, 0]))
+    np.testing.assert_allclose(np.hypot(*coil_in.T), b * np.abs(theta - theta[-1] + path.theta_a))
+    # one arrowhead per piece, pointing along the path's direction of travel
+    arrows = [
+        t for t in ax.texts if getattr(t, "arrow_patch", None) is not None and not t.get_text()
+    ]
+    assert len(arrows) == 4
+    for arrow in arrows:
+        head, tail = np.array(arrow.xy), np.array(arrow.xyann)
+        q = _nearest_q(path, 0.5 * (head + tail))
+        direction = (head - tail) / np.linalg.norm(head - tail)
+        assert direction @ path.tangent(np.array(q)) > 0.99
+    assert f"r$_1$ = {r1:.3f} m" in ax.get_title() and f"{path.length:.3f} m" in ax.get_title()
+    space = [p for p in ax.patches if p.get_label().startswith("U-turn space")]
+    assert space and space[0].get_radius() == 4.5
+
+
+def _nearest_q(path, point):
+    q = np.linspace(-2 * np.pi, 2 * path.turn_angle + 2 * np.pi, 200_001)
+    return q[np.argmin(np.linalg.norm(path.position(q) - point, axis=1))]
+
+
+def test_construction_with_the_dragon_draws_its_benches():
+    motion = u_turn([7.0])
+    fig = up.plot_construction(motion.path, motion=motion)
+    (benches,) = [c for c in fig.axes[0].collections if c.get_gid() == "benches"]
+    np.testing.assert_allclose(
+        np.array([p.vertices[:4] for p in benches.get_paths()]), bench_outlines(motion.xy[0])
+    )
+
+
+def test_ratio_family_lengths_are_flat():
+    fig = up.plot_ratio_family((0.5, 2.0), k_range=(0.3, 5.0))
+    ax, ax_len = fig.axes
+    lines = _by_label(ax)
+    for k in (0.5, 2.0):
+        xy = lines[f"k = {k:g}"].get_xydata()
+        path = UTurnPath(ratio=k)
+        np.testing.assert_allclose(xy[[0, -1]], [path.points["A"], path.points["B"]], atol=1e-9)
+    lengths = _by_label(ax_len)
+    total = lengths["S-curve"].get_ydata()
+    np.testing.assert_allclose(total, UTurnPath().length, rtol=1e-13)
+    k = lengths["arc 1"].get_xdata()
+    arc1 = np.array([UTurnPath(ratio=x).arc_lengths[0] for x in k])
+    np.testing.assert_allclose(lengths["arc 1"].get_ydata(), arc1)
+    np.testing.assert_allclose(lengths["arc 1"].get_ydata() + lengths["arc 2"].get_ydata(), total)
+    assert k[0] == pytest.approx(0.3) and k[-1] == pytest.approx(5.0)
+
+
+# --- entering deeper --------------------------------------------------------------------------
+
+
+def test_sampled_separation_matches_a_direct_computation():
+    sep = up.sampled_separation(4.0, before_m=2.0, after_m=20.0, step_m=0.5)
+    path = UTurnPath(turn_radius_m=4.0)
+    s = np.arange(-2.0, path.length + 20.0 + 0.25, 0.5)
+    m = u_turn(s, turn_radius=4.0)
+    g, i, j = min_separation(bench_boxes(m.xy), 0.5)
+    k = int(np.argmin(g))
+    assert sep.value_m == g[k] and sep.head_arc_m == s[k] and sep.benches == (i[k], j[k])
+    assert sep.window_m == (s[0], s[-1]) and sep.step_m == 0.5
+
+
+def test_chain_jump_at_a_tight_turn_and_not_at_the_contest():
+    assert up.chain_jump(4.5) is None
+    jump = up.chain_jump(4.2)
+    assert jump.handle == 1  # the head bench's rear handle
+    (s0, s1), (a0, a1) = jump.head_arc_m, jump.handle_arc_m
+    assert s1 - s0 == pytest.approx(0.002)
+    assert a1 - a0 > 0.5  # a leap of more than half a metre in 2 mm of the head's travel
+    # the two states are genuine: the rear handle on the path, a spacing behind the head
+    path = UTurnPath(turn_radius_m=4.2)
+    m = u_turn([s0, s1], turn_radius=4.2, dragon=up.HEAD_BENCH)
+    np.testing.assert_allclose(path.arc_length(m.theta[:, 1]), [a0, a1])
+    np.testing.assert_allclose(np.linalg.norm(m.xy[:, 0] - m.xy[:, 1], axis=1), 2.86, atol=1e-9)
+
+
+def test_chain_break_radius_brackets_the_change():
+    lo, hi = up.chain_break_radius(4.2, 4.3, tol_m=5e-3)
+    assert 0 < hi - lo <= 5e-3
+    assert up.chain_jump(lo) is not None and up.chain_jump(hi) is None
+    with pytest.raises(ValueError, match="valid: the chain jumps at lo"):
+        up.chain_break_radius(4.4, 4.5)
+
+
+def test_head_peak_ratios_are_the_front_of_the_dragon():
+    (ratio,) = up.head_peak_ratios([4.5])
+    # the first three handles of the whole dragon, sampled densely, never exceed it
+    s = np.arange(-4.5, 30.0, 0.01)
+    m = u_turn(s)
+    assert m.speed[:, :3].max() <= ratio + 1e-9
+    assert m.speed[:, :3].max() > ratio - 1e-3
+    assert ratio < max_head_speed().peak_ratio  # body benches further back peak higher
+
+
+def test_deeper_entry_figure_plots_what_it_is_given():
+    radii = [3.5, 4.5]
+    seps = [up.sampled_separation(r, before_m=0.0, after_m=5.0, step_m=1.0) for r in radii]
+    certified = UTurnClearance(0.28, 30.0, (0, 16), 0.17, (-100.0, 383.0))
+    fig = up.plot_deeper_entry(
+        seps,
+        radii,
+        break_bracket=(4.26, 4.27),
+        head_peaks=([4.3, 4.5], [2.0, 1.5]),
+        dragon_peaks=([4.5], [1.6]),
+        certified=[(4.5, certified)],
+    )
+    ax_l, ax_s, ax_v = fig.axes
+    length = _by_label(ax_l)["S-curve length"]
+    x = length.get_xdata()
+    np.testing.assert_allclose(length.get_ydata(), [UTurnPath(turn_radius_m=r).length for r in x])
+    sampled = _by_label(ax_s)["sampled"]
+    np.testing.assert_allclose(sampled.get_ydata(), [100 * s.value_m for s in seps])
+    bars = [ln for ln in ax_s.get_lines() if len(ln.get_xdata()) == 2]
+    bars = [ln for ln in bars if np.ptp(ln.get_xdata()) == 0]
+    assert any(np.allclose(ln.get_ydata(), [17.0, 28.0]) for ln in bars)  # lower bound to value, cm
+    np.testing.assert_allclose(_by_label(ax_v)["head bench"].get_ydata(), [2.0, 1.5])
+    np.testing.assert_allclose(_by_label(ax_v)["whole dragon"].get_ydata(), [1.6])
+    assert ax_v.get_yscale() == "log"
+    for ax in (ax_l, ax_s, ax_v):  # the broken range is shaded up to the bracket's top
+        (span,) = [p for p in ax.patches if p.get_label() == "no continuous motion"]
+        assert span.get_x() + span.get_width() == pytest.approx(4.27)
+
+
+def test_chain_break_figure():
+    fig = up.plot_chain_break(4.2, compare=(4.5,))
+    ax, view = fig.axes
+    lines = _by_label(ax)
+    assert set(lines) >= {"R = 4.5 m", "R = 4.2 m"}
+    jump = up.chain_jump(4.2)
+    (reach,) = [p for p in view.patches if p.get_gid() == "reach"]
+    m = u_turn([jump.head_arc_m[1]], turn_radius=4.2, dragon=up.HEAD_BENCH)
+    np.testing.assert_allclose(reach.center, m.xy[0, 0])
+    assert reach.get_radius() == pytest.approx(2.86)
+    assert f"{jump.handle_arc_m[1] - jump.handle_arc_m[0]:.2f} m" in view.get_title()
+    with pytest.raises(ValueError, match="where the chain jumps"):
+        up.plot_chain_break(4.5)
+
+
+# --- the dragon in the U-turn -------------------------------------------------------------
+
+
+def test_u_turn_moment_title_reports_the_state():
+    fig = up.plot_u_turn_moment(2.0, 4.5, 30.0)
+    ax = fig.axes[0]
+    m = u_turn([30.0])
+    g, i, j = min_separation(bench_boxes(m.xy), 0.5)
+    title = ax.get_title()
+    assert f"benches {i[0]} and {j[0]}, {100 * g[0]:.1f} cm apart" in title
+    fastest = int(np.argmax(m.speed[0]))
+    assert f"{CONTEST_DRAGON.handle_names()[fastest]}, {m.speed[0, fastest]:.3f} m/s" in title
+    assert "t = 30 s" in title
+
+
+def test_closest_approach_colours_the_pair():
+    c = UTurnClearance(0.279, 30.15, (0, 16), 0.17, (-100.0, 383.0))
+    fig = up.plot_closest_approach(c)
+    ax, zoom = fig.axes
+    m = u_turn([30.15])
+    corners = bench_outlines(m.xy[0])
+    pair = [
+        col
+        for col in ax.collections
+        if isinstance(col, PolyCollection) and len(col.get_paths()) == 2
+    ]
+    (pair,) = pair
+    np.testing.assert_allclose(
+        np.array([p.vertices[:4] for p in pair.get_paths()]), corners[[0, 16]]
+    )
+    np.testing.assert_allclose(
+        pair.get_facecolors()[:, :3], [matplotlib.colors.to_rgb(c) for c in PAIR_COLOURS]
+    )
+    assert "head bench and body bench 16" in zoom.get_title()
+
+
+def test_animation_has_its_frames():
+    times = [-5.0, 0.0, 7.0, 20.0]
+    anim = up.animate_u_turn(times, dpi=40, figsize_in=3.0)
+    assert isinstance(anim, CoilInAnimation)
+    html = anim.to_jshtml()
+    assert html.count("data:image/jpeg;base64") == len(times)
+    ax = anim._fig.axes[0]
+    m = u_turn(times)
+    for k, t in enumerate(times):
+        anim._func(k)
+        assert ax.get_title() == f"The U-turn: t = {t:.1f} s"
+        (benches,) = [c for c in ax.collections if isinstance(c, PolyCollection)]
+        np.testing.assert_allclose(
+            np.array([p.vertices[:4] for p in benches.get_paths()]), bench_outlines(m.xy[k])
+        )
+        trail = [ln for ln in ax.get_lines() if ln.get_color() == HEAD_COLOUR][0]
+        np.testing.assert_allclose(trail.get_xydata()[-1], m.xy[k, 0], atol=1e-9)
+
+
+def test_explorer_builds_and_redraws():
+    pytest.importorskip("ipywidgets")
+    explorer = up.u_turn_explorer(t_s=5.0)
+    ratio, radius, t = explorer.kwargs_widgets
+    assert (ratio.min, ratio.max, ratio.value) == (0.5, 4.0, 2.0)
+    assert (radius.min, radius.max, radius.value) == (3.0, 6.0, 4.5)
+    assert (t.min, t.max, t.value) == (-30.0, 80.0, 5.0)
+    assert ratio.description.startswith("ratio k")
+    radius.value = 5.0  # redraws: no error
+    ratio.value = 1.0
+    assert explorer.kwargs == {"ratio": 1.0, "turn_radius": 5.0, "t_s": 5.0}
