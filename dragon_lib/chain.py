@@ -242,25 +242,34 @@ def _path_newton(path, ahead, x, d, lo=None, hi=None, steps=_NEWTON_MAX_ITER, to
 
 
 def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Path parameters and positions of all handles on a general path (the U-turn's).
+    """Path parameters and positions of all handles on the U-turn's path.
 
     Handle ``i + 1`` is the nearest point behind handle ``i`` along ``path`` (smaller path
-    parameter ``q``) at the straight-line distance ``spacings_m[i]``. For each handle, all
-    moments at once: a first guess one spacing of arc length behind, and three Newton steps
-    on the distance (nearly linear in arc length). A result is accepted if the spacing is
-    right and the arc to it is less than 1.6 spacings (so it is the nearest root: no path
-    here bends tighter than that allows). Rows that fail are solved again safely: march
-    back by half spacings until the chord is long enough (a chord is never longer than
-    its arc, so the first crossing is then bracketed), then Newton kept inside the
-    bracket. Benches that straddle a junction of the path's pieces are solved like any
-    other. Every spacing is checked afterwards from the positions.
+    parameter ``q``) at the straight-line distance ``spacings_m[i]``. All moments are
+    solved at once, handle by handle:
+
+    * a bench with both handles on one piece is solved there: on the coil-in spiral by
+      its chain solver, on the coil-out spiral by the same looking inwards, on an arc
+      exactly (a chord ``d`` of a circle of radius ``r`` spans ``2 asin(d / 2r)``);
+    * a bench across a junction by Newton's method on the distance, from a guess one
+      spacing of arc behind. It is accepted if the spacing is right and the arc to it
+      is less than 1.6 spacings (so it is the nearest root); otherwise it is solved
+      again safely: march back by half spacings until the chord is long enough (a chord
+      is never longer than its arc, so the first crossing is bracketed), then Newton
+      kept inside the bracket;
+    * once a handle is on the coil-in spiral, every handle behind it is too: the rest of
+      such rows goes to :func:`spiral_chain` in one call (when the spacings behind are
+      all alike, as for every dragon of body benches).
+
+    Every spacing is checked afterwards from the positions.
 
     Parameters
     ----------
     q_head : numpy.ndarray, shape (n,)
         The head's path parameter at each moment.
     path : UTurnPath
-        Any object with ``_frame(q) -> (xy, unit tangent, ds/dq)`` and ``arc_length(q)``.
+        The path (``_frame(q) -> (xy, unit tangent, ds/dq)``, ``arc_length(q)``, the
+        spirals' ``theta_a`` and coefficient).
     spacings_m : numpy.ndarray, shape (n_benches,)
         Handle spacing of each bench, head first, m.
 
@@ -271,15 +280,51 @@ def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.nda
     """
     q_head = np.asarray(q_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
-    q = np.empty((q_head.size, spacings_m.size + 1))
+    nb = spacings_m.size
+    q = np.empty((q_head.size, nb + 1))
+    xy = np.empty(q.shape + (2,))
+    b, theta_a = path.spiral.b, path.theta_a
+    inward = q_head <= 0  # the whole dragon on the coil-in spiral
+    if inward.any():
+        theta, xy[inward] = spiral_chain(theta_a - q_head[inward], b, spacings_m)
+        q[inward] = theta_a - theta
+    rows = np.flatnonzero(~inward)
+    if rows.size:
+        uniform = nb > 1 and bool(np.all(spacings_m[1:] == spacings_m[1]))
+        entry = _path_chain_rows(q_head[rows], path, spacings_m, q, xy, rows, uniform)
+        handed = entry < nb  # rows whose handle `entry` is on the coil-in spiral
+        if handed.any():
+            r, e = rows[handed], entry[handed]
+            e_min = int(e.min())
+            theta, chain_xy = spiral_chain(theta_a - q[r, e], b, np.full(nb - e_min, spacings_m[1]))
+            handle = e[:, None] + np.arange(1, nb - e_min + 1)[None, :]
+            keep = handle <= nb
+            row_index = np.broadcast_to(r[:, None], handle.shape)[keep]
+            q[row_index, handle[keep]] = theta_a - theta[:, 1:][keep]
+            xy[row_index, handle[keep]] = chain_xy[:, 1:][keep]
+    error = _spacing_error(xy, spacings_m)
+    if np.any(error > 0):
+        raise RuntimeError(f"path_chain: a handle spacing is off by {error.max():.3g} m")
+    return q, xy
+
+
+def _path_chain_rows(q_head, path, spacings_m, q_out, xy_out, rows, hand_off: bool):
+    """The handle-by-handle solve for the moments ``rows`` (written into ``q_out``,
+    ``xy_out``). With ``hand_off``, a row stops at its first handle on the coil-in spiral
+    (from handle 1 on); returns that handle's index per row (``n_benches`` if none)."""
+    nb = spacings_m.size
+    q = np.empty((q_head.size, nb + 1))
     xy = np.empty(q.shape + (2,))
     q[:, 0] = q_head
-    xy[:, 0], _, ds_dq = path._frame(q_head)
+    xy[:, 0], _, ds_all = path._frame(q_head)
+    entry = np.full(q_head.size, nb)
+    act = np.arange(q_head.size)  # rows still being solved
+    ds_dq = ds_all
     b, theta_a = path.spiral.b, path.theta_a
     r1, r2 = path.radii
     phi = path.turn_angle
     for i, d in enumerate(spacings_m):
-        ahead, qa = xy[:, i], q[:, i]
+        ahead, qa = xy[act, i], q[act, i]
         x = qa - d / ds_dq  # first guess: one spacing of arc behind
         # Rows whose bench lies on one piece: the coil-in spiral (its chain solver), the
         # coil-out spiral (the same, looking inwards) or an arc (exact).
@@ -313,11 +358,16 @@ def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.nda
                 k = polish[bad]
                 xs[bad], (ps[bad], _, dss[bad]) = _bracketed(path, ahead[k], qa[k], d, ds_dq[k])
             x[polish], p[polish], ds_new[polish] = xs, ps, dss
-        q[:, i + 1], xy[:, i + 1], ds_dq = x, p, ds_new
-    error = _spacing_error(xy, spacings_m)
-    if np.any(error > 0):
-        raise RuntimeError(f"path_chain: a handle spacing is off by {error.max():.3g} m")
-    return q, xy
+        q[act, i + 1], xy[act, i + 1], ds_dq = x, p, ds_new
+        if hand_off:
+            done = x <= 0
+            if done.any():
+                entry[act[done]] = i + 1
+                act, ds_dq = act[~done], ds_dq[~done]
+                if act.size == 0:
+                    break
+    q_out[rows], xy_out[rows] = q, xy
+    return entry
 
 
 def _bracketed(path, ahead, q_ahead, d, ds_dq):
