@@ -284,17 +284,23 @@ def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.nda
     q = np.empty((q_head.size, nb + 1))
     xy = np.empty(q.shape + (2,))
     b, theta_a = path.spiral.b, path.theta_a
+    uniform = nb > 1 and bool(np.all(spacings_m[1:] == spacings_m[1]))
     inward = q_head <= 0  # the whole dragon on the coil-in spiral
+    entry = np.full(q_head.size, nb)
     if inward.any():
-        theta, xy[inward] = spiral_chain(theta_a - q_head[inward], b, spacings_m)
-        q[inward] = theta_a - theta
+        head_only = 1 if uniform else nb  # the head bench, then with the others (below)
+        theta, xy[inward, : head_only + 1] = spiral_chain(
+            theta_a - q_head[inward], b, spacings_m[:head_only]
+        )
+        q[inward, : head_only + 1] = theta_a - theta
+        entry[inward] = head_only
     rows = np.flatnonzero(~inward)
     if rows.size:
-        uniform = nb > 1 and bool(np.all(spacings_m[1:] == spacings_m[1]))
-        entry = _path_chain_rows(q_head[rows], path, spacings_m, q, xy, rows, uniform)
-        handed = entry < nb  # rows whose handle `entry` is on the coil-in spiral
-        if handed.any():
-            r, e = rows[handed], entry[handed]
+        entry[rows] = _path_chain_rows(q_head[rows], path, spacings_m, q, xy, rows, uniform)
+    handed = np.flatnonzero(entry < nb)  # rows whose handle `entry` is on the coil-in spiral
+    if handed.size:
+        if True:
+            r, e = handed, entry[handed]
             e_min = int(e.min())
             theta, chain_xy = spiral_chain(theta_a - q[r, e], b, np.full(nb - e_min, spacings_m[1]))
             handle = e[:, None] + np.arange(1, nb - e_min + 1)[None, :]
