@@ -15,8 +15,10 @@ Two things about the model as printed, both shown in chapter "The paper's limit 
 
 * With :math:`b > 0` and :math:`r_0 > r_c`, eq. (25) makes :math:`r` *grow*: the spiral
   coils out, away from the disc. Reading ``"inward"`` reverses the sign,
-  :math:`dr/d\theta = -(b - \lambda\operatorname{sech}^2(\alpha(r - r_c)))`, which is what
-  the text describes (coiling in, slowing near :math:`r_c`).
+  :math:`dr/d\theta = -(b - \lambda\operatorname{sech}^2(\alpha(r - r_c)))`: the spiral
+  coils in from :math:`r_0` and slows near :math:`r_c`, as the contest's dragon does. (Parts
+  of the paper's wording describe the mirror image instead, a spiral growing outwards
+  from inside :math:`r_c`; the chapter shows both lead to the same verdict.)
 * Both branches of the printed bisection set :math:`b_\text{high} = b_\text{mid}`, so it
   can only move down, to :math:`b_\text{low}`. Rule ``"corrected"`` raises
   :math:`b_\text{low}` when the final radius is still outside :math:`r_c` (the spiral

@@ -29,8 +29,8 @@ rate, :math:`J` the quarter turn; rates per metre of :math:`\sigma`). While benc
 points and :math:`q` the nearest point of :math:`B`. :math:`v_B - v_A` is affine in
 :math:`q`, so its length over the rectangle :math:`B` is largest at a corner:
 
-.. math:: \Bigl|\frac{dc}{d\sigma}\Bigr| \le L = \min\Bigl(\max_{q \in \text{corners}(B)},
-          \max_{q \in \text{corners}(A)}\Bigr) \bigl|(v_B - v_A)(q)\bigr| .
+.. math:: \Bigl|\frac{dc}{d\sigma}\Bigr| \le L = \min\Bigl(\max_{q \in \text{corners}(B)} |w(q)|,\;
+          \max_{q \in \text{corners}(A)} |w(q)|\Bigr), \qquad w = v_B - v_A .
 
 Benches side by side on neighbouring turns move almost as one rigid coil, so :math:`L`
 is small (about 0.1 for the contest's critical pair, against 2.5 for the sum of the
@@ -39,13 +39,13 @@ corner speeds). Where two samples :math:`h` apart have separations :math:`c_0, c
 :math:`(c_0 + c_1 - L h)/2`. Steps where this bound does not clear the smallest
 separation seen so far (less :data:`_TOL_M`; and zero, while that is positive) are
 halved, a branch and bound, down to :data:`_MIN_WIDTH_M`; what remains is polished by
-bounded Brent minimisation. A positive result is therefore a proof that no two benches
-touch anywhere on the path, up to the rate bound, which is taken at the ends of each
-step with a 25 % margin for its change within the step (steps are at most 0.5 m, and
-the velocities change over metres).
+bounded Brent minimisation. A positive result is therefore a certified check that no two
+benches touch anywhere on the path, up to the rate bound, which is taken at the ends of
+each step with a 25 % margin for its change within the step (steps are at most 0.5 m,
+and the velocities change over metres).
 
-**The root.** :func:`min_pitch` walks the pitch up in steps of 5 cm until the path is
-feasible, finds the root of the separation of the pair that is critical there (a
+**The root.** :func:`min_pitch` walks the pitch up in steps of ``scan_step_m`` until the
+path is feasible, finds the root of the separation of the pair that is critical there (a
 continuous function of the pitch, minimised over the positions near its valley) with
 ``brentq``, and then checks the whole path again at the root: feasible just above it,
 the critical pair overlapping just below.

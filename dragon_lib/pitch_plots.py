@@ -555,7 +555,7 @@ def plot_min_pitch_vs_diameter(
     matplotlib.figure.Figure
         The boundary-only pitch (line ``"checking only at the boundary"``), its envelope
         from the outside (``"largest boundary-only pitch further out"``) and the smallest
-        pitch (dots ``"min_pitch"``, labelled with the outer bench of the critical
+        pitch (dots ``"smallest pitch, whole path"``, labelled with the outer bench of the critical
         contact), m, against the diameter, m.
 
     Notes
@@ -579,7 +579,7 @@ def plot_min_pitch_vs_diameter(
         alpha=0.6,
         label="largest boundary-only pitch further out",
     )
-    ax.plot(d, pitch, "o", color="#2e6fb7", ms=6, zorder=5, label="min_pitch")
+    ax.plot(d, pitch, "o", color="#2e6fb7", ms=6, zorder=5, label="smallest pitch, whole path")
     for x, y, m in zip(d, pitch, results, strict=True):
         j = m.critical.benches[-1]
         ax.annotate(f"{j}", (x, y), (3, 6), textcoords="offset points", fontsize=8, color="0.2")
@@ -802,7 +802,8 @@ def animate_critical_passage(
     CoilInAnimation
         Left: the clearance against the head's radius, a dot at the frame's moment.
         Right: :func:`dragon_lib.collision_plots.plot_contact` of the closest pair, the
-        window centred on the head bench. The figure is closed.
+        window centred on the head bench, its title on two lines (time and pair, then
+        the clearance). The figure is closed.
 
     Notes
     -----
@@ -845,6 +846,8 @@ def animate_critical_passage(
                 ax=view,
             )
             view.get_legend().remove()
+            # the time and the pair on one line, the clearance on the next: fits the panel
+            view.set_title(view.get_title().replace(", ", "\n", 1), fontsize=9.5)
         return ()
 
     draw(0)

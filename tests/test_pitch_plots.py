@@ -177,7 +177,7 @@ def test_min_pitch_vs_diameter_figure(answer):
     )
     ax = fig.axes[0]
     lines = _by_label(ax)
-    assert lines["min_pitch"].get_ydata().tolist() == [answer.pitch_m]
+    assert lines["smallest pitch, whole path"].get_ydata().tolist() == [answer.pitch_m]
     np.testing.assert_array_equal(lines["checking only at the boundary"].get_ydata(), bq)
     np.testing.assert_array_equal(
         lines["largest boundary-only pitch further out"].get_ydata(), [0.445, 0.445, 0.445, 0.44]
@@ -233,6 +233,8 @@ def test_critical_passage_stars_one_frame(answer):
             )
             assert "touching" in view.get_title()
     assert len(starred) == 1
+    title = view.get_title()  # two lines, so that it fits the panel
+    assert title.count("\n") == 1 and title.startswith("t = ")
 
 
 def test_pitch_explorer_builds_and_redraws():
