@@ -349,14 +349,21 @@ def _path_chain_rows(q_head, path, spacings_m, q_out, xy_out, rows, hand_off: bo
             if on.any():
                 x[on] = qa[on] - 2 * np.arcsin(d / (2 * r))
                 single[on] = x[on] >= lo_q
-        p, _, ds_new = path._frame(x)
-        h = np.sqrt(np.sum((p - ahead) ** 2, axis=-1)) - d
+        p, tangent, ds_new = path._frame(x)
+        diff = p - ahead
+        dist = np.sqrt(np.sum(diff * diff, axis=-1))
+        h = dist - d
         # positions carry rounding of about eps * |xy| * theta: accept that, as spiral_chain
         tol = 0.1 * _SPACING_TOL_M * (1.0 + np.abs(ahead).sum(axis=-1))
         polish = np.flatnonzero(~single | ~(np.abs(h) <= tol))
         if polish.size:  # benches across a junction: Newton on the distance
+            k = polish  # its first step from the frame already at hand
+            slope = np.sum(diff[k] * tangent[k], axis=-1) * ds_new[k] / dist[k]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                start = x[k] - h[k] / slope
+            start = np.where(np.isfinite(start) & (start < qa[k]), start, x[k])
             xs, hs, (ps, _, dss) = _path_newton(
-                path, ahead[polish], x[polish], d, steps=6, tol=tol[polish]
+                path, ahead[polish], start, d, steps=6, tol=tol[polish]
             )
             arc = path.arc_length(qa[polish]) - path.arc_length(xs)
             bad = ~(np.abs(hs) <= tol[polish]) | ~(arc > 0) | ~(arc < 1.6 * d)
