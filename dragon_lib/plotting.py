@@ -269,7 +269,12 @@ def _extent(motion: Motion) -> float:
 
 
 def _spiral_xy(motion: Motion) -> np.ndarray:
-    """Points, m, of the spiral from its centre out to the dragon's outermost handle."""
+    """Points, m, of the path: for a spiral from its centre out to the dragon's outermost
+    handle; for the U-turn's path (whose ``theta`` are path parameters, negative on the
+    coil-in spiral) from half a turn behind the tail to half a turn beyond the head."""
+    if hasattr(motion.path, "turn_angle"):  # UTurnPath
+        lo, hi = float(motion.theta.min()) - math.pi, float(motion.theta.max()) + math.pi
+        return motion.path.position(np.linspace(lo, hi, max(2000, int(40 * (hi - lo)))))
     theta_max = float(motion.theta.max()) + math.pi
     return motion.spiral.position(np.linspace(0.0, theta_max, max(2000, int(40 * theta_max))))
 

@@ -221,3 +221,19 @@ def test_widget_slider_covers_0_to_300_seconds():
     table = key_handle_table(coil_in([0]), 0)
     assert "-0.000000" not in table and "head" in table and "tail (rear)" in table
     assert len(table.splitlines()) == 2 + 7
+
+
+def test_plot_dragon_draws_the_u_turn_path_under_the_dragon():
+    """For a U-turn motion the faint path covers the whole dragon, not a spiral from q = 0."""
+    from dragon_lib import u_turn
+
+    motion = u_turn([50.0])
+    fig = plot_dragon(motion)
+    path_line = min(fig.axes[0].lines, key=lambda line: line.get_zorder())
+    xy = np.column_stack(path_line.get_data())
+    # every handle lies on the drawn polyline (to within the chord sag of its sampling)
+    a, b = xy[:-1], xy[1:]
+    p = motion.xy[0][:, None, :]
+    t = np.clip(np.sum((p - a) * (b - a), -1) / np.sum((b - a) ** 2, -1), 0, 1)
+    gaps = np.linalg.norm(p - (a + t[..., None] * (b - a)), axis=-1).min(axis=1)
+    assert gaps.max() < 0.01
