@@ -183,11 +183,12 @@ def plot_ratio_map(
         2,
         figsize=(13, 7.4),
         sharex="col",
-        sharey="row",
         height_ratios=(1, 1.6),
         width_ratios=(1.5, 1),
         layout="constrained",
     )
+    axes[0, 1].sharey(axes[0, 0])  # the top row shares its ratio axis; the bottom row does
+    # not: the whole motion shows every handle, the zoom only the front of the dragon
     n = motion.dragon.n_handles
     step = 0.5 * float(np.median(np.diff(s))) if s.size > 1 else 0.5
     for col, (lo, hi) in enumerate(((float(s[0]), float(s[-1])), zoom_m)):
