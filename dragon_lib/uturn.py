@@ -378,7 +378,9 @@ class UTurnClearance:
     Attributes
     ----------
     value_m : float
-        Smallest sampled separating-axis value, m (capped at the broad phase's 0.5 m).
+        Smallest sampled separating-axis value, m (capped at the broad phase's 0.5 m); the
+        closest approach between samples can be a little smaller, never below
+        ``lower_bound_m``.
     head_arc_m : float
         Where the head is then, m from the S-curve's start.
     benches : tuple of int
@@ -399,7 +401,7 @@ class UTurnClearance:
 
     @property
     def clear(self) -> bool:
-        """True if no two benches ever touch (the lower bound is positive)."""
+        """True if the certified lower bound is positive: no two benches ever touch."""
         return self.lower_bound_m > 0
 
 
@@ -418,7 +420,9 @@ def u_turn_clearance(
     tail has left the S-curve; at each sample every pair of non-adjacent benches within
     0.5 m is measured (:func:`dragon_lib.collision.min_separation`). Between two samples a
     pair's clearance changes by at most the step times twice the fastest corner speed, so
-    ``lower_bound_m > 0`` proves the benches stay apart throughout.
+    ``lower_bound_m > 0`` certifies that the benches stay apart throughout (up to that
+    speed bound, taken at the samples with a 25 % margin). ``value_m`` is the smallest
+    sampled separation; the true closest approach lies between the two.
 
     Raises
     ------
