@@ -36,6 +36,7 @@ __all__ = [
     "HeadSpeed",
     "UTurnClearance",
     "max_head_speed",
+    "chain_leaps",
     "tail_exit_arc_m",
     "u_turn",
     "u_turn_clearance",
@@ -68,6 +69,57 @@ def _state(path: UTurnPath, s_head: np.ndarray, dragon: Dragon, head_speed: floa
     q, xy = path_chain(q_head, path, dragon.spacings_m)
     rates = path_rates(path.tangent(q), xy, head_speed)
     return q, xy, rates
+
+
+def _touch_offset(path: UTurnPath, d: float) -> float:
+    """How far past the junction T, along arc 2, the circle of radius ``d`` about the head
+    first touches arc 2 while the head coils out (radians about C2; > 0: on arc 2, so the
+    handle behind leaps; ``-inf`` if it never touches, when ``2 r2 >= d``).
+
+    Arc 2 is the circle of radius :math:`r_2` about :math:`C_2`. The circle of radius
+    :math:`d` about the head :math:`H` touches it from outside in when
+    :math:`|H - C_2| + r_2 = d`, at the point opposite :math:`H`. At :math:`B`,
+    :math:`|B - C_2| = r_2`, and the distance grows as the head coils out.
+    """
+    r2 = path.radii[1]
+    if 2 * r2 >= d:
+        return -math.inf
+    pts, q_b = path.points, 2 * path.turn_angle
+    q = q_b + np.linspace(0.0, 2 * math.pi, 2001)
+    gap = np.linalg.norm(path.position(q) - pts["C2"], axis=1) + r2 - d
+    k = int(np.flatnonzero(gap >= 0)[0])
+
+    def g(x: float) -> float:
+        return float(np.linalg.norm(path.position(np.array(x)) - pts["C2"])) + r2 - d
+
+    q_h = brentq(g, q[k - 1], q[k], xtol=1e-14)
+    y = pts["C2"] - (path.position(np.array(q_h)) - pts["C2"])  # the point opposite H
+    u, v = pts["T"] - pts["C2"], y - pts["C2"]
+    return float(math.atan2(u[0] * v[1] - u[1] * v[0], u @ v))  # arc 2 turns anticlockwise
+
+
+def chain_leaps(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON) -> bool:
+    """Whether some handle must leap on this S-curve (no continuous motion exists).
+
+    The exact condition for arc 2 (chapter "The U-turn"): a handle leaps when the circle
+    of one spacing :math:`d` about the handle ahead, moving on along the coil-out spiral,
+    first touches arc 2 past the junction T: a new, nearer point one spacing behind
+    appears there at once. Possible only when :math:`2 r_2 < d`; checked for every
+    distinct spacing of ``dragon``.
+    """
+    return any(_touch_offset(path, float(d)) > 0 for d in np.unique(dragon.spacings_m))
+
+
+def _check_reachable(path: UTurnPath, dragon: Dragon) -> None:
+    if chain_leaps(path, dragon):
+        r1, r2 = path.radii
+        raise ValueError(
+            f"turn_radius = {path.turn_radius_m!r} m and ratio = {path.ratio!r} are invalid "
+            f"for this dragon: the chain cannot follow the S-curve continuously (arc 2, "
+            f"radius {r2:.4g} m, is too tight for a bench of handle spacing "
+            f"{dragon.spacings_m.max():.4g} m: a handle would leap); valid: a larger "
+            "turn_radius or a ratio closer to 1"
+        )
 
 
 class _Continuity:
@@ -151,7 +203,7 @@ def u_turn(
     -----
     Each moment is solved on its own: every handle at the nearest point one spacing
     behind the handle ahead. If the S-curve is too tight for the benches (for the
-    contest's dragon: an entry radius below about 4.27 m, or a ratio above about 2.15),
+    contest's dragon: an entry radius below about 4.270 m, or a ratio above about 2.160),
     that nearest point jumps at some moments and the motion is not continuous;
     :func:`max_head_speed` and :func:`u_turn_clearance` detect this and raise.
 
@@ -300,6 +352,7 @@ def max_head_speed(
             f"start_arc_m = {start_arc_m!r} m is invalid; valid range: {first:.6g} <= "
             f"start_arc_m < {path.length:.6g} m (before the end of the S-curve, finite)"
         )
+    _check_reachable(path, dragon)
     # The scan, in blocks, until the tail's rear handle has passed the S-curve's end.
     end_q = 2 * path.turn_angle
     arcs, best, which = [], [], []
@@ -434,6 +487,7 @@ def u_turn_clearance(
 
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     path = _path(pitch, ratio, turn_radius)
+    _check_reachable(path, dragon)
     end_q = 2 * path.turn_angle
     rho = np.hypot(0.5 * dragon.spacings_m + dragon.hole_offset_m, 0.5 * dragon.width_m)
     found = (math.inf, math.nan, (-1, -1))

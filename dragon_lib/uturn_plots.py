@@ -32,6 +32,7 @@ from matplotlib.axes import Axes
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
+from scipy.optimize import brentq
 
 from .coiling import Motion
 from .collision import bench_boxes, bench_outlines, min_separation
@@ -46,7 +47,7 @@ from .plotting import (
     CoilInAnimation,
     plot_dragon,
 )
-from .uturn import UTurnClearance, max_head_speed, u_turn
+from .uturn import UTurnClearance, chain_leaps, max_head_speed, u_turn
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -57,6 +58,7 @@ __all__ = [
     "SampledSeparation",
     "animate_u_turn",
     "chain_break_radius",
+    "chain_breaks",
     "chain_jump",
     "head_peak_ratios",
     "plot_chain_break",
@@ -449,21 +451,51 @@ def chain_jump(
     Returns
     -------
     ChainJump or None
-        The first step in which a handle's arc length changes by more than three times
-        the step times its larger rate at the two ends (a continuous motion changes by
-        about the rate times the step), or ``None`` if there is none.
+        The first step in which a handle's arc length changes by more than 1.5 times the
+        step times its smaller rate at the two ends and, bisected down to 1e-9 m of the
+        head's travel, still changes by more than 0.1 mm (a leap; a steep but continuous
+        motion shrinks with the step), or ``None`` if there is none.
     """
     path = UTurnPath(pitch, turn_radius, ratio)
     span = float(dragon.spacings_m.sum())
     s = np.arange(-span, path.length + 2 * span, step_m)
     motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
     arc = path.arc_length(motion.theta)
-    rate = np.maximum(np.abs(motion.ds_dt[1:]), np.abs(motion.ds_dt[:-1]))
-    jumps = np.argwhere(np.abs(np.diff(arc, axis=0)) > 3 * step_m * rate + 1e-9)
-    if not jumps.size:
-        return None
-    k, h = (int(v) for v in jumps[0])
-    return ChainJump((float(s[k]), float(s[k + 1])), h, (float(arc[k, h]), float(arc[k + 1, h])))
+    rate = np.minimum(np.abs(motion.ds_dt[1:]), np.abs(motion.ds_dt[:-1]))
+    suspects = np.argwhere(np.abs(np.diff(arc, axis=0)) > 1.5 * step_m * rate + 1e-9)
+    kw = {"pitch": pitch, "ratio": ratio, "turn_radius": turn_radius, "dragon": dragon}
+    for k, h in suspects[:200]:  # confirmed by bisection: a leap stays, a steep motion shrinks
+        a, b = float(s[k]), float(s[k + 1])
+        arc_a, arc_b = float(arc[k, h]), float(arc[k + 1, h])
+        while b - a > 1e-9:
+            mid = 0.5 * (a + b)
+            arc_m = float(path.arc_length(u_turn([mid], **kw).theta[0, h]))
+            if abs(arc_m - arc_a) >= abs(arc_b - arc_m):
+                b, arc_b = mid, arc_m
+            else:
+                a, arc_a = mid, arc_m
+        if abs(arc_b - arc_a) > 1e-4:
+            return ChainJump(
+                (float(s[k]), float(s[k + 1])), int(h), (float(arc[k, h]), float(arc[k + 1, h]))
+            )
+    return None
+
+
+def chain_breaks(
+    turn_radius: float,
+    *,
+    pitch: float = 1.7,
+    ratio: float = 2.0,
+    dragon: Dragon = CONTEST_DRAGON,
+) -> bool:
+    """Whether the chain has no continuous motion on this S-curve (exact condition).
+
+    A handle leaps when the circle of one spacing :math:`d` about the handle ahead, moving
+    on along the coil-out spiral, first touches arc 2 at a point of arc 2 (past the
+    junction T): a new, nearer point one spacing behind appears there at once. This can
+    only happen when :math:`2r_2 < d`. Checked for every distinct spacing of ``dragon``.
+    """
+    return chain_leaps(UTurnPath(pitch, turn_radius, ratio), dragon)
 
 
 def chain_break_radius(
@@ -473,44 +505,47 @@ def chain_break_radius(
     pitch: float = 1.7,
     ratio: float = 2.0,
     dragon: Dragon = HEAD_BENCH,
-    tol_m: float = 2.5e-4,
-    step_m: float = 0.002,
-) -> tuple[float, float]:
-    """Bracket the smallest entry radius at which the chain still moves continuously.
+) -> float:
+    r"""The smallest entry radius at which the chain still moves continuously, R*.
 
-    Bisection on :func:`chain_jump`: a jump at ``lo``, none at ``hi``.
+    The root of the exact condition of :func:`chain_breaks` for the head bench's spacing
+    :math:`d`: the circle of radius :math:`d` about the head's front handle first touches
+    arc 2 exactly at the junction T, that is, the point :math:`T + d\,(C_2 - T)/r_2` lies
+    on the coil-out spiral (:func:`scipy.optimize.brentq`, to 1e-12 m).
 
     Parameters
     ----------
     lo, hi : float
-        A bracket, m: the chain must jump at ``lo`` and not at ``hi``.
-    pitch, ratio, dragon, step_m
-        As in :func:`chain_jump`.
-    tol_m : float
-        Width of the returned bracket, m.
+        A bracket, m: the chain must break at ``lo`` and not at ``hi``.
+    pitch, ratio, dragon
+        As in :func:`chain_jump`; ``dragon``'s first spacing is used.
 
     Returns
     -------
-    (float, float)
-        ``(lo, hi)`` at most ``tol_m`` apart: a jump at ``lo``, none at ``hi``.
+    float
+        R*, m: below it a handle leaps (:func:`chain_jump` finds the leap on a fine grid
+        once it is larger than about three steps times the handle's rate).
 
     Raises
     ------
     ValueError
         If ``lo``, ``hi`` do not bracket the change.
     """
-    kw = {"pitch": pitch, "ratio": ratio, "dragon": dragon, "step_m": step_m}
-    if chain_jump(lo, **kw) is None or chain_jump(hi, **kw) is not None:
+    d = float(dragon.spacings_m[0])
+
+    def outside(r: float) -> float:  # > 0: that point lies outside the coil-out spiral
+        path = UTurnPath(pitch, r, ratio)
+        pts, b = path.points, path.pitch_m / (2 * math.pi)
+        x = pts["T"] + d * (pts["C2"] - pts["T"]) / path.radii[1]
+        # the coil-out spiral is -b theta (cos theta, sin theta); its turn through B
+        theta = path.theta_a + (math.atan2(x[1], x[0]) - path.theta_a) % (2 * math.pi) - math.pi
+        return float(np.hypot(*x)) - b * theta
+
+    if not (outside(lo) > 0 > outside(hi)):
         raise ValueError(
-            f"lo = {lo!r} m, hi = {hi!r} m is invalid; valid: the chain jumps at lo and not at hi"
+            f"lo = {lo!r} m, hi = {hi!r} m is invalid; valid: the chain breaks at lo and not at hi"
         )
-    while hi - lo > tol_m:
-        mid = 0.5 * (lo + hi)
-        if chain_jump(mid, **kw) is None:
-            hi = mid
-        else:
-            lo = mid
-    return lo, hi
+    return float(brentq(outside, lo, hi, xtol=1e-12))
 
 
 def head_peak_ratios(
@@ -592,7 +627,7 @@ def plot_deeper_entry(
     """
     radii = np.asarray(radii, float)
     lo_r = min(float(radii.min()), break_bracket[0])
-    hi_r = max(float(radii.max()), contest_radius_m)
+    hi_r = max(float(radii.max()), contest_radius_m) + 0.1  # the contest line off the frame
     fig = plt.figure(figsize=(8.5, 10.5), layout="constrained")
     ax_l = fig.add_subplot(3, 1, 1)
     ax_s = fig.add_subplot(3, 1, 2, sharex=ax_l)
@@ -617,7 +652,9 @@ def plot_deeper_entry(
     if certified:
         ax_s.plot([], [], "s-", color="#1a7f37", label="certified: value and lower bound")
     ax_s.set_ylabel("smallest separation (cm)")
-    ax_s.set_title("(b) Cost 1: the closest two non-adjacent benches come", loc="left", fontsize=10)
+    ax_s.set_title(
+        "(b) Cost 1: how close two non-adjacent benches come (sampled)", loc="left", fontsize=10
+    )
     hr, hv = (np.asarray(x, float) for x in head_peaks)
     order = np.argsort(hr)
     ax_v.plot(hr[order], hv[order], ".-", color=HEAD_COLOUR, lw=1.3, ms=4, label="head bench")
@@ -635,7 +672,7 @@ def plot_deeper_entry(
     for ax, (x0, x1) in (
         (ax_l, (lo_r, hi_r)),
         (ax_s, (lo_r, hi_r)),
-        (ax_v, (v_lo, float(hr.max()))),
+        (ax_v, (v_lo, max(float(hr.max()), contest_radius_m) + 0.05)),
     ):
         ax.axvspan(x0, break_bracket[1], color=BROKEN_COLOUR, alpha=0.18, lw=0,
                    label="no continuous motion")  # fmt: skip
@@ -787,7 +824,8 @@ def plot_u_turn_moment(
     matplotlib.figure.Figure
         :func:`plot_construction` with the benches; the title adds the time, the
         smallest separation of two non-adjacent benches then (cm, and the pair) and the
-        fastest handle's speed, m/s.
+        fastest handle's speed, m/s. If :func:`chain_breaks`, a red warning (text gid
+        ``"broken"``) says that the state cannot be reached by a continuous motion.
 
     Notes
     -----
@@ -811,6 +849,22 @@ def plot_u_turn_moment(
         f"{dragon.handle_names()[fastest]}, {motion.speed[0, fastest]:.3f} m/s",
         fontsize=9.5,
     )
+    if chain_breaks(turn_radius, pitch=pitch, ratio=ratio, dragon=dragon):
+        ax.text(
+            0.5,
+            0.97,
+            "Not reachable: the S-curve is too tight for the benches (chain_breaks);\n"
+            "some handle leaps along the path at some moment, so no continuous motion\n"
+            "leads here. The picture is the nearest point one spacing behind.",
+            transform=ax.transAxes,
+            ha="center",
+            va="top",
+            fontsize=9,
+            color="#b00020",
+            bbox={"boxstyle": "round", "fc": "white", "ec": "#b00020", "alpha": 0.9},
+            zorder=10,
+            gid="broken",
+        )
     return fig
 
 

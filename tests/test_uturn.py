@@ -214,3 +214,16 @@ def test_no_benches_overlap_during_the_u_turn():
 def test_bad_input(call, word):
     with pytest.raises(ValueError, match=word):
         call()
+
+
+def test_leaps_are_found_by_the_exact_condition_just_below_the_break():
+    """Between 4.2688 and 4.2700 m the sampled watch can miss the leaps (they are short);
+    the exact condition on arc 2 does not."""
+    from dragon_lib.uturn import chain_leaps
+
+    assert not chain_leaps(UTurnPath())
+    assert not chain_leaps(UTurnPath(turn_radius_m=4.2702))
+    assert chain_leaps(UTurnPath(turn_radius_m=4.2695))
+    assert chain_leaps(UTurnPath(ratio=2.17))
+    with pytest.raises(ValueError, match="cannot follow the S-curve"):
+        max_head_speed(turn_radius=4.2695)

@@ -129,12 +129,29 @@ def test_chain_jump_at_a_tight_turn_and_not_at_the_contest():
     np.testing.assert_allclose(np.linalg.norm(m.xy[:, 0] - m.xy[:, 1], axis=1), 2.86, atol=1e-9)
 
 
-def test_chain_break_radius_brackets_the_change():
-    lo, hi = up.chain_break_radius(4.2, 4.3, tol_m=5e-3)
-    assert 0 < hi - lo <= 5e-3
-    assert up.chain_jump(lo) is not None and up.chain_jump(hi) is None
-    with pytest.raises(ValueError, match="valid: the chain jumps at lo"):
+def test_chain_break_radius_is_the_exact_touching_radius():
+    r_star = up.chain_break_radius(4.2, 4.3)
+    assert r_star == pytest.approx(4.269997, abs=2e-6)  # the reviewer's independent value
+    # at R*, the circle of 2.86 m about the head touches arc 2 exactly at T
+    path = UTurnPath(turn_radius_m=r_star)
+    pts, r2 = path.points, path.radii[1]
+    x = pts["T"] + 2.86 * (pts["C2"] - pts["T"]) / r2
+    q = 2 * path.turn_angle + np.linspace(0.0, 1.0, 200_001)
+    assert np.linalg.norm(path.position(q) - x, axis=1).min() < 1e-5
+    # below R* a handle leaps, above it none does: on a fine grid away from R*, and by
+    # the exact condition close to it
+    assert up.chain_jump(r_star - 2e-3, step_m=5e-4) is not None
+    assert up.chain_jump(r_star + 2e-3, step_m=5e-4) is None
+    assert up.chain_breaks(r_star - 1e-5) and not up.chain_breaks(r_star + 1e-5)
+    with pytest.raises(ValueError, match="valid: the chain breaks at lo"):
         up.chain_break_radius(4.4, 4.5)
+
+
+def test_chain_breaks_at_the_known_limits():
+    assert not up.chain_breaks(4.5)  # the contest
+    assert up.chain_breaks(4.5, ratio=2.17) and not up.chain_breaks(4.5, ratio=2.15)
+    assert up.chain_breaks(4.5, ratio=4.0) and up.chain_breaks(3.0)
+    assert up.chain_break_radius(2.5, 4.5, ratio=1.0) == pytest.approx(2.834249, abs=2e-6)
 
 
 def test_head_peak_ratios_are_the_front_of_the_dragon():
@@ -204,6 +221,14 @@ def test_u_turn_moment_title_reports_the_state():
     fastest = int(np.argmax(m.speed[0]))
     assert f"{CONTEST_DRAGON.handle_names()[fastest]}, {m.speed[0, fastest]:.3f} m/s" in title
     assert "t = 30 s" in title
+    assert not [t for t in ax.texts if t.get_gid() == "broken"]
+
+
+@pytest.mark.parametrize(("ratio", "radius"), [(4.0, 4.5), (2.0, 4.2)])
+def test_u_turn_moment_flags_a_broken_chain(ratio, radius):
+    fig = up.plot_u_turn_moment(ratio, radius, 20.0)
+    (warning,) = [t for t in fig.axes[0].texts if t.get_gid() == "broken"]
+    assert "Not reachable" in warning.get_text()
 
 
 def test_closest_approach_colours_the_pair():
