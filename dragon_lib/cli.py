@@ -292,43 +292,58 @@ def _print_answers(args: argparse.Namespace) -> None:
         print(json.dumps(result, ensure_ascii=False))
         return
     _check_q1_window(args.pitch, args.head_speed, args.start_turn)
+    # Everything first, so that the summary can lead.
     q1 = coil_in(
         SUMMARY_TIMES_S, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn
     )
-    print("The bench dragon (2024 CUMCM Problem A)")
+    stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
+    q3 = min_pitch(args.turn_radius, start_turn=args.start_turn)
+    boundary = boundary_pitch(args.turn_radius)
+    turn = u_turn(U_TURN_TIMES_S, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius)
+    q5 = max_head_speed(
+        args.speed_limit, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
+    )
+    r1, r2 = turn.path.radii
+    print("The bench dragon (2024 CUMCM Problem A): the five answers\n")
+    q2_value = f"{stop.t:.6f} s" if stop.collides else "never (the head reaches the centre)"
+    rows = [
+        ("Q1", "every handle, 0 to 300 s", "tables below (result1.xlsx: export)"),
+        ("Q2", "coiling in must stop at", q2_value),
+        ("Q3", f"smallest pitch, {2 * args.turn_radius:g} m U-turn disc", f"{q3.pitch_m:.9f} m"),
+        ("Q4", "S-curve: arc radii", f"{r1:.6f} m, {r2:.6f} m"),
+        ("", "S-curve: length", f"{turn.path.length:.6f} m (any radius ratio)"),
+        (
+            "Q5",
+            f"largest head speed, handles <= {args.speed_limit:g} m/s",
+            f"{q5.speed_m_s:.9f} m/s",
+        ),
+    ]
+    width = max(len(r[1]) for r in rows)
+    for q, what, value in rows:
+        print(f"  {q:<3} {what:<{width}}  {value}")
     print(
-        f"Q1  coiling in: pitch {args.pitch:g} m, head {args.head_speed:g} m/s, "
+        f"\nQ1  coiling in: pitch {args.pitch:g} m, head {args.head_speed:g} m/s, "
         f"start on turn {args.start_turn:g}\n"
     )
     print(position_table(q1))
     print()
     print(speed_table(q1))
-    stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
     print(f"\nQ2  when coiling in must stop: {stop.describe()}\n")
     print(position_table(stop.motion))
     print()
     print(speed_table(stop.motion))
-    q3 = min_pitch(args.turn_radius, start_turn=args.start_turn)
     print(f"\nQ3  {q3.describe()}")
     print(
         f"    (checking only the moment the head reaches the disc would give "
-        f"{boundary_pitch(args.turn_radius):.9f} m, which is too small)"
+        f"{boundary:.9f} m, which is too small)"
     )
-    motion = u_turn(
-        U_TURN_TIMES_S, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
-    )
-    path = motion.path
-    r1, r2 = path.radii
     print(
         f"\nQ4  the U-turn (pitch {args.u_turn_pitch:g} m): S-curve of arcs {r1:.6f} m and "
-        f"{r2:.6f} m, length {path.length:.6f} m (the same for every radius ratio)\n"
+        f"{r2:.6f} m, length {turn.path.length:.6f} m (the same for every radius ratio)\n"
     )
-    print(position_table(motion))
+    print(position_table(turn))
     print()
-    print(speed_table(motion))
-    q5 = max_head_speed(
-        args.speed_limit, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
-    )
+    print(speed_table(turn))
     print(f"\nQ5  {q5.describe()}")
 
 
@@ -372,4 +387,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError as error:
         print(f"python -m dragon_lib: error: {error}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader stopped early (``| head``): not an error of ours
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     return 0

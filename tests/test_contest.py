@@ -157,6 +157,10 @@ def test_answers_text(capsys):
     assert "Q3" in out and "0.450337393 m" in out and "body bench 19" in out
     assert "Q4" in out and "13.621245 m" in out and "-2.711856" in out and "-100 s" in out
     assert "Q5" in out and "1.246266358 m/s" in out
+    summary = out.split("\n\nQ1")[0]  # the five answers lead, with units
+    for value in ("412.473838 s", "0.450337393 m", "3.005418 m, 1.502709 m", "13.621245 m"):
+        assert value in summary
+    assert "1.246266358 m/s" in summary
 
 
 @pytest.mark.parametrize(
