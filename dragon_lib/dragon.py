@@ -15,7 +15,7 @@ Explained in chapter "The problem" (``book/02_problem.md``).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -96,6 +96,11 @@ class Dragon:
         Bench ``i`` joins handle ``i`` (its front handle) to handle ``i + 1``.
         """
         return self.lengths_m - 2 * self.hole_offset_m
+
+    def prefix(self, n_benches: int) -> Dragon:
+        """The first ``n_benches`` benches (at least 2, at most all): the same boards, so
+        their handles move exactly like the first ``n_benches + 1`` handles of this dragon."""
+        return replace(self, n_benches=max(2, min(int(n_benches), self.n_benches)))
 
     def handle_names(self) -> list[str]:
         """English names of the handles: ``head``, ``body 1``, ..., ``tail``, ``tail (rear)``."""

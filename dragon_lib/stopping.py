@@ -124,17 +124,6 @@ def separation_curve(
     return min_separation(bench_boxes(motion.xy, dragon), margin_m)
 
 
-def _prefix(dragon: Dragon, n_benches: int) -> Dragon:
-    """The first ``n_benches`` benches of ``dragon`` (same head and body boards)."""
-    return Dragon(
-        n_benches=max(2, min(n_benches, dragon.n_benches)),
-        head_length_m=dragon.head_length_m,
-        body_length_m=dragon.body_length_m,
-        width_m=dragon.width_m,
-        hole_offset_m=dragon.hole_offset_m,
-    )
-
-
 def collision_stop(
     pitch: float = 0.55,
     *,
@@ -229,7 +218,7 @@ def _pair_separation(t, pairs, args):
     """Separation of each candidate pair at moment ``t``, on the shortest chain needed."""
     pitch, dragon, head_speed, start_turn = args
     i, j = pairs
-    prefix = _prefix(dragon, int(j.max()) + 1)
+    prefix = dragon.prefix(int(j.max()) + 1)
     motion = _motion([t], pitch, prefix, head_speed, start_turn)
     boxes = bench_boxes(motion.xy[0], prefix)
     sel_i, sel_j = select_boxes(boxes, i), select_boxes(boxes, j)
@@ -251,7 +240,7 @@ def _valley_contact(times: np.ndarray, boxes, args) -> tuple[float, float] | Non
     s = box_separation(select_boxes(boxes, (k, i)), select_boxes(boxes, (k, j)))
     near = s <= 2 * _DIP_M
     pairs = np.unique(np.stack([i[near], j[near]]), axis=1)
-    prefix = _prefix(dragon, int(pairs[1].max()) + 1)
+    prefix = dragon.prefix(int(pairs[1].max()) + 1)
     fine = np.linspace(times[0], times[-1], 2 * _FINE + 1)
     motion = _motion(fine, args[0], prefix, args[2], args[3])
     fine_boxes = bench_boxes(motion.xy, prefix)

@@ -381,7 +381,7 @@ def max_head_speed(
     peak = (0.0, 0, math.nan)
     for k in candidates:
         handle = int(which[k])
-        prefix = _prefix(dragon, handle)
+        prefix = dragon.prefix(handle)  # handles 0..handle
 
         def minus_ratio(x: float, handle: int = handle, prefix: Dragon = prefix) -> float:
             _, _, rates = _state(path, np.array([x]), prefix, 1.0)
@@ -408,19 +408,6 @@ def max_head_speed(
         t_s=where / speed,
         window_m=(float(start_arc_m), float(s[-1])),
         scan=(s, best, which),
-    )
-
-
-def _prefix(dragon: Dragon, handle: int) -> Dragon:
-    """The shortest front part of ``dragon`` that holds ``handle``."""
-    if handle >= dragon.n_handles - 1:
-        return dragon
-    return Dragon(
-        n_benches=max(2, handle),
-        head_length_m=dragon.head_length_m,
-        body_length_m=dragon.body_length_m,
-        width_m=dragon.width_m,
-        hole_offset_m=dragon.hole_offset_m,
     )
 
 

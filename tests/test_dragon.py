@@ -60,3 +60,11 @@ def test_handle_names_match_labels():
     assert len(names) == len(CONTEST_DRAGON.handle_labels()) == 224
     assert names[:2] == ["head", "body 1"] and names[221] == "body 221"
     assert names[-2:] == ["tail", "tail (rear)"]
+
+
+def test_prefix_is_the_front_of_the_dragon():
+    dragon = Dragon(n_benches=10, head_length_m=3.0)
+    front = dragon.prefix(4)
+    assert front.n_benches == 4 and front.head_length_m == 3.0
+    np.testing.assert_array_equal(front.spacings_m, dragon.spacings_m[:4])
+    assert dragon.prefix(1).n_benches == 2 and dragon.prefix(50) == dragon
