@@ -23,7 +23,7 @@ from .dragon import CONTEST_DRAGON, Dragon
 from .kinematics import spiral_path_rates, spiral_velocities
 from .paths import Spiral
 
-__all__ = ["MAX_TURNS", "Motion", "check_positive", "coil_in", "centre_time"]
+__all__ = ["MAX_TURNS", "Motion", "check_positive", "check_start_turn", "coil_in", "centre_time"]
 
 
 @dataclass(frozen=True)
@@ -90,16 +90,22 @@ MAX_TURNS = 1000
 turns their rounding (``eps * theta``) moves a handle by more than 1e-9 m."""
 
 
-def centre_time(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16) -> float:
-    """The moment the head's front handle would reach the spiral's centre, s."""
-    spiral = Spiral(check_positive("pitch", pitch, "m"))
-    head_speed = check_positive("head_speed", head_speed, "m/s")
+def check_start_turn(start_turn: float) -> float:
+    """``start_turn`` as a float if in ``(0, MAX_TURNS]``; else a ValueError saying so."""
     start_turn = check_positive("start_turn", start_turn, "turns")
     if start_turn > MAX_TURNS:
         raise ValueError(
             f"start_turn = {start_turn!r} turns is invalid; valid range: "
             f"0 < start_turn <= {MAX_TURNS}"
         )
+    return start_turn
+
+
+def centre_time(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16) -> float:
+    """The moment the head's front handle would reach the spiral's centre, s."""
+    spiral = Spiral(check_positive("pitch", pitch, "m"))
+    head_speed = check_positive("head_speed", head_speed, "m/s")
+    start_turn = check_start_turn(start_turn)
     return float(spiral.arc_length(2 * math.pi * start_turn)) / head_speed
 
 

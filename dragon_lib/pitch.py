@@ -63,7 +63,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .chain import spiral_chain
-from .coiling import MAX_TURNS, check_positive
+from .coiling import MAX_TURNS, check_positive, check_start_turn
 from .collision import (
     CORNERS,
     Boxes,
@@ -102,12 +102,7 @@ _TOL_M = 1e-4  # steps are not halved further once they cannot beat the best by 
 def _check_path(pitch, turn_radius, start_turn) -> tuple[float, float, float]:
     pitch = check_positive("pitch", pitch, "m")
     turn_radius = check_positive("turn_radius", turn_radius, "m")
-    start_turn = check_positive("start_turn", start_turn, "turns")
-    if start_turn > MAX_TURNS:
-        raise ValueError(
-            f"start_turn = {start_turn!r} turns is invalid; valid range: "
-            f"0 < start_turn <= {MAX_TURNS}"
-        )
+    start_turn = check_start_turn(start_turn)
     if turn_radius >= start_turn * pitch:
         raise ValueError(
             f"turn_radius = {turn_radius!r} m is invalid for pitch {pitch!r} m and start_turn "
