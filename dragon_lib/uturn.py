@@ -157,6 +157,29 @@ class _Continuity:
             )
 
 
+def _scan_blocks(path: UTurnPath, dragon: Dragon, start_arc_m: float, step_m: float, block: int):
+    """The motion at head arc lengths ``start_arc_m, + step_m, ...``, in blocks of ``block``
+    moments, until the first sample at which the tail's rear handle has left the S-curve.
+
+    Yields ``(s, q, xy, rates)`` per block (the last one cut after that sample); rates are
+    per unit head speed. Every block is watched for leaping handles (:class:`_Continuity`).
+    """
+    end_q = 2 * path.turn_angle
+    continuity = _Continuity(path, step_m)
+    lo = float(start_arc_m)
+    while True:
+        s = lo + step_m * np.arange(block)
+        q, xy, rates = _state(path, s, dragon, 1.0)
+        continuity.check(s, q, np.abs(rates))
+        out = np.flatnonzero(q[:, -1] >= end_q)
+        if out.size:
+            n = int(out[0]) + 1
+            yield s[:n], q[:n], xy[:n], rates[:n]
+            return
+        yield s, q, xy, rates
+        lo = s[-1] + step_m
+
+
 def u_turn(
     times: np.ndarray | float,
     pitch: float = 1.7,
@@ -354,24 +377,13 @@ def max_head_speed(
         )
     _check_reachable(path, dragon)
     # The scan, in blocks, until the tail's rear handle has passed the S-curve's end.
-    end_q = 2 * path.turn_angle
     arcs, best, which = [], [], []
-    lo = start_arc_m
-    continuity = _Continuity(path, scan_step_m)
-    while True:
-        s = lo + scan_step_m * np.arange(_BLOCK)
-        q, _, rates = _state(path, s, dragon, 1.0)
+    for s, _, _, rates in _scan_blocks(path, dragon, start_arc_m, scan_step_m, _BLOCK):
         ratios = np.abs(rates)
-        continuity.check(s, q, ratios)
-        out = np.flatnonzero(q[:, -1] >= end_q)
-        n = int(out[0]) + 1 if out.size else s.size
-        k = np.argmax(ratios[:n], axis=1)
-        arcs.append(s[:n])
+        k = np.argmax(ratios, axis=1)
+        arcs.append(s)
         which.append(k)
-        best.append(ratios[np.arange(n), k])
-        if out.size:
-            break
-        lo = s[-1] + scan_step_m
+        best.append(ratios[np.arange(s.size), k])
     s, best, which = np.concatenate(arcs), np.concatenate(best), np.concatenate(which)
     # Around the best local maxima of the sampled peak ratio: bounded Brent on the ratio
     # of the handle that peaks there, over the two neighbouring steps.
@@ -475,36 +487,23 @@ def u_turn_clearance(
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     path = _path(pitch, ratio, turn_radius)
     _check_reachable(path, dragon)
-    end_q = 2 * path.turn_angle
     rho = np.hypot(0.5 * dragon.spacings_m + dragon.hole_offset_m, 0.5 * dragon.width_m)
     found = (math.inf, math.nan, (-1, -1))
     lower = math.inf
     previous = None
-    lo = float(start_arc_m)
-    continuity = _Continuity(path, scan_step_m)
-    while True:
-        s = lo + scan_step_m * np.arange(_BLOCK // 4)
-        q, xy, rates = _state(path, s, dragon, 1.0)
-        continuity.check(s, q, np.abs(rates))
+    for s, q, xy, rates in _scan_blocks(path, dragon, start_arc_m, scan_step_m, _BLOCK // 4):
         g, i, j = min_separation(bench_boxes(xy, dragon), 0.5)
         v = rates[..., None] * path.tangent(q)
         centre = 0.5 * np.linalg.norm(v[:, :-1] + v[:, 1:], axis=-1)
         turn = np.linalg.norm(v[:, :-1] - v[:, 1:], axis=-1) / dragon.spacings_m
         fastest = (centre + rho * turn).max(axis=1)
-        out = np.flatnonzero(q[:, -1] >= end_q)
-        n = int(out[0]) + 1 if out.size else s.size
-        g, fastest = g[:n], fastest[:n]
+        k = int(np.argmin(g))
+        if g[k] < found[0]:
+            found = (float(g[k]), float(s[k]), (int(i[k]), int(j[k])))
         if previous is not None:  # the step joining this block to the last
             g, fastest = np.r_[previous[0], g], np.r_[previous[1], fastest]
-        rate = 2 * _SAFETY * np.maximum(fastest[1:], fastest[:-1])
-        lower = min(lower, float(np.min(0.5 * (g[1:] + g[:-1] - rate * scan_step_m))))
-        k = int(np.argmin(g[-n:]))
-        if g[-n:][k] < found[0]:
-            found = (float(g[-n:][k]), float(s[k]), (int(i[k]), int(j[k])))
+        if g.size > 1:
+            rate = 2 * _SAFETY * np.maximum(fastest[1:], fastest[:-1])
+            lower = min(lower, float(np.min(0.5 * (g[1:] + g[:-1] - rate * scan_step_m))))
         previous = (g[-1], fastest[-1])
-        if out.size:
-            break
-        lo = s[-1] + scan_step_m
-    return UTurnClearance(
-        found[0], found[1], found[2], lower, (float(start_arc_m), float(s[n - 1]))
-    )
+    return UTurnClearance(found[0], found[1], found[2], lower, (float(start_arc_m), float(s[-1])))
