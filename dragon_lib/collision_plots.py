@@ -41,7 +41,14 @@ from .collision import (
     outlines,
 )
 from .dragon import CONTEST_DRAGON, Dragon
-from .plotting import BODY_COLOUR, EDGE_COLOUR, HEAD_COLOUR, SPIRAL_COLOUR, CoilInAnimation
+from .plotting import (
+    BODY_COLOUR,
+    EDGE_COLOUR,
+    HEAD_COLOUR,
+    SPIRAL_COLOUR,
+    CoilInAnimation,
+    closed_animation,
+)
 from .stopping import CollisionStop, collision_stop, separation_curve
 
 __all__ = [
@@ -734,14 +741,4 @@ def animate_final_approach(
         return benches, trail, mark, title
 
     draw(0)
-    anim = CoilInAnimation(
-        fig,
-        draw,
-        frames=range(len(motion.t)),
-        interval=interval_ms,
-        blit=False,
-        cache_frame_data=False,
-        frame_format=frame_format,
-    )
-    plt.close(fig)
-    return anim
+    return closed_animation(fig, draw, range(len(motion.t)), interval_ms, frame_format)

@@ -35,7 +35,7 @@ from .collision_plots import PAIR_COLOURS, plot_contact
 from .dragon import CONTEST_DRAGON, Dragon
 from .paths import Spiral
 from .pitch import MinPitch, PathClearance, clearance_along_path
-from .plotting import EDGE_COLOUR, CoilInAnimation, plot_dragon
+from .plotting import EDGE_COLOUR, CoilInAnimation, closed_animation, plot_dragon
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -853,14 +853,4 @@ def animate_critical_passage(
     draw(0)
     fig.canvas.draw()  # lay the panels out once, then keep that layout for every frame
     fig.set_layout_engine("none")
-    anim = CoilInAnimation(
-        fig,
-        draw,
-        frames=range(radii.size),
-        interval=interval_ms,
-        blit=False,
-        cache_frame_data=False,
-        frame_format=frame_format,
-    )
-    plt.close(fig)
-    return anim
+    return closed_animation(fig, draw, range(radii.size), interval_ms, frame_format)

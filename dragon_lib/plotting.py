@@ -39,6 +39,7 @@ __all__ = [
     "plot_dragon_snapshots",
     "plot_speed_profile",
     "animate_coil_in",
+    "closed_animation",
     "CoilInAnimation",
 ]
 
@@ -502,6 +503,22 @@ class CoilInAnimation(FuncAnimation):
             return super().to_jshtml(fps, embed_frames, default_mode)
 
 
+def closed_animation(fig, draw, frames, interval_ms: int, frame_format: str) -> CoilInAnimation:
+    """The animation of ``fig`` redrawn by ``draw(frame)`` over ``frames``, with the figure
+    closed (so a notebook shows only the player): the common end of every animation here."""
+    anim = CoilInAnimation(
+        fig,
+        draw,
+        frames=frames,
+        interval=interval_ms,
+        blit=False,
+        cache_frame_data=False,
+        frame_format=frame_format,
+    )
+    plt.close(fig)
+    return anim
+
+
 def animate_coil_in(
     motion: Motion,
     *,
@@ -606,14 +623,4 @@ def animate_coil_in(
         return benches, trail, ends, title, *labels
 
     draw(frames[0])
-    anim = CoilInAnimation(
-        fig,
-        draw,
-        frames=frames,
-        interval=interval_ms,
-        blit=False,
-        cache_frame_data=False,
-        frame_format=frame_format,
-    )
-    plt.close(fig)
-    return anim
+    return closed_animation(fig, draw, frames, interval_ms, frame_format)

@@ -45,6 +45,7 @@ from .plotting import (
     EDGE_COLOUR,
     HEAD_COLOUR,
     CoilInAnimation,
+    closed_animation,
     plot_dragon,
 )
 from .uturn import UTurnClearance, chain_leaps, max_head_speed, u_turn
@@ -984,17 +985,7 @@ def animate_u_turn(
         return benches, trail, title
 
     draw(0)
-    anim = CoilInAnimation(
-        fig,
-        draw,
-        frames=range(times.size),
-        interval=interval_ms,
-        blit=False,
-        cache_frame_data=False,
-        frame_format=frame_format,
-    )
-    plt.close(fig)
-    return anim
+    return closed_animation(fig, draw, range(times.size), interval_ms, frame_format)
 
 
 def u_turn_explorer(
