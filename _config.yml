@@ -32,7 +32,17 @@ parse:
 sphinx:
   extra_extensions:
     - sphinx_exercise
+  local_extensions:            # book/_ext (see their docstrings)
+    offline_assets: book/_ext  # MathJax, RequireJS, the widget manager, Font Awesome: no CDN
+    kernel_poll: book/_ext     # a missed wake-up made widget cells wait a whole timeout
+    parallel_read: book/_ext   # chapters executed in parallel (scripts/build_book.py)
   config:
+    # served from the book (offline_assets fetches them from npm at pinned versions)
+    mathjax_path: vendor/mathjax/tex-mml-chtml.js
+    nb_ipywidgets_js:
+      vendor/requirejs/require.js: {}
+      widgets-offline.js: {}   # book/_static: where the manager's fonts are; MathJax 3 for its labels
+      vendor/html-manager/embed-amd.js: {}
     nb_execution_show_tb: true
     numfig: true
     numfig_secnum_depth: 1     # Fig. 3.2, (3.4): numbered within each chapter
