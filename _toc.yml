@@ -13,3 +13,4 @@ chapters:
   - file: book/07_limit_cycle
   - file: book/08_u_turn
   - file: book/09_head_speed
+  - file: book/10_classroom

@@ -23,6 +23,7 @@ Used in chapter "How fast can the head go" (``book/09_head_speed.md``).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
@@ -687,8 +688,9 @@ def speed_explorer(
     head_speed: float | None = None,
     limit_m_s: float = 2.0,
     step_m: float = 0.25,
+    speed_range: tuple[float, float] = (0.5, 2.0),
 ) -> ipywidgets.interactive:
-    """A slider for the head's position that redraws :func:`plot_speed_state`.
+    """Sliders for the head's position and speed that redraw :func:`plot_speed_state`.
 
     Parameters
     ----------
@@ -703,13 +705,19 @@ def speed_explorer(
         The limit drawn, m/s.
     step_m : float
         The slider's step, m.
+    speed_range : (float, float)
+        The head-speed slider's range, m/s.
 
     Returns
     -------
     ipywidgets.interactive
-        A FloatSlider "head s (m)" (``.kwargs_widgets[0]``) over the head's positions,
-        then :func:`plot_speed_state` at the nearest moment and one line naming the
-        fastest handle. The redraw runs once at construction.
+        A FloatSlider "head s (m)" (``.kwargs_widgets[0]``) over the head's positions and
+        one "head speed (m/s)" (``.kwargs_widgets[1]``, starting at the motion's head
+        speed), then :func:`plot_speed_state` at the nearest moment and one line naming
+        the fastest handle and whether it is within the limit. The positions depend on
+        the head's place only and every speed is proportional to the head's, so a
+        different head speed rescales the motion exactly (no new computation). The
+        redraw runs once at construction.
     """
     import ipywidgets as widgets
     from IPython.display import display
@@ -734,15 +742,34 @@ def speed_explorer(
         layout=widgets.Layout(width="620px"),
     )
 
-    def show(head_s: float) -> None:
+    v0 = float(motion.speed[0, 0])  # the head's speed in ``motion``
+    lo, hi = speed_range
+    speed_slider = widgets.FloatSlider(
+        value=min(max(v0, lo), hi),
+        min=lo,
+        max=hi,
+        step=0.001,
+        description="head speed (m/s)",
+        readout_format=".3f",
+        continuous_update=False,
+        style={"description_width": "initial"},
+        layout=widgets.Layout(width="620px"),
+    )
+
+    def show(head_s: float, head_speed: float) -> None:
         k = int(np.argmin(np.abs(s - head_s)))
-        fig = plot_speed_state(motion, k, limit_m_s=limit_m_s)
+        f = head_speed / v0
+        moment = replace(motion, t=motion.t / f, speed=motion.speed * f, ds_dt=motion.ds_dt * f)
+        fig = plot_speed_state(moment, k, limit_m_s=limit_m_s)
         display(fig)
         plt.close(fig)  # displayed once, by the widget's output area
-        fastest = int(np.argmax(motion.speed[k]))
+        fastest = int(np.argmax(moment.speed[k]))
+        top = float(moment.speed[k, fastest])
+        verdict = "within" if top <= limit_m_s else "OVER"
         print(
-            f"head at s = {s[k]:.2f} m, t = {motion.t[k]:.3f} s: fastest handle "
-            f"{motion.dragon.handle_names()[fastest]} at {motion.speed[k, fastest]:.6f} m/s"
+            f"head at s = {s[k]:.2f} m, t = {moment.t[k]:.3f} s, head speed {head_speed:.3f} m/s: "
+            f"fastest handle {motion.dragon.handle_names()[fastest]} at {top:.6f} m/s "
+            f"({verdict} the {limit_m_s:g} m/s limit)"
         )
 
-    return widgets.interactive(show, head_s=slider)
+    return widgets.interactive(show, head_s=slider, head_speed=speed_slider)

@@ -225,3 +225,21 @@ def test_speed_explorer():
     slider = explorer.kwargs_widgets[0]
     assert (slider.min, slider.max, slider.step) == pytest.approx((10.0, 15.5, 0.5))
     assert slider.value == pytest.approx(float(spp.head_arc_m(m)[np.argmax(m.speed.max(axis=1))]))
+    speed = explorer.kwargs_widgets[1]
+    assert speed.description == "head speed (m/s)" and speed.value == pytest.approx(1.0)
+
+
+def test_speed_explorer_head_speed_rescales_exactly(capsys):
+    """At head speed v every handle's speed is v times its speed at 1 m/s, at the same place."""
+    pytest.importorskip("ipywidgets")
+    m = u_turn(np.arange(10.0, 16.0, 0.5))
+    explorer = spp.speed_explorer(m)  # outside a kernel the widget's output goes to stdout
+    k = int(np.argmax(m.speed.max(axis=1)))
+    top = m.speed[k].max()
+    assert f"at {top:.6f} m/s (within the 2 m/s limit)" in capsys.readouterr().out
+    explorer.kwargs_widgets[1].value = 1.5
+    fast = u_turn(m.t[[k]] / 1.5, head_speed=1.5)  # the same place, recomputed at 1.5 m/s
+    assert fast.speed.max() == pytest.approx(1.5 * top, rel=1e-12)
+    out = capsys.readouterr().out
+    assert f"at {fast.speed.max():.6f} m/s (OVER the 2 m/s limit)" in out
+    assert f"t = {m.t[k] / 1.5:.3f} s" in out
