@@ -1,18 +1,30 @@
-"""The command line: ``python -m dragon_lib {answers,export} ...``.
+"""The command line: ``python -m dragon_lib {answers,export,figures} ...``.
 
 ``answers`` prints the answers for a person (``--json``: one JSON object, full float
-precision); ``export DIR`` writes the contest's answer workbooks. Bad input gets one
+precision); ``export DIR`` writes the contest's answer workbooks; ``figures DIR`` writes
+the book's key figures and animations (``dragon_lib.figures``). Bad input gets one
 line on standard error naming the parameter, its value and the valid range, and exit
 status 2; no traceback and no partial file.
+
+Progress: each long step (a question, a workbook, a figure) gets one line on standard
+error as it starts and ends, with its time: ``[2/5] Q2 when coiling in must stop ...
+0.6 s``. By default only when standard error is a terminal (as ``git`` does), so that a
+script or a test that captures it still sees exactly one line for bad input;
+``--progress`` shows it anyway (e.g. in a CI log), ``-q``/``--quiet`` never. Standard
+output is the same either way.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import sys
-from collections.abc import Sequence
+import time
+from collections.abc import Iterator, Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -37,6 +49,54 @@ SUMMARY_TIMES_S = (0.0, 60.0, 120.0, 180.0, 240.0, 300.0)
 U_TURN_TIMES_S = (-100.0, -50.0, 0.0, 50.0, 100.0)
 
 
+class _Progress:
+    """Step lines on a stream: ``[i/n] label ... 1.2 s``, or nothing when disabled.
+
+    Called as ``progress(label, index, total)`` it returns a context manager that starts
+    the line (flushed, so it shows while the step runs) and ends it with the step's time,
+    or with ``failed`` if the step raises (the exception propagates).
+    """
+
+    def __init__(self, enabled: bool, stream=None) -> None:
+        self.enabled = enabled
+        self.stream = sys.stderr if stream is None else stream
+        self.start = time.perf_counter()
+
+    @contextlib.contextmanager
+    def __call__(self, label: str, index: int, total: int) -> Iterator[None]:
+        if not self.enabled:
+            yield
+            return
+        self._write(f"[{index}/{total}] {label} ... ")
+        start = time.perf_counter()
+        try:
+            yield
+        except BaseException:
+            self._write("failed\n")
+            raise
+        self._write(f"{time.perf_counter() - start:.1f} s\n")
+
+    def done(self) -> None:
+        """A last line with the time since the start."""
+        if self.enabled:
+            self._write(f"done in {time.perf_counter() - self.start:.1f} s\n")
+
+    def _write(self, text: str) -> None:
+        self.stream.write(text)
+        self.stream.flush()
+
+
+def _progress(args: argparse.Namespace) -> _Progress:
+    """Progress on standard error: ``--progress``, ``--quiet`` or whether it is a terminal."""
+    enabled = args.progress
+    if enabled is None:
+        enabled = sys.stderr is not None and sys.stderr.isatty()
+    return _Progress(enabled)
+
+
+_NO_PROGRESS = _Progress(False)
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line, not usage + message
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
@@ -47,12 +107,31 @@ def _parser() -> argparse.ArgumentParser:
         prog="python -m dragon_lib",
         description=(
             "The bench dragon (2024 CUMCM Problem A): a chain of benches coiling in along "
-            "an Archimedean spiral. Prints the answers and writes the contest's answer files."
+            "an Archimedean spiral. Prints the answers, writes the contest's answer files "
+            "and the book's figures."
         ),
         epilog="Examples: 'python -m dragon_lib answers', "
-        "'python -m dragon_lib answers --json', 'python -m dragon_lib export out/'.",
+        "'python -m dragon_lib answers --json', 'python -m dragon_lib export out/', "
+        "'python -m dragon_lib figures slides/'.",
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def progress_options(p: argparse.ArgumentParser) -> None:
+        group = p.add_mutually_exclusive_group()
+        group.add_argument(
+            "--progress",
+            action="store_true",
+            default=None,
+            help="show a line per step on standard error with its time (default: only "
+            "when standard error is a terminal)",
+        )
+        group.add_argument(
+            "-q",
+            "--quiet",
+            dest="progress",
+            action="store_false",
+            help="no progress lines (standard output is unchanged)",
+        )
 
     def common(p: argparse.ArgumentParser) -> None:
         p.add_argument(
@@ -118,6 +197,7 @@ def _parser() -> argparse.ArgumentParser:
     p_answers.add_argument(
         "--json", action="store_true", help="print one JSON object at full float precision"
     )
+    progress_options(p_answers)
 
     p_export = sub.add_parser(
         "export",
@@ -140,6 +220,55 @@ def _parser() -> argparse.ArgumentParser:
         metavar="S",
         help="last second of result1.xlsx (default 300)",
     )
+    progress_options(p_export)
+
+    from .figures import ANIMATION_NAMES, FIGURE_NAMES, NAMES, STILL_FORMATS
+
+    p_figures = sub.add_parser(
+        "figures",
+        help="write the book's key figures and animations into a directory",
+        description="Write the book's key figures (PNG, 150 dpi, or SVG) and animations "
+        "(GIF; MP4 too when matplotlib finds ffmpeg) into DIR, for slides, with the "
+        "contest's parameters: "
+        f"{', '.join(FIGURE_NAMES)}; animations {', '.join(ANIMATION_NAMES)}. "
+        "About half a minute for all of them; existing files of those names are replaced.",
+    )
+    p_figures.add_argument("directory", metavar="DIR", help="output directory (created if missing)")
+    p_figures.add_argument(
+        "--format",
+        dest="formats",
+        action="append",
+        choices=STILL_FORMATS,
+        help="format of the stills; repeat for both (default png)",
+    )
+    p_figures.add_argument(
+        "--dpi",
+        type=int,
+        default=150,
+        metavar="N",
+        help="resolution of the PNG stills (default 150)",
+    )
+    p_figures.add_argument(
+        "--no-animations",
+        dest="animations",
+        action="store_false",
+        help="write the stills only (the animations take most of the time)",
+    )
+    p_figures.add_argument(
+        "--frames",
+        type=int,
+        default=None,
+        metavar="N",
+        help="at most N frames per animation (default: the chapters', 20 to 61)",
+    )
+    p_figures.add_argument(
+        "--only",
+        action="append",
+        choices=NAMES,
+        metavar="NAME",
+        help="write only this figure or animation; repeat for more (names: see above)",
+    )
+    progress_options(p_figures)
     return parser
 
 
@@ -162,10 +291,17 @@ def answers(
     u_turn_pitch: float = 1.7,
     ratio: float = 2.0,
     speed_limit: float = 2.0,
+    *,
+    progress=_NO_PROGRESS,
 ) -> dict:
-    """All answers computed so far, as a JSON-ready dict of plain floats (full precision)."""
+    """All answers computed so far, as a JSON-ready dict of plain floats (full precision).
+
+    ``progress(label, index, total)``, if given, returns a context manager around each of
+    the five questions' computations (see ``_Progress``; the default shows nothing).
+    """
     _check_q1_window(pitch, head_speed, start_turn)
-    q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
+    with progress(_STEPS[0], 1, 5):
+        q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
     names = key_handle_names(q1.dragon, "en")
     labels = key_handle_names(q1.dragon, "zh")
     handles = [
@@ -179,7 +315,14 @@ def answers(
         }
         for i, name, label in zip(KEY_HANDLES, names, labels, strict=True)
     ]
-    stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
+    with progress(_STEPS[1], 2, 5):
+        stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
+    with progress(_STEPS[2], 3, 5):
+        q3 = _min_pitch_json(turn_radius, start_turn)
+    with progress(_STEPS[3], 4, 5):
+        motion = u_turn(U_TURN_TIMES_S, u_turn_pitch, ratio=ratio, turn_radius=turn_radius)
+    with progress(_STEPS[4], 5, 5):
+        q5 = max_head_speed(speed_limit, u_turn_pitch, ratio=ratio, turn_radius=turn_radius)
     return {
         "q1": {
             "pitch_m": float(pitch),
@@ -190,17 +333,24 @@ def answers(
         },
         "stop_time_s": stop.t if stop.collides else None,
         "q2": _state_json(stop),
-        **_min_pitch_json(turn_radius, start_turn),
-        **_u_turn_json(u_turn_pitch, ratio, turn_radius, speed_limit),
+        **q3,
+        **_u_turn_json(motion, q5, u_turn_pitch, ratio, turn_radius),
     }
 
 
-def _u_turn_json(pitch: float, ratio: float, turn_radius: float, limit: float) -> dict:
+_STEPS = (
+    "Q1 coil-in at 0, 60, ..., 300 s",
+    "Q2 when coiling in must stop",
+    "Q3 the smallest pitch",
+    "Q4 the U-turn at -100, -50, ..., 100 s",
+    "Q5 the largest head speed",
+)
+
+
+def _u_turn_json(motion, q5, pitch: float, ratio: float, turn_radius: float) -> dict:
     """Questions 4 and 5: the S-curve, the summary handles, the largest head speed."""
-    motion = u_turn(U_TURN_TIMES_S, pitch, ratio=ratio, turn_radius=turn_radius)
     path = motion.path
     names = key_handle_names(motion.dragon, "en")
-    q5 = max_head_speed(limit, pitch, ratio=ratio, turn_radius=turn_radius)
     return {
         "u_turn_length_m": path.length,
         "u_turn_radii_m": list(path.radii),
@@ -279,6 +429,7 @@ def _print_answers(args: argparse.Namespace) -> None:
     check_positive("u_turn_pitch", args.u_turn_pitch, "m")
     check_positive("ratio", args.ratio, "")
     check_positive("speed_limit", args.speed_limit, "m/s")
+    progress = _progress(args)
     if args.json:
         result = answers(
             args.pitch,
@@ -288,21 +439,31 @@ def _print_answers(args: argparse.Namespace) -> None:
             args.u_turn_pitch,
             args.ratio,
             args.speed_limit,
+            progress=progress,
         )
+        progress.done()
         print(json.dumps(result, ensure_ascii=False))
         return
     _check_q1_window(args.pitch, args.head_speed, args.start_turn)
     # Everything first, so that the summary can lead.
-    q1 = coil_in(
-        SUMMARY_TIMES_S, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn
-    )
-    stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
-    q3 = min_pitch(args.turn_radius, start_turn=args.start_turn)
-    boundary = boundary_pitch(args.turn_radius)
-    turn = u_turn(U_TURN_TIMES_S, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius)
-    q5 = max_head_speed(
-        args.speed_limit, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
-    )
+    with progress(_STEPS[0], 1, 5):
+        q1 = coil_in(
+            SUMMARY_TIMES_S, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn
+        )
+    with progress(_STEPS[1], 2, 5):
+        stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
+    with progress(_STEPS[2], 3, 5):
+        q3 = min_pitch(args.turn_radius, start_turn=args.start_turn)
+        boundary = boundary_pitch(args.turn_radius)
+    with progress(_STEPS[3], 4, 5):
+        turn = u_turn(
+            U_TURN_TIMES_S, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
+        )
+    with progress(_STEPS[4], 5, 5):
+        q5 = max_head_speed(
+            args.speed_limit, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
+        )
+    progress.done()
     r1, r2 = turn.path.radii
     print("The bench dragon (2024 CUMCM Problem A): the five answers\n")
     q2_value = f"{stop.t:.6f} s" if stop.collides else "never (the head reaches the centre)"
@@ -347,18 +508,44 @@ def _print_answers(args: argparse.Namespace) -> None:
     print(f"\nQ5  {q5.describe()}")
 
 
+def _check_output_dir_early(directory: str) -> None:
+    """Fail now, creating nothing, if ``check_output_dir(directory)`` would fail later.
+
+    The directory is created only once there is something to write; this finds the
+    usual failures (a path under a file, an unwritable parent) before the long steps,
+    with ``check_output_dir``'s own message: in each case its ``mkdir`` fails at once.
+    """
+    path = Path(directory)
+    existing = path
+    try:
+        while not existing.exists() and existing.parent != existing:
+            existing = existing.parent
+        usable = existing.is_dir() and os.access(existing, os.W_OK | os.X_OK)
+    except OSError:  # e.g. a parent that cannot be searched: mkdir fails too
+        usable = False
+    if existing == path or not usable:
+        check_output_dir(path)  # creates nothing: the path exists, or mkdir fails
+
+
 def _export(args: argparse.Namespace) -> None:
     digits = check_digits(args.digits)
+    check_positive("u_turn_pitch", args.u_turn_pitch, "m")
+    check_positive("ratio", args.ratio, "")
     t_end = centre_time(args.pitch, args.head_speed, args.start_turn)
     if not (math.isfinite(args.duration) and 0 <= args.duration <= t_end):
         raise ValueError(
             f"duration = {args.duration!r} s is invalid; valid range: 0 <= duration <= "
             f"{t_end:.6g} s (the head reaches the spiral's centre at {t_end:.6g} s)"
         )
+    _check_output_dir_early(args.directory)
+    progress = _progress(args)
     times = np.arange(0.0, math.floor(args.duration) + 1.0)
-    motion = coil_in(times, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
-    stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
-    turn = u_turn(np.arange(-100.0, 101.0), args.u_turn_pitch, ratio=args.ratio)
+    with progress(f"result1: every handle, 0 to {times[-1]:g} s", 1, 6):
+        motion = coil_in(times, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
+    with progress("result2: when coiling in must stop", 2, 6):
+        stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
+    with progress("result4: every handle, -100 to 100 s of the U-turn", 3, 6):
+        turn = u_turn(np.arange(-100.0, 101.0), args.u_turn_pitch, ratio=args.ratio)
     directory = check_output_dir(args.directory)  # only once there is something to write
     writers = {
         "result1.xlsx": lambda path: write_motion_workbook(motion, path, digits),
@@ -367,23 +554,82 @@ def _export(args: argparse.Namespace) -> None:
         ),
         "result4.xlsx": lambda path: write_motion_workbook(turn, path, digits),
     }
-    for name, write in writers.items():
-        try:
-            path = write(directory / name)
-        except OSError as error:
-            raise ValueError(
-                f"output file = '{directory / name}' cannot be written: {error.strerror}; "
-                "valid: a writable file path (not a directory)"
-            ) from None
-        print(f"wrote {path}")
+    for index, (name, write) in enumerate(writers.items(), 4):
+        with progress(f"writing {name}", index, 6):
+            try:
+                path = write(directory / name)
+            except OSError as error:
+                raise ValueError(
+                    f"output file = '{directory / name}' cannot be written: {error.strerror}; "
+                    "valid: a writable file path (not a directory)"
+                ) from None
+        print(f"wrote {path}", flush=True)  # after the step's line has ended
+    progress.done()
     print(f"(result2.xlsx holds the moment coiling in must stop, {stop.t:.6f} s)")
+
+
+def _size(n_bytes: int) -> str:
+    """A file size for people: ``812 B``, ``438.8 kB``, ``2.75 MB`` (powers of 1000)."""
+    if n_bytes < 1000:
+        return f"{n_bytes} B"
+    if n_bytes < 1_000_000:
+        return f"{n_bytes / 1e3:.1f} kB"
+    return f"{n_bytes / 1e6:.2f} MB"
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
+def _figures(args: argparse.Namespace) -> None:
+    from .figures import animation_formats, write_figures
+
+    formats = list(dict.fromkeys(args.formats or ["png"]))  # once each, in order
+    _check_output_dir_early(args.directory)  # write_figures checks the rest first
+    if "matplotlib.pyplot" not in sys.modules:  # no window, no GUI toolkit needed
+        import matplotlib
+
+        matplotlib.use("Agg")
+    progress = _progress(args)
+    paths = write_figures(
+        args.directory,
+        formats=formats,
+        animations=args.animations,
+        only=args.only,
+        frames=args.frames,
+        dpi=args.dpi,
+        progress=progress,
+    )
+    progress.done()
+    sizes = {path: path.stat().st_size for path in paths}
+    width = max(len(str(path)) for path in paths)
+    for path, size in sizes.items():
+        print(f"wrote {str(path):<{width}}  {_size(size):>9}")
+    figures = {p.stem for p in paths if p.suffix[1:] in formats}
+    animations = {p.stem for p in paths} - figures
+    video = animation_formats()
+    kinds = []
+    if figures:
+        dpi = f", {args.dpi} dpi" if "png" in formats else ""
+        kinds.append(_count(len(figures), "figure") + f" ({', '.join(formats).upper()}{dpi})")
+    if animations:
+        kinds.append(_count(len(animations), "animation") + f" ({', '.join(video).upper()})")
+    print(
+        f"{_count(len(paths), 'file')}, {_size(sum(sizes.values()))}, in "
+        f"{Path(args.directory)}: {' and '.join(kinds)}"
+    )
+    if animations and "mp4" not in video:
+        print(
+            "animations: GIF only; MP4 needs ffmpeg, which matplotlib does not find "
+            "(install ffmpeg and run again for MP4 too)"
+        )
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     args = _parser().parse_args(argv)
     try:
-        {"answers": _print_answers, "export": _export}[args.command](args)
+        {"answers": _print_answers, "export": _export, "figures": _figures}[args.command](args)
     except ValueError as error:
         print(f"python -m dragon_lib: error: {error}", file=sys.stderr)
         return 2

@@ -1,6 +1,7 @@
 """Answer workbooks against the contest's templates; summary tables; the command line."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -149,9 +150,61 @@ def test_answers_json_is_full_precision(capsys):
     assert data["q4"]["handles"][3]["x_m"] == turn.xy[:, 101, 0].tolist()
 
 
+def _progress_steps(stderr):
+    """The ``[i/n] label ... 1.2 s`` lines of ``stderr`` as (i, n, label), then ``done in``."""
+    lines = stderr.splitlines()
+    assert re.fullmatch(r"done in \d+\.\d s", lines[-1]), stderr
+    steps = [re.fullmatch(r"\[(\d+)/(\d+)\] (.+) \.\.\. \d+\.\d s", line) for line in lines[:-1]]
+    assert all(steps), stderr
+    return [(int(m[1]), int(m[2]), m[3]) for m in steps]
+
+
+@pytest.mark.slow
+def test_answers_json_with_progress(capsys):
+    assert main(["answers", "--json", "--progress"]) == 0
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)  # standard output is the JSON object alone
+    assert data["stop_time_s"] == collision_stop().t
+    steps = _progress_steps(captured.err)
+    assert [s[:2] for s in steps] == [(i, 5) for i in range(1, 6)]
+    assert [s[2][:2] for s in steps] == ["Q1", "Q2", "Q3", "Q4", "Q5"]
+
+
+@pytest.mark.slow
+def test_export_with_progress(tmp_path, capsys):
+    assert main(["export", str(tmp_path), "--duration", "3", "--progress"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out.splitlines() == [
+        *(f"wrote {tmp_path / name}" for name in ("result1.xlsx", "result2.xlsx", "result4.xlsx")),
+        f"(result2.xlsx holds the moment coiling in must stop, {collision_stop().t:.6f} s)",
+    ]
+    steps = _progress_steps(captured.err)
+    assert [s[:2] for s in steps] == [(i, 6) for i in range(1, 7)]
+    assert steps[0][2] == "result1: every handle, 0 to 3 s"
+    assert steps[3][2] == "writing result1.xlsx" and steps[5][2] == "writing result4.xlsx"
+
+
+@pytest.mark.parametrize("flags", [[], ["--progress"]])
+def test_a_late_error_ends_the_progress(capsys, flags):
+    # turn_radius = 20 m passes the checks up front; question 3 then finds it invalid
+    assert main(["answers", "--turn-radius", "20", *flags]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.splitlines()
+    assert captured.out == "" and lines[-1].startswith("python -m dragon_lib: error: ")
+    if flags:  # the steps so far, the failed one, then the error
+        assert re.fullmatch(r"\[1/5\] Q1 .+ \.\.\. \d+\.\d s", lines[0])
+        assert lines[2] == "[3/5] Q3 the smallest pitch ... failed" and len(lines) == 4
+    else:  # by default (standard error not a terminal): the one line
+        assert len(lines) == 1
+
+
 def test_answers_text(capsys):
-    assert main(["answers"]) == 0
-    out = capsys.readouterr().out
+    # with --progress: the text on standard output is the same, the steps go to stderr
+    assert main(["answers", "--progress"]) == 0
+    captured = capsys.readouterr()
+    out = captured.out
+    assert [s[2][:2] for s in _progress_steps(captured.err)] == ["Q1", "Q2", "Q3", "Q4", "Q5"]
+    assert "[1/5]" not in out and "done in" not in out
     assert "Q1" in out and "body 201 x (m)" in out and "0.999311" in out
     assert "Q2" in out and "412.473838 s" in out and "0.972938" in out
     assert "Q3" in out and "0.450337393 m" in out and "body bench 19" in out
