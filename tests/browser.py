@@ -55,18 +55,34 @@ class Browser:
             os.dup2(write_end, 4)
 
         args = [
-            executable, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-            "--no-default-browser-check", "--disable-background-networking",
-            "--disable-component-update", "--disable-sync", "--disable-extensions",
-            "--disable-dev-shm-usage", "--mute-audio", "--hide-scrollbars",
+            executable,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--no-default-browser-check",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-extensions",
+            "--disable-dev-shm-usage",
+            "--mute-audio",
+            "--hide-scrollbars",
             # the network off, twice over: no name resolves and no proxy answers
-            "--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=127.0.0.1:9",
-            f"--window-size={width},{height}", f"--user-data-dir={self._profile}",
-            "--remote-debugging-pipe", "about:blank",
+            "--host-resolver-rules=MAP * ~NOTFOUND",
+            "--proxy-server=127.0.0.1:9",
+            f"--window-size={width},{height}",
+            f"--user-data-dir={self._profile}",
+            "--remote-debugging-pipe",
+            "about:blank",
         ]
         self._process = subprocess.Popen(
-            args, preexec_fn=wire, close_fds=False,
-            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            args,
+            preexec_fn=wire,
+            close_fds=False,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
         )
         os.close(to_browser_r)
         os.close(from_browser_w)
@@ -105,8 +121,14 @@ class Browser:
 
     _closed = False
 
-    def call(self, method: str, params: dict | None = None, *, session: str | None = None,
-             timeout: float = 60.0) -> dict:
+    def call(
+        self,
+        method: str,
+        params: dict | None = None,
+        *,
+        session: str | None = None,
+        timeout: float = 60.0,
+    ) -> dict:
         """Send one command and wait for its reply; return its ``result``."""
         with self._lock:
             self._next_id += 1
@@ -146,7 +168,9 @@ class Browser:
     # -- pages ---------------------------------------------------------------------
     def page(self) -> Page:
         target = self.call("Target.createTarget", {"url": "about:blank"})["targetId"]
-        session = self.call("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
+        session = self.call("Target.attachToTarget", {"targetId": target, "flatten": True})[
+            "sessionId"
+        ]
         return Page(self, target, session)
 
     def close(self) -> None:
@@ -180,8 +204,10 @@ class Page:
         self.browser, self.target, self.session = browser, target, session
         for domain in ("Page", "Runtime", "Network", "Log"):
             self.call(f"{domain}.enable")
-        self.call("Network.emulateNetworkConditions", {
-            "offline": True, "latency": 0, "downloadThroughput": -1, "uploadThroughput": -1})
+        self.call(
+            "Network.emulateNetworkConditions",
+            {"offline": True, "latency": 0, "downloadThroughput": -1, "uploadThroughput": -1},
+        )
 
     def call(self, method: str, params: dict | None = None, timeout: float = 60.0) -> dict:
         return self.browser.call(method, params, session=self.session, timeout=timeout)
@@ -191,17 +217,25 @@ class Page:
         start = len(self.browser.events(self.session))
         self.call("Page.navigate", {"url": url})
         deadline = time.monotonic() + timeout
-        while not any(e["method"] == "Page.loadEventFired"
-                      for e in self.browser.events(self.session)[start:]):
+        while not any(
+            e["method"] == "Page.loadEventFired" for e in self.browser.events(self.session)[start:]
+        ):
             if time.monotonic() > deadline:
                 raise ProtocolError(f"{url}: no load event within {timeout} s")
             time.sleep(0.05)
 
     def evaluate(self, expression: str, timeout: float = 60.0):
         """The value of a JavaScript expression (promises are awaited)."""
-        result = self.call("Runtime.evaluate", {
-            "expression": expression, "awaitPromise": True, "returnByValue": True,
-            "timeout": int(timeout * 1000)}, timeout=timeout + 5)
+        result = self.call(
+            "Runtime.evaluate",
+            {
+                "expression": expression,
+                "awaitPromise": True,
+                "returnByValue": True,
+                "timeout": int(timeout * 1000),
+            },
+            timeout=timeout + 5,
+        )
         if "exceptionDetails" in result:
             raise ProtocolError(f"JavaScript error: {result['exceptionDetails']}")
         return result["result"].get("value")
@@ -225,7 +259,8 @@ class Page:
     def network_requests(self) -> list[str]:
         """Every request to something other than a file or data URL."""
         return [
-            e["params"]["request"]["url"] for e in self.browser.events(self.session)
+            e["params"]["request"]["url"]
+            for e in self.browser.events(self.session)
             if e["method"] == "Network.requestWillBeSent"
             and not e["params"]["request"]["url"].startswith(("file:", "data:", "blob:", "about:"))
         ]
@@ -245,7 +280,9 @@ class Page:
         for event in self.browser.events(self.session):
             params = event.get("params", {})
             if event["method"] == "Runtime.consoleAPICalled" and params.get("type") == "error":
-                found.append(" ".join(str(a.get("value", a.get("description", ""))) for a in params["args"]))
+                found.append(
+                    " ".join(str(a.get("value", a.get("description", ""))) for a in params["args"])
+                )
             elif event["method"] == "Log.entryAdded" and params["entry"]["level"] == "error":
                 found.append(params["entry"].get("text", ""))
         return found
@@ -254,7 +291,9 @@ class Page:
         """Save a PNG of the viewport, of ``clip`` (page coordinates) or of the whole page."""
         params: dict = {"format": "png", "captureBeyondViewport": bool(clip or full_page)}
         if full_page:
-            size = self.evaluate("[document.documentElement.scrollWidth, document.documentElement.scrollHeight]")
+            size = self.evaluate(
+                "[document.documentElement.scrollWidth, document.documentElement.scrollHeight]"
+            )
             params["clip"] = {"x": 0, "y": 0, "width": size[0], "height": size[1], "scale": 1}
         elif clip:
             params["clip"] = {"scale": 1, **clip}

@@ -93,11 +93,15 @@ def _absent(reason: str):
 def browser():
     executable = find_chromium()
     if executable is None:
-        _absent("no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM): "
-                "the book is not checked in a browser")
+        _absent(
+            "no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM): "
+            "the book is not checked in a browser"
+        )
     if not (HTML / "index.html").exists():
-        _absent(f"no built book in {HTML}: 'bash scripts/run book' builds it "
-                "('bash scripts/run test' does so first)")
+        _absent(
+            f"no built book in {HTML}: 'bash scripts/run book' builds it "
+            "('bash scripts/run test' does so first)"
+        )
     with Browser(executable, width=1280, height=1600) as chromium:
         yield chromium
 
@@ -109,7 +113,8 @@ def test_page_renders_offline(browser, page):
     html = HTML / (page + ".html")
     assert html.exists(), f"{page}: not in the built book ({html})"
     assert html.stat().st_mtime >= source.stat().st_mtime, (
-        f"{html} is older than {source}: rebuild the book ('bash scripts/run book')")
+        f"{html} is older than {source}: rebuild the book ('bash scripts/run book')"
+    )
     text = source.read_text()
 
     tab = browser.page()
@@ -120,7 +125,9 @@ def test_page_renders_offline(browser, page):
     tab.screenshot(SHOTS / f"{name}.png")
     if seen["widgetBox"]:
         x, y, w, h = seen["widgetBox"]
-        tab.screenshot(SHOTS / f"{name}_widget.png", clip={"x": x, "y": y, "width": w, "height": min(h, 2000)})
+        tab.screenshot(
+            SHOTS / f"{name}_widget.png", clip={"x": x, "y": y, "width": w, "height": min(h, 2000)}
+        )
     if seen["playerBox"]:
         x, y, w, h = seen["playerBox"]
         tab.screenshot(SHOTS / f"{name}_player.png", clip={"x": x, "y": y, "width": w, "height": h})
@@ -141,16 +148,22 @@ def test_page_renders_offline(browser, page):
     assert len(seen["widgets"]) == seen["viewScripts"], f"{page}: widgets not rendered: {seen}"
     assert seen["widgetErrors"] == 0
     for widget in seen["widgets"]:
-        assert widget["shown"] and widget["controls"] >= 1, f"{page}: a widget has no controls: {widget}"
+        assert widget["shown"] and widget["controls"] >= 1, (
+            f"{page}: a widget has no controls: {widget}"
+        )
         assert all(widget["readouts"]), f"{page}: a slider shows no value: {widget}"
-        assert widget["figures"] + widget["texts"] >= 1, f"{page}: a widget shows no initial output: {widget}"
+        assert widget["figures"] + widget["texts"] >= 1, (
+            f"{page}: a widget shows no initial output: {widget}"
+        )
 
     # the animations: a player each, with its first frame, slider and buttons with icons
     if ANIMATION_CALL.search(text):
         assert seen["players"], f"{page}: the chapter animates but the page has no player"
     for player in seen["players"]:
         assert player["frame"] and player["slider"] == 1, f"{page}: {player}"
-        assert player["buttons"] >= 9 and player["iconsShown"] == player["buttons"], f"{page}: {player}"
+        assert player["buttons"] >= 9 and player["iconsShown"] == player["buttons"], (
+            f"{page}: {player}"
+        )
 
     assert seen["brokenImages"] == [], f"{page}: images did not load"
 

@@ -27,8 +27,11 @@ def test_network_loads_are_scripts_styles_images_frames_not_links():
     <link rel="canonical" href="https://example.org/page">
     """
     assert oa.network_loads(html) == [
-        "https://cdn.example/x.js", "//cdn.example/y.css", "http://example.org/z.png",
-        "https://example.org/f"]
+        "https://cdn.example/x.js",
+        "//cdn.example/y.css",
+        "http://example.org/z.png",
+        "https://example.org/f",
+    ]
 
 
 def _tarball(files: dict[str, bytes]) -> bytes:
@@ -53,8 +56,14 @@ def _serve(monkeypatch, data: bytes) -> None:
 
 
 def test_fetch_unpacks_only_what_the_pages_use(tmp_path, monkeypatch):
-    data = _tarball({"package/dist/a.js": b"a", "package/dist/a.js.map": b"m",
-                     "package/dist/skip.js": b"s", "package/README.md": b"r"})
+    data = _tarball(
+        {
+            "package/dist/a.js": b"a",
+            "package/dist/a.js.map": b"m",
+            "package/dist/skip.js": b"s",
+            "package/README.md": b"r",
+        }
+    )
     integrity = "sha512-" + base64.b64encode(hashlib.sha512(data).digest()).decode()
     monkeypatch.setattr(oa, "VENDOR", tmp_path)
     _serve(monkeypatch, data)
@@ -70,7 +79,9 @@ def test_fetch_unpacks_only_what_the_pages_use(tmp_path, monkeypatch):
 def test_fetch_refuses_a_tarball_that_does_not_match_its_pin(tmp_path, monkeypatch):
     monkeypatch.setattr(oa, "VENDOR", tmp_path)
     _serve(monkeypatch, _tarball({"package/dist/a.js": b"tampered"}))
-    package = oa.Package("demo", "1.0.0", "sha512-" + base64.b64encode(b"0" * 64).decode(), "demo", "dist/")
+    package = oa.Package(
+        "demo", "1.0.0", "sha512-" + base64.b64encode(b"0" * 64).decode(), "demo", "dist/"
+    )
     with pytest.raises(RuntimeError, match="does not match its pinned integrity"):
         oa.fetch((package,), log=lambda message: None)
     assert not (tmp_path / "static" / "vendor" / "demo" / ".1.0.0").exists()

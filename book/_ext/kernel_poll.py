@@ -27,7 +27,9 @@ async def _get_msg(self, timeout: float | None = None) -> dict:
     """``AsyncZMQSocketChannel.get_msg``, polling in slices of ``SLICE_S`` seconds."""
     deadline = None if timeout is None else time.monotonic() + timeout
     while True:
-        wait_s = SLICE_S if deadline is None else max(0.0, min(SLICE_S, deadline - time.monotonic()))
+        wait_s = (
+            SLICE_S if deadline is None else max(0.0, min(SLICE_S, deadline - time.monotonic()))
+        )
         if await self.socket.poll(int(wait_s * 1000)):
             return await self._recv()
         if deadline is not None and time.monotonic() >= deadline:

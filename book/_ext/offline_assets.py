@@ -47,23 +47,43 @@ class Package(NamedTuple):
 
 
 PACKAGES = (
-    Package("mathjax", "3.2.2",
-            "sha512-Bt+SSVU8eBG27zChVewOicYs7Xsdt40qm4+UpHyX7k0/O9NliPc+x77k1/FEsPsjKPZGJvtRZM1vO+geW0OhGw==",
-            "mathjax", "es5/",
-            r"^(tex-svg|tex-mml-svg|tex-chtml-full|tex-chtml\.|tex-svg-full|mml-|output/svg)"),
-    Package("@jupyter-widgets/html-manager", "1.0.15",
-            "sha512-5thBIV6ymNgmPVOHvzx+gGy8ZSKmSazhtGw4/c4xJDVzRhG9PTeQsRjF3FUTopvFi//SABeNz1yp47bCrJ3CQA==",
-            "html-manager", "dist/", r"^(embed\.js|libembed-amd\.js)"),
-    Package("requirejs", "2.3.7",
-            "sha512-DouTG8T1WanGok6Qjg2SXuCMzszOo0eHeH9hDZ5Y4x8Je+9JB38HdTLT4/VA8OaUhBa0JPVHJ0pyBkM1z+pDsw==",
-            "requirejs", "require.js"),
-    Package("font-awesome", "4.7.0",
-            "sha512-U6kGnykA/6bFmg1M/oT9EkFeIYv7JlX3bozwQJWiiLz6L0w3F5vBVPxHlwyX/vtNq1ckcpRKOB9f2Qal/VtFpg==",
-            "font-awesome", "", r"^(less|scss)/"),
+    Package(
+        "mathjax",
+        "3.2.2",
+        "sha512-Bt+SSVU8eBG27zChVewOicYs7Xsdt40qm4+UpHyX7k0/O9NliPc+x77k1/FEsPsjKPZGJvtRZM1vO+geW0OhGw==",
+        "mathjax",
+        "es5/",
+        r"^(tex-svg|tex-mml-svg|tex-chtml-full|tex-chtml\.|tex-svg-full|mml-|output/svg)",
+    ),
+    Package(
+        "@jupyter-widgets/html-manager",
+        "1.0.15",
+        "sha512-5thBIV6ymNgmPVOHvzx+gGy8ZSKmSazhtGw4/c4xJDVzRhG9PTeQsRjF3FUTopvFi//SABeNz1yp47bCrJ3CQA==",
+        "html-manager",
+        "dist/",
+        r"^(embed\.js|libembed-amd\.js)",
+    ),
+    Package(
+        "requirejs",
+        "2.3.7",
+        "sha512-DouTG8T1WanGok6Qjg2SXuCMzszOo0eHeH9hDZ5Y4x8Je+9JB38HdTLT4/VA8OaUhBa0JPVHJ0pyBkM1z+pDsw==",
+        "requirejs",
+        "require.js",
+    ),
+    Package(
+        "font-awesome",
+        "4.7.0",
+        "sha512-U6kGnykA/6bFmg1M/oT9EkFeIYv7JlX3bozwQJWiiLz6L0w3F5vBVPxHlwyX/vtNq1ckcpRKOB9f2Qal/VtFpg==",
+        "font-awesome",
+        "",
+        r"^(less|scss)/",
+    ),
 )
 
 FONT_AWESOME_CSS = "vendor/font-awesome/css/font-awesome.min.css"  # under _static
-_CDN_FONT_AWESOME = re.compile(r"https://maxcdn\.bootstrapcdn\.com/font-awesome/[0-9.]+/css/font-awesome\.min\.css")
+_CDN_FONT_AWESOME = re.compile(
+    r"https://maxcdn\.bootstrapcdn\.com/font-awesome/[0-9.]+/css/font-awesome\.min\.css"
+)
 # src= / href= of the elements that make a browser fetch (a link to a web page is fine)
 _NETWORK_LOAD = re.compile(
     r"<(?:script|img|iframe|source|video|audio|link\b[^>]*\brel=\"?(?:stylesheet|preload|icon|modulepreload))"
@@ -112,7 +132,7 @@ def fetch(packages=PACKAGES, log=print) -> Path:
                 if not member.isfile() or not member.name.startswith(prefix):
                     continue
                 # a folder's files keep their paths below it; a single file keeps its name
-                relative = member.name[len(prefix):] or Path(member.name).name
+                relative = member.name[len(prefix) :] or Path(member.name).name
                 if relative.endswith(".map") or (package.skip and re.match(package.skip, relative)):
                     continue  # source maps and unused bundles
                 destination = target / relative
@@ -129,6 +149,7 @@ def network_loads(html: str) -> list[str]:
 
 # --- Sphinx ---------------------------------------------------------------------------
 
+
 def _builder_inited(app) -> None:
     from sphinx.util import logging
 
@@ -144,7 +165,8 @@ def _page_context(app, pagename, templatename, context, doctree) -> None:
     scripts = context.get("script_files")
     if scripts:  # sphinx-thebe: a CDN address in an inline script, and its loader
         context["script_files"] = [
-            js for js in scripts
+            js
+            for js in scripts
             if "THEBE_JS_URL" not in (getattr(js, "attributes", {}).get("body") or "")
             and "sphinx-thebe.js" not in str(js)
         ]
@@ -162,7 +184,9 @@ def _build_finished(app, exception) -> None:
     outdir = Path(app.outdir)
     for page in sorted(outdir.rglob("*.html")):
         for url in network_loads(page.read_text(encoding="utf-8")):
-            logger.warning(f"offline_assets: {page.relative_to(outdir)} loads {url} from the network")
+            logger.warning(
+                f"offline_assets: {page.relative_to(outdir)} loads {url} from the network"
+            )
 
 
 def setup(app):
