@@ -85,8 +85,13 @@ def _touch_offset(path: UTurnPath, d: float) -> float:
     if 2 * r2 >= d:
         return -math.inf
     pts, q_b = path.points, 2 * path.turn_angle
-    q = q_b + np.linspace(0.0, 2 * math.pi, 2001)
-    gap = np.linalg.norm(path.position(q) - pts["C2"], axis=1) + r2 - d
+    turns = 1  # the coil-out spiral leaves arc 2's circle by a pitch a turn: look far enough
+    while True:
+        q = q_b + np.linspace(0.0, 2 * math.pi * turns, 2000 * turns + 1)
+        gap = np.linalg.norm(path.position(q) - pts["C2"], axis=1) + r2 - d
+        if (gap >= 0).any() or turns >= MAX_TURNS:
+            break
+        turns *= 2
     k = int(np.flatnonzero(gap >= 0)[0])
 
     def g(x: float) -> float:

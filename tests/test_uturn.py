@@ -227,3 +227,13 @@ def test_leaps_are_found_by_the_exact_condition_just_below_the_break():
     assert chain_leaps(UTurnPath(ratio=2.17))
     with pytest.raises(ValueError, match="cannot follow the S-curve"):
         max_head_speed(turn_radius=4.2695)
+
+
+def test_leaps_are_found_for_a_tiny_disc():
+    """With a 1 cm disc the coil-out spiral needs several turns to get one spacing away
+    from arc 2 (a single turn was searched once, and it raised IndexError)."""
+    from dragon_lib.uturn import chain_leaps
+
+    assert chain_leaps(UTurnPath(turn_radius_m=0.01))
+    with pytest.raises(ValueError, match="turn_radius = 0.01 m .* cannot follow"):
+        max_head_speed(turn_radius=0.01)
