@@ -288,8 +288,9 @@ class Page:
         return found
 
     def screenshot(self, path: Path, *, clip: dict | None = None, full_page: bool = False) -> Path:
-        """Save a PNG of the viewport, of ``clip`` (page coordinates) or of the whole page."""
-        params: dict = {"format": "png", "captureBeyondViewport": bool(clip or full_page)}
+        """Save a PNG of the window, of ``clip`` (page coordinates, inside the window: scroll
+        there first) or of the whole page."""
+        params: dict = {"format": "png", "captureBeyondViewport": full_page}
         if full_page:
             size = self.evaluate(
                 "[document.documentElement.scrollWidth, document.documentElement.scrollHeight]"

@@ -74,13 +74,15 @@ INSPECT = r"""
     widgetErrors: [...document.querySelectorAll('.jupyter-widgets')].filter(e => /Error displaying widget/.test(e.textContent)).length,
     widgets, players,
     brokenImages: [...document.images].filter(i => !i.naturalWidth).map(i => i.src),
-    widgetBox: (() => { const w = document.querySelector('.widget-interact'); if (!w) return null;
-      const b = w.getBoundingClientRect(); return [b.x, b.y + scrollY, b.width, b.height]; })(),
-    playerBox: (() => { const a = document.querySelector('.animation'); if (!a) return null;
-      const b = a.getBoundingClientRect(); return [b.x, b.y + scrollY, b.width, b.height]; })(),
   };
 })()
 """
+
+
+# the element scrolled to the top of the window, and its box in page coordinates
+BOX = """(() => { const e = document.querySelector('%s'); if (!e) return null;
+  e.scrollIntoView({block: 'start'});
+  const b = e.getBoundingClientRect(); return [b.x + scrollX, b.y + scrollY, b.width, b.height]; })()"""
 
 
 def _absent(reason: str):
@@ -123,14 +125,12 @@ def test_page_renders_offline(browser, page):
 
     name = page.replace("/", "_")
     tab.screenshot(SHOTS / f"{name}.png")
-    if seen["widgetBox"]:
-        x, y, w, h = seen["widgetBox"]
-        tab.screenshot(
-            SHOTS / f"{name}_widget.png", clip={"x": x, "y": y, "width": w, "height": min(h, 2000)}
-        )
-    if seen["playerBox"]:
-        x, y, w, h = seen["playerBox"]
-        tab.screenshot(SHOTS / f"{name}_player.png", clip={"x": x, "y": y, "width": w, "height": h})
+    for selector, suffix in ((".widget-interact", "widget"), (".animation", "player")):
+        box = tab.evaluate(BOX % selector)  # measured now: the layout settles as frames load
+        if box:
+            x, y, w, h = box
+            clip = {"x": x, "y": y, "width": w, "height": min(h, 1500)}  # within the window
+            tab.screenshot(SHOTS / f"{name}_{suffix}.png", clip=clip)
 
     assert tab.network_requests() == [], f"{page} asks the network for files"
     assert tab.failed_requests() == [], f"{page}: requests failed"

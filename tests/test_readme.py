@@ -1,0 +1,56 @@
+"""The README's answers table says what the library computes (to the digits it prints)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from dragon_lib import cli
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _row(question: str) -> str:
+    table = README.read_text(encoding="utf-8").split("## The answers", 1)[1].split("\n## ", 1)[0]
+    rows = [line for line in table.splitlines() if line.startswith(f"| {question} ")]
+    assert len(rows) == 1, f"README: one row for {question} in 'The answers'"
+    return rows[0]
+
+
+def _bold(row: str) -> list[str]:
+    return re.findall(r"\*\*([0-9.]+) (?:s|m|m/s)\*\*", row)
+
+
+def _same(printed: str, value: float) -> None:
+    decimals = len(printed.split(".")[1])
+    assert printed == f"{value:.{decimals}f}", (
+        f"README prints {printed}, the library gives {value!r}"
+    )
+
+
+@pytest.mark.slow
+def test_readme_answers_table_matches_the_library():
+    a = cli.answers()
+    (stop,) = _bold(_row("Q2"))
+    _same(stop, a["stop_time_s"])
+    contact = a["q2"]["contact"]
+    assert contact["corner_bench"] == 0, "the README says the head bench's corner touches"
+    assert f"{contact['corner']} corner touches body bench {contact['edge_bench']}" in _row("Q2")
+    (pitch,) = _bold(_row("Q3"))
+    _same(pitch, a["min_pitch_m"])
+    q3 = _row("Q3")
+    contact = a["q3"]["contact"]
+    assert contact["corner_bench"] == 0
+    assert f"{contact['corner']} corner touches body bench {contact['edge_bench']}" in q3
+    assert f"{a['q3']['head_radius_m']:.4f} m from the centre" in q3
+    assert f"{a['q3']['boundary_only_pitch_m']:.6f} m" in q3
+    r1, r2, length = _bold(_row("Q4"))
+    _same(r1, a["u_turn_radii_m"][0])
+    _same(r2, a["u_turn_radii_m"][1])
+    _same(length, a["u_turn_length_m"])
+    (speed,) = _bold(_row("Q5"))
+    _same(speed, a["max_head_speed_m_s"])
+    handles = a["q5"]["handles"]
+    assert f"body benches {handles[0]} to {handles[-1]}" in _row("Q5")
