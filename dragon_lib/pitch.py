@@ -627,15 +627,21 @@ def _bench_namer(c: PathClearance):
     )
 
 
-def _bracket(f, lo: float, step: float, hi_max: float, what: str):
-    """First pair of grid pitches ``lo, lo + step, ...`` with ``f`` <= 0 then > 0."""
+def _bracket(
+    f, lo: float, step: float, hi_max: float, what: str, feasible_at_lo: str | None = None
+):
+    """First pair of grid pitches ``lo, lo + step, ...`` with ``f`` <= 0 then > 0.
+
+    ``feasible_at_lo``: the error message if ``f(lo) > 0`` (default: about ``pitch_range``).
+    """
     scanned = []
     p = lo
     v = f(p)
     scanned.append((p, v))
     if v > 0:
         raise ValueError(
-            f"pitch_range starts at {lo!r} m, where {what} is already feasible; valid: a "
+            feasible_at_lo
+            or f"pitch_range starts at {lo!r} m, where {what} is already feasible; valid: a "
             "range whose lower end is infeasible (pass a smaller pitch_range[0])"
         )
     while True:
@@ -717,7 +723,16 @@ def min_pitch(
         walked[p] = full(p, quick=True)
         return walked[p].value_m
 
-    a, b, _, _, scanned = _bracket(sign_value, lo, scan_step_m, hi, "the path")
+    no_collision = None
+    if pitch_range is None:  # lo is the smallest pitch whose start turn lies outside the disc
+        no_collision = (
+            f"turn_radius = {turn_radius!r} m is invalid with start_turn = {start_turn!r}: "
+            f"already at {lo:.6g} m, the smallest pitch whose start lies outside the disc "
+            "(or the bench width), no benches collide on the way in, so no collision limits "
+            "the pitch; valid: a turn_radius small enough that the tightest admissible "
+            "spiral collides, or a larger start_turn"
+        )
+    a, b, _, _, scanned = _bracket(sign_value, lo, scan_step_m, hi, "the path", no_collision)
     # Root: on the critical valley at b alone (cheap), then the whole path is checked at
     # the root; if another valley turns out lower there, the root is sought again.
     clear = walked[b]

@@ -196,6 +196,14 @@ def test_min_pitch_rejects_bad_ranges():
         min_pitch(turn_radius=-1)
 
 
+def test_min_pitch_says_when_no_collision_limits_the_pitch():
+    """For a 40 m disc, the tightest spiral that starts outside it (pitch 20/16 m) is clear
+    already: the error names turn_radius and start_turn, not the internal pitch_range."""
+    with pytest.raises(ValueError, match=r"turn_radius = 20.0 m .* start_turn = 16.*no collision"):
+        min_pitch(turn_radius=20.0)
+    assert path_clearance(1.001 * 20.0 / 16, turn_radius=20.0).feasible
+
+
 @pytest.mark.parametrize("front", ["head", "body"])
 def test_rate_bound_holds_against_finite_differences(front):
     """The certificate's premise: |d clearance / d sigma| <= L for every pair that is apart,
