@@ -371,7 +371,14 @@ def write_figures(
                 try:
                     for fmt in formats:
                         path = directory / f"{item.name}.{fmt}"
-                        _save(path, made.savefig, format=fmt, dpi=dpi)
+                        _save(
+                            path,
+                            made.savefig,
+                            format=fmt,
+                            dpi=dpi,
+                            bbox_inches="tight",
+                            pad_inches=0.1,
+                        )
                         written.append(path)
                 finally:
                     plt.close(made)

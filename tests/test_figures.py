@@ -91,7 +91,8 @@ def test_write_figures_animations_and_svg(tmp_path):
     assert paths == expected
     assert sorted(tmp_path.iterdir()) == sorted(expected)  # no temporary file left
     with Image.open(tmp_path / "q4_construction.png") as image:
-        assert image.size == (420, 444)  # 7 x 7.4 inches at 60 dpi
+        width, height = image.size  # 7 x 7.4 inches at 60 dpi, cropped to its contents
+        assert abs(width - 420) <= 30 and abs(height - 444) <= 30, image.size
     svg = (tmp_path / "q4_construction.svg").read_text()
     assert svg.lstrip().startswith("<?xml") and "<svg" in svg and svg.rstrip().endswith("</svg>")
     for name, duration_ms in (("q1_coil_in", 100), ("q4_u_turn", 150)):
