@@ -279,7 +279,9 @@ def _check_q1_window(pitch: float, head_speed: float, start_turn: float) -> None
         raise ValueError(
             f"pitch = {pitch!r} m, head_speed = {head_speed!r} m/s, start_turn = "
             f"{start_turn!r} are invalid together: the head reaches the spiral's centre at "
-            f"{t_end:.6g} s, before the {SUMMARY_TIMES_S[-1]:g} s of question 1"
+            f"{t_end:.6g} s, before the {SUMMARY_TIMES_S[-1]:g} s of question 1; valid: "
+            f"settings with which it reaches the centre after {SUMMARY_TIMES_S[-1]:g} s "
+            "(a larger start_turn or pitch, or a smaller head_speed)"
         )
 
 

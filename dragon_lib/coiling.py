@@ -79,9 +79,12 @@ def check_positive(name: str, value: float, unit: str) -> float:
     try:
         value = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r} is invalid; valid range: {name} > 0 {unit}") from None
+        raise ValueError(
+            f"{name} = {value!r} is invalid; valid range: {name} > 0 {unit}".rstrip()
+        ) from None
     if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} = {value!r} {unit} is invalid; valid range: {name} > 0 (finite)")
+        shown = f"{value!r} {unit}" if unit else repr(value)
+        raise ValueError(f"{name} = {shown} is invalid; valid range: {name} > 0 (finite)")
     return value
 
 

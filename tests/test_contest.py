@@ -242,7 +242,7 @@ def test_answers_text(capsys):
         (["export", "{tmp}/file.txt"], "output directory = "),
         (["answers", "--turn-radius", "-1"], "turn_radius = -1.0 m is invalid"),
         (["answers", "--turn-radius", "nan"], "turn_radius = nan m is invalid"),
-        (["answers", "--ratio", "0"], "ratio = 0.0  is invalid"),
+        (["answers", "--ratio", "0"], "ratio = 0.0 is invalid"),
         (["answers", "--u-turn-pitch", "-1"], "u_turn_pitch = -1.0 m is invalid"),
         (["answers", "--speed-limit", "0"], "speed_limit = 0.0 m/s is invalid"),
     ],
