@@ -25,10 +25,11 @@ import sys
 import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
-from .coiling import centre_time, check_positive, coil_in
+from .coiling import Motion, centre_time, check_positive, coil_in
 from .contest import (
     KEY_HANDLES,
     check_digits,
@@ -36,12 +37,13 @@ from .contest import (
     key_handle_names,
     position_table,
     speed_table,
+    unwritable_file,
     write_motion_workbook,
     write_state_workbook,
 )
-from .pitch import boundary_pitch, min_pitch
-from .stopping import collision_stop
-from .uturn import max_head_speed, u_turn
+from .pitch import MinPitch, boundary_pitch, min_pitch
+from .stopping import CollisionStop, collision_stop
+from .uturn import HeadSpeed, max_head_speed, u_turn
 
 __all__ = ["main", "answers"]
 
@@ -285,6 +287,52 @@ def _check_q1_window(pitch: float, head_speed: float, start_turn: float) -> None
         )
 
 
+_STEPS = (
+    "Q1 coil-in at 0, 60, ..., 300 s",
+    "Q2 when coiling in must stop",
+    "Q3 the smallest pitch",
+    "Q4 the U-turn at -100, -50, ..., 100 s",
+    "Q5 the largest head speed",
+)
+
+
+class _Solved(NamedTuple):
+    """The five questions' results, for ``answers`` (JSON) and the printed tables."""
+
+    q1: Motion
+    stop: CollisionStop
+    q3: MinPitch
+    boundary_pitch_m: float
+    turn: Motion
+    q5: HeadSpeed
+
+
+def _solve(
+    pitch: float,
+    head_speed: float,
+    start_turn: float,
+    turn_radius: float,
+    u_turn_pitch: float,
+    ratio: float,
+    speed_limit: float,
+    progress,
+) -> _Solved:
+    """Compute the five answers, one progress step each (see ``_Progress``)."""
+    _check_q1_window(pitch, head_speed, start_turn)
+    with progress(_STEPS[0], 1, 5):
+        q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
+    with progress(_STEPS[1], 2, 5):
+        stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
+    with progress(_STEPS[2], 3, 5):
+        q3 = min_pitch(turn_radius, start_turn=start_turn)
+        boundary = boundary_pitch(turn_radius)
+    with progress(_STEPS[3], 4, 5):
+        turn = u_turn(U_TURN_TIMES_S, u_turn_pitch, ratio=ratio, turn_radius=turn_radius)
+    with progress(_STEPS[4], 5, 5):
+        q5 = max_head_speed(speed_limit, u_turn_pitch, ratio=ratio, turn_radius=turn_radius)
+    return _Solved(q1, stop, q3, boundary, turn, q5)
+
+
 def answers(
     pitch: float = 0.55,
     head_speed: float = 1.0,
@@ -301,9 +349,9 @@ def answers(
     ``progress(label, index, total)``, if given, returns a context manager around each of
     the five questions' computations (see ``_Progress``; the default shows nothing).
     """
-    _check_q1_window(pitch, head_speed, start_turn)
-    with progress(_STEPS[0], 1, 5):
-        q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
+    q1, stop, q3, boundary, turn, q5 = _solve(
+        pitch, head_speed, start_turn, turn_radius, u_turn_pitch, ratio, speed_limit, progress
+    )
     names = key_handle_names(q1.dragon, "en")
     labels = key_handle_names(q1.dragon, "zh")
     handles = [
@@ -317,14 +365,6 @@ def answers(
         }
         for i, name, label in zip(KEY_HANDLES, names, labels, strict=True)
     ]
-    with progress(_STEPS[1], 2, 5):
-        stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
-    with progress(_STEPS[2], 3, 5):
-        q3 = _min_pitch_json(turn_radius, start_turn)
-    with progress(_STEPS[3], 4, 5):
-        motion = u_turn(U_TURN_TIMES_S, u_turn_pitch, ratio=ratio, turn_radius=turn_radius)
-    with progress(_STEPS[4], 5, 5):
-        q5 = max_head_speed(speed_limit, u_turn_pitch, ratio=ratio, turn_radius=turn_radius)
     return {
         "q1": {
             "pitch_m": float(pitch),
@@ -335,18 +375,9 @@ def answers(
         },
         "stop_time_s": stop.t if stop.collides else None,
         "q2": _state_json(stop),
-        **q3,
-        **_u_turn_json(motion, q5, u_turn_pitch, ratio, turn_radius),
+        **_min_pitch_json(q3, boundary),
+        **_u_turn_json(turn, q5, u_turn_pitch, ratio, turn_radius),
     }
-
-
-_STEPS = (
-    "Q1 coil-in at 0, 60, ..., 300 s",
-    "Q2 when coiling in must stop",
-    "Q3 the smallest pitch",
-    "Q4 the U-turn at -100, -50, ..., 100 s",
-    "Q5 the largest head speed",
-)
 
 
 def _u_turn_json(motion, q5, pitch: float, ratio: float, turn_radius: float) -> dict:
@@ -386,9 +417,8 @@ def _u_turn_json(motion, q5, pitch: float, ratio: float, turn_radius: float) -> 
     }
 
 
-def _min_pitch_json(turn_radius: float, start_turn: float) -> dict:
+def _min_pitch_json(q3: MinPitch, boundary_pitch_m: float) -> dict:
     """Question 3: ``min_pitch_m`` and the critical contact, full precision."""
-    q3 = min_pitch(turn_radius, start_turn=start_turn)
     c = q3.critical
     return {
         "min_pitch_m": q3.pitch_m,
@@ -398,7 +428,7 @@ def _min_pitch_json(turn_radius: float, start_turn: float) -> dict:
             "head_radius_m": c.head_radius_m,
             "benches": list(c.benches),
             "contact": {**c.contact._asdict(), "point_m": c.contact_point.tolist()},
-            "boundary_only_pitch_m": boundary_pitch(turn_radius),
+            "boundary_only_pitch_m": boundary_pitch_m,
         },
     }
 
@@ -446,25 +476,17 @@ def _print_answers(args: argparse.Namespace) -> None:
         progress.done()
         print(json.dumps(result, ensure_ascii=False))
         return
-    _check_q1_window(args.pitch, args.head_speed, args.start_turn)
     # Everything first, so that the summary can lead.
-    with progress(_STEPS[0], 1, 5):
-        q1 = coil_in(
-            SUMMARY_TIMES_S, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn
-        )
-    with progress(_STEPS[1], 2, 5):
-        stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
-    with progress(_STEPS[2], 3, 5):
-        q3 = min_pitch(args.turn_radius, start_turn=args.start_turn)
-        boundary = boundary_pitch(args.turn_radius)
-    with progress(_STEPS[3], 4, 5):
-        turn = u_turn(
-            U_TURN_TIMES_S, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
-        )
-    with progress(_STEPS[4], 5, 5):
-        q5 = max_head_speed(
-            args.speed_limit, args.u_turn_pitch, ratio=args.ratio, turn_radius=args.turn_radius
-        )
+    q1, stop, q3, boundary, turn, q5 = _solve(
+        args.pitch,
+        args.head_speed,
+        args.start_turn,
+        args.turn_radius,
+        args.u_turn_pitch,
+        args.ratio,
+        args.speed_limit,
+        progress,
+    )
     progress.done()
     r1, r2 = turn.path.radii
     print("The bench dragon (2024 CUMCM Problem A): the five answers\n")
@@ -561,10 +583,7 @@ def _export(args: argparse.Namespace) -> None:
             try:
                 path = write(directory / name)
             except OSError as error:
-                raise ValueError(
-                    f"output file = '{directory / name}' cannot be written: {error.strerror}; "
-                    "valid: a writable file path (not a directory)"
-                ) from None
+                raise unwritable_file(directory / name, error) from None
         print(f"wrote {path}", flush=True)  # after the step's line has ended
     progress.done()
     print(f"(result2.xlsx holds the moment coiling in must stop, {stop.t:.6f} s)")
