@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import os
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -38,6 +39,8 @@ __all__ = [
     "write_state_workbook",
     "check_digits",
     "check_output_dir",
+    "write_atomically",
+    "unwritable_file",
 ]
 
 KEY_HANDLES = (0, 1, 51, 101, 151, 201, 223)
@@ -164,7 +167,7 @@ def write_motion_workbook(motion: Motion, path: str | os.PathLike, digits: int =
     _fill(positions, header, position_labels(motion.dragon), rows, fmt)
     speeds = workbook.create_sheet("速度")
     _fill(speeds, header, speed_labels(motion.dragon), rounded(motion.speed, digits).T, fmt)
-    _save_atomically(workbook, path)
+    write_atomically(path, workbook.save)
     return path
 
 
@@ -199,7 +202,7 @@ def write_state_workbook(
     rows = rounded(np.column_stack([xy, speed]), digits)
     header = [None, "横坐标x (m)", "纵坐标y (m)", "速度 (m/s)"]
     _fill(sheet, header, dragon.handle_labels(), rows, _number_format(digits))
-    _save_atomically(workbook, path)
+    write_atomically(path, workbook.save)
     return path
 
 
@@ -212,16 +215,26 @@ def _fill(sheet, header, labels, rows: np.ndarray, fmt: str) -> None:
             cell.number_format = fmt
 
 
-def _save_atomically(workbook, path: Path) -> None:
-    """Save to a temporary file beside ``path``, then rename it into place."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+def write_atomically(path: Path, save: Callable[..., Any], **options) -> None:
+    """``save(tmp, **options)`` to a temporary file beside ``path``, then rename it into
+    place: a failed write leaves no partial file. The temporary file has ``path``'s
+    suffix (some writers go by it) and, once renamed, the usual permissions."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
     os.close(fd)
     try:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; use the usual mode
-        workbook.save(tmp)
+        save(tmp, **options)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def unwritable_file(path: Path, error: OSError) -> ValueError:
+    """The one-line error for an output file that cannot be written."""
+    return ValueError(
+        f"output file = '{path}' cannot be written: {error.strerror or error}; "
+        "valid: a writable file path (not a directory)"
+    )

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import tempfile
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -34,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from .coiling import coil_in
-from .contest import check_output_dir
+from .contest import check_output_dir, unwritable_file, write_atomically
 from .paths import UTurnPath
 from .pitch import min_pitch
 from .stopping import collision_stop
@@ -267,31 +266,13 @@ def _check_count(name: str, value, low: int) -> None:
         raise ValueError(f"{name} = {value!r} is invalid; valid range: integer {name} >= {low}")
 
 
-def _write_atomically(path: Path, save: Callable[..., Any], **options) -> None:
-    """``save(tmp, **options)`` to a temporary file beside ``path`` (same suffix: the
-    writers go by it), then rename it into place."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; use the usual mode
-        save(tmp, **options)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def _save(path: Path, save: Callable[..., Any], **options) -> Path:
-    """:func:`_write_atomically`, with an ``OSError`` as a one-line ``ValueError``."""
+    """:func:`~dragon_lib.contest.write_atomically`, an ``OSError`` as a one-line
+    ``ValueError``."""
     try:
-        _write_atomically(path, save, **options)
+        write_atomically(path, save, **options)
     except OSError as error:
-        raise ValueError(
-            f"output file = '{path}' cannot be written: {error.strerror or error}; "
-            "valid: a writable file path (not a directory)"
-        ) from None
+        raise unwritable_file(path, error) from None
     return path
 
 
