@@ -153,11 +153,12 @@ class Browser:
         with self._arrived:
             return list(self._events.get(session, []))
 
-    def wait_event(self, session: str, method: str, timeout: float) -> dict:
+    def wait_event(self, session: str, method: str, timeout: float, after: int = 0) -> dict:
+        """The first ``method`` event of ``session`` from its ``after``-th event on."""
         deadline = time.monotonic() + timeout
         with self._arrived:
             while True:
-                for event in self._events.get(session, []):
+                for event in self._events.get(session, [])[after:]:
                     if event["method"] == method:
                         return event
                 left = deadline - time.monotonic()
@@ -216,13 +217,10 @@ class Page:
         """Navigate and wait for the load event."""
         start = len(self.browser.events(self.session))
         self.call("Page.navigate", {"url": url})
-        deadline = time.monotonic() + timeout
-        while not any(
-            e["method"] == "Page.loadEventFired" for e in self.browser.events(self.session)[start:]
-        ):
-            if time.monotonic() > deadline:
-                raise ProtocolError(f"{url}: no load event within {timeout} s")
-            time.sleep(0.05)
+        try:
+            self.browser.wait_event(self.session, "Page.loadEventFired", timeout, after=start)
+        except ProtocolError as error:
+            raise ProtocolError(f"{url}: {error}") from None
 
     def evaluate(self, expression: str, timeout: float = 60.0):
         """The value of a JavaScript expression (promises are awaited)."""
