@@ -606,7 +606,6 @@ def _figures(args: argparse.Namespace) -> None:
     from .figures import animation_formats, write_figures
 
     formats = list(dict.fromkeys(args.formats or ["png"]))  # once each, in order
-    _check_output_dir_early(args.directory)  # write_figures checks the rest first
     if "matplotlib.pyplot" not in sys.modules:  # no window, no GUI toolkit needed
         import matplotlib
 
