@@ -14,10 +14,11 @@ command line (``python -m dragon_lib --help``).
 
 from .coiling import MAX_TURNS, Motion, centre_time, coil_in
 from .dragon import CONTEST_DRAGON, Dragon
+from .head_speed import HeadSpeed, max_head_speed
 from .paths import Spiral, UTurnPath
 from .pitch import MinPitch, PathClearance, min_pitch, path_clearance
 from .stopping import CollisionStop, collision_stop
-from .uturn import HeadSpeed, UTurnClearance, max_head_speed, u_turn, u_turn_clearance
+from .uturn import UTurnClearance, u_turn, u_turn_clearance
 
 __all__ = [
     "CONTEST_DRAGON",

@@ -29,9 +29,16 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .coiling import Motion, centre_time, check_positive, coil_in
+from .coiling import Motion, centre_time, coil_in
 from .contest import (
+    HEAD_SPEED_M_S,
     KEY_HANDLES,
+    MAX_HANDLE_SPEED_M_S,
+    PITCH_M,
+    RATIO,
+    START_TURN,
+    TURN_RADIUS_M,
+    U_TURN_PITCH_M,
     check_digits,
     check_output_dir,
     key_handle_names,
@@ -41,9 +48,11 @@ from .contest import (
     write_motion_workbook,
     write_state_workbook,
 )
+from .head_speed import HeadSpeed, max_head_speed
 from .pitch import MinPitch, boundary_pitch, min_pitch
 from .stopping import CollisionStop, collision_stop
-from .uturn import HeadSpeed, max_head_speed, u_turn
+from .uturn import u_turn
+from .validation import check_positive
 
 __all__ = ["main", "answers"]
 
@@ -224,7 +233,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     progress_options(p_export)
 
-    from .figures import ANIMATION_NAMES, FIGURE_NAMES, NAMES, STILL_FORMATS
+    from .viz.export import ANIMATION_NAMES, FIGURE_NAMES, NAMES, STILL_FORMATS
 
     p_figures = sub.add_parser(
         "figures",
@@ -334,13 +343,13 @@ def _solve(
 
 
 def answers(
-    pitch: float = 0.55,
-    head_speed: float = 1.0,
-    start_turn: float = 16,
-    turn_radius: float = 4.5,
-    u_turn_pitch: float = 1.7,
-    ratio: float = 2.0,
-    speed_limit: float = 2.0,
+    pitch: float = PITCH_M,
+    head_speed: float = HEAD_SPEED_M_S,
+    start_turn: float = START_TURN,
+    turn_radius: float = TURN_RADIUS_M,
+    u_turn_pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    speed_limit: float = MAX_HANDLE_SPEED_M_S,
     *,
     progress=_NO_PROGRESS,
 ) -> dict:
@@ -603,7 +612,7 @@ def _count(n: int, noun: str) -> str:
 
 
 def _figures(args: argparse.Namespace) -> None:
-    from .figures import animation_formats, write_figures
+    from .viz.export import animation_formats, write_figures
 
     formats = list(dict.fromkeys(args.formats or ["png"]))  # once each, in order
     if "matplotlib.pyplot" not in sys.modules:  # no window, no GUI toolkit needed

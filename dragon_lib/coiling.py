@@ -19,9 +19,11 @@ from functools import cached_property
 import numpy as np
 
 from .chain import spiral_chain
+from .contest import HEAD_SPEED_M_S, PITCH_M, START_TURN
 from .dragon import CONTEST_DRAGON, Dragon
 from .kinematics import spiral_path_rates, spiral_velocities
 from .paths import Spiral
+from .validation import MAX_TURNS, check_positive, check_start_turn
 
 __all__ = ["MAX_TURNS", "Motion", "check_positive", "check_start_turn", "coil_in", "centre_time"]
 
@@ -73,38 +75,9 @@ class Motion:
         return spiral_velocities(self.spiral, self.theta, self.ds_dt)
 
 
-def check_positive(name: str, value: float, unit: str) -> float:
-    """``value`` as a float if finite and > 0; else a ValueError naming ``name``, the value
-    and the valid range (``unit`` is printed after the value)."""
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"{name} = {value!r} is invalid; valid range: {name} > 0 {unit}".rstrip()
-        ) from None
-    if not (math.isfinite(value) and value > 0):
-        shown = f"{value!r} {unit}" if unit else repr(value)
-        raise ValueError(f"{name} = {shown} is invalid; valid range: {name} > 0 (finite)")
-    return value
-
-
-MAX_TURNS = 1000
-"""Farthest turn a handle may be on. Polar angles are floats: beyond about a thousand
-turns their rounding (``eps * theta``) moves a handle by more than 1e-9 m."""
-
-
-def check_start_turn(start_turn: float) -> float:
-    """``start_turn`` as a float if in ``(0, MAX_TURNS]``; else a ValueError saying so."""
-    start_turn = check_positive("start_turn", start_turn, "turns")
-    if start_turn > MAX_TURNS:
-        raise ValueError(
-            f"start_turn = {start_turn!r} turns is invalid; valid range: "
-            f"0 < start_turn <= {MAX_TURNS}"
-        )
-    return start_turn
-
-
-def centre_time(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float = 16) -> float:
+def centre_time(
+    pitch: float = PITCH_M, head_speed: float = HEAD_SPEED_M_S, start_turn: float = START_TURN
+) -> float:
     """The moment the head's front handle would reach the spiral's centre, s."""
     spiral = Spiral(check_positive("pitch", pitch, "m"))
     head_speed = check_positive("head_speed", head_speed, "m/s")
@@ -114,11 +87,11 @@ def centre_time(pitch: float = 0.55, head_speed: float = 1.0, start_turn: float 
 
 def coil_in(
     times: np.ndarray | float,
-    pitch: float = 0.55,
+    pitch: float = PITCH_M,
     *,
     dragon: Dragon = CONTEST_DRAGON,
-    head_speed: float = 1.0,
-    start_turn: float = 16,
+    head_speed: float = HEAD_SPEED_M_S,
+    start_turn: float = START_TURN,
 ) -> Motion:
     """Positions and speeds of all handles while the dragon coils in (contest Q1).
 

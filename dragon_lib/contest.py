@@ -1,4 +1,7 @@
-"""The contest's layouts: summary tables for the report and the answer workbooks.
+"""The contest: its parameters, its summary tables and its answer workbooks.
+
+* Parameters (the statement's numbers, one named constant each): the default of every
+  library function that takes them, so the contest's values are typed once, here.
 
 * Summary tables (the statement's 表1 and 表2): positions and speeds of the head's
   front handle, the front handles of body benches 1, 51, 101, 151 and 201, and the
@@ -20,16 +23,29 @@ import os
 import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .coiling import Motion
-from .dragon import Dragon
 from .tables import Table, rounded
 
+if TYPE_CHECKING:  # pragma: no cover
+    from .coiling import Motion
+    from .dragon import Dragon
+
 __all__ = [
+    "HEAD_SPEED_M_S",
     "KEY_HANDLES",
+    "MAX_HANDLE_SPEED_M_S",
+    "PITCH_M",
+    "Q1_TIMES_S",
+    "Q4_TIMES_S",
+    "RATIO",
+    "START_TURN",
+    "SUMMARY_TIMES_S",
+    "TURN_RADIUS_M",
+    "U_TURN_PITCH_M",
+    "U_TURN_TIMES_S",
     "key_handle_names",
     "position_table",
     "speed_table",
@@ -42,6 +58,30 @@ __all__ = [
     "write_atomically",
     "unwritable_file",
 ]
+
+# --- the contest's parameters (the dragon's own are the defaults of dragon.Dragon)
+PITCH_M = 0.55
+"""Pitch of the coil-in spiral in questions 1 and 2, m (螺距 55 cm)."""
+HEAD_SPEED_M_S = 1.0
+"""Speed of the head's front handle along its path, m/s (questions 1, 2 and 4)."""
+START_TURN = 16
+"""The head starts on the 16th turn of the spiral, on the positive x axis (第16圈 A 点)."""
+TURN_RADIUS_M = 4.5
+"""Radius of the U-turn disc, m (调头空间, diameter 9 m; questions 3 to 5)."""
+U_TURN_PITCH_M = 1.7
+"""Pitch of the coil-in and coil-out spirals in questions 4 and 5, m (螺距 1.7 m)."""
+RATIO = 2.0
+"""Radius of the S-curve's first arc over its second's (前一段圆弧半径是后一段的 2 倍)."""
+MAX_HANDLE_SPEED_M_S = 2.0
+"""The largest speed any handle may have in question 5, m/s."""
+Q1_TIMES_S = tuple(float(t) for t in range(0, 301))
+"""The moments of question 1's answer file (result1.xlsx), s: every second, 0 to 300 s."""
+Q4_TIMES_S = tuple(float(t) for t in range(-100, 101))
+"""The moments of question 4's answer file (result4.xlsx), s: every second, -100 to 100 s."""
+SUMMARY_TIMES_S = (0.0, 60.0, 120.0, 180.0, 240.0, 300.0)
+"""The moments of the statement's 表1 and 表2 (question 1), s."""
+U_TURN_TIMES_S = (-100.0, -50.0, 0.0, 50.0, 100.0)
+"""The moments of the statement's 表4 and 表5 (question 4), s."""
 
 KEY_HANDLES = (0, 1, 51, 101, 151, 201, 223)
 """Handles in the contest's summary tables: head, body 1, 51, 101, 151, 201, tail (rear)."""

@@ -14,17 +14,13 @@ Explained in chapter "The problem" (``book/02_problem.md``).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .validation import check_integer, check_positive, invalid
+
 __all__ = ["Dragon", "CONTEST_DRAGON"]
-
-
-def _check_positive(name: str, value: float, unit: str) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} = {value!r} {unit} is invalid; valid range: {name} > 0 (finite)")
 
 
 @dataclass(frozen=True)
@@ -58,23 +54,18 @@ class Dragon:
     hole_offset_m: float = 0.275
 
     def __post_init__(self) -> None:
-        if isinstance(self.n_benches, bool) or not isinstance(self.n_benches, (int, np.integer)):
-            raise ValueError(
-                f"n_benches = {self.n_benches!r} is invalid; valid range: integer >= 2"
-            )
-        if self.n_benches < 2:
-            raise ValueError(
-                f"n_benches = {self.n_benches!r} is invalid; valid range: integer >= 2"
-            )
+        check_integer("n_benches", self.n_benches, low=2)
         for name in ("head_length_m", "body_length_m", "width_m", "hole_offset_m"):
-            _check_positive(name, getattr(self, name), "m")
+            check_positive(name, getattr(self, name), "m")
         for name in ("head_length_m", "body_length_m"):
             length = getattr(self, name)
             if length <= 2 * self.hole_offset_m:
-                raise ValueError(
-                    f"{name} = {length!r} m is invalid; valid range: {name} > "
-                    f"2 * hole_offset_m = {2 * self.hole_offset_m!r} m "
-                    "(a board must be longer than its two hole offsets)"
+                raise invalid(
+                    name,
+                    length,
+                    f"{name} > 2 * hole_offset_m = {2 * self.hole_offset_m!r} m "
+                    "(a board must be longer than its two hole offsets)",
+                    "m",
                 )
 
     @property

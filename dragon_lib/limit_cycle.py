@@ -40,6 +40,8 @@ import numpy as np
 import sympy as sp
 from scipy.integrate import odeint
 
+from .contest import TURN_RADIUS_M
+
 __all__ = [
     "PAPER_MIN_PITCH_CM",
     "PAPER_MIN_PITCH_PARAMETER",
@@ -92,7 +94,7 @@ class LimitCycle:
     lam: float = 0.05
     alpha: float = 2.0
     r0: float = 10.0
-    rc: float = 4.5
+    rc: float = TURN_RADIUS_M
     theta_max: float = 40 * math.pi
     reading: str = "published"
 

@@ -19,7 +19,9 @@ from functools import cached_property
 
 import numpy as np
 
+from .contest import PITCH_M, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
 from .symbolic import spiral_functions
+from .validation import check_positive
 
 __all__ = ["Spiral", "UTurnPath"]
 
@@ -34,12 +36,10 @@ class Spiral:
         Distance between successive turns, m (> 0). Contest Q1: 0.55.
     """
 
-    pitch_m: float = 0.55
+    pitch_m: float = PITCH_M
 
     def __post_init__(self) -> None:
-        p = self.pitch_m
-        if not (isinstance(p, (int, float, np.floating)) and math.isfinite(p) and p > 0):
-            raise ValueError(f"pitch = {p!r} m is invalid; valid range: pitch > 0 (finite)")
+        check_positive("pitch", self.pitch_m, "m")
 
     @property
     def b(self) -> float:
@@ -124,19 +124,13 @@ class UTurnPath:
     Explained in chapter "The U-turn" (``book/08_u_turn.md``).
     """
 
-    pitch_m: float = 1.7
-    turn_radius_m: float = 4.5
-    ratio: float = 2.0
+    pitch_m: float = U_TURN_PITCH_M
+    turn_radius_m: float = TURN_RADIUS_M
+    ratio: float = RATIO
 
     def __post_init__(self) -> None:
         for name, unit in (("pitch_m", "m"), ("turn_radius_m", "m"), ("ratio", "")):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float, np.floating)) and math.isfinite(v) and v > 0):
-                raise ValueError(
-                    f"{name} = {v!r} {unit} is invalid; valid range: {name} > 0 (finite)".replace(
-                        "  ", " "
-                    )
-                )
+            check_positive(name, getattr(self, name), unit)
 
     # --- the S-curve's construction (from the sympy derivation)
     @property

@@ -63,7 +63,6 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .chain import spiral_chain
-from .coiling import MAX_TURNS, check_positive, check_start_turn
 from .collision import (
     CORNERS,
     Boxes,
@@ -75,9 +74,11 @@ from .collision import (
     contact_features,
     min_separation,
 )
+from .contest import START_TURN, TURN_RADIUS_M
 from .dragon import CONTEST_DRAGON, Dragon
 from .kinematics import spiral_path_rates, spiral_velocities
 from .paths import Spiral
+from .validation import MAX_TURNS, check_positive, check_start_turn
 
 __all__ = [
     "MinPitch",
@@ -397,10 +398,10 @@ def _membership(lo: np.ndarray, hi: np.ndarray, n_benches: int):
 
 def path_clearance(
     pitch: float,
-    turn_radius: float = 4.5,
+    turn_radius: float = TURN_RADIUS_M,
     *,
     dragon: Dragon = CONTEST_DRAGON,
-    start_turn: float = 16,
+    start_turn: float = START_TURN,
     cap_m: float = _CAP_M,
 ) -> PathClearance:
     """Smallest separation of any two benches as the head coils in to ``turn_radius``.
@@ -671,10 +672,10 @@ def _pitch_range(pitch_range, dragon, turn_radius, start_turn):
 
 
 def min_pitch(
-    turn_radius: float = 4.5,
+    turn_radius: float = TURN_RADIUS_M,
     *,
     dragon: Dragon = CONTEST_DRAGON,
-    start_turn: float = 16,
+    start_turn: float = START_TURN,
     pitch_range: tuple[float, float] | None = None,
     scan_step_m: float = 0.05,
 ) -> MinPitch:
@@ -786,7 +787,7 @@ class _Tracked:
 
 
 def boundary_pitch(
-    turn_radius: float = 4.5,
+    turn_radius: float = TURN_RADIUS_M,
     *,
     dragon: Dragon = CONTEST_DRAGON,
     pitch_range: tuple[float, float] | None = None,

@@ -39,6 +39,7 @@ from .collision import (
     min_separation,
     select_boxes,
 )
+from .contest import HEAD_SPEED_M_S, PITCH_M, START_TURN
 from .dragon import CONTEST_DRAGON, Dragon
 
 __all__ = ["CollisionStop", "collision_stop", "separation_curve"]
@@ -108,11 +109,11 @@ def _motion(t, pitch, dragon, head_speed, start_turn) -> Motion:
 
 def separation_curve(
     times: np.ndarray,
-    pitch: float = 0.55,
+    pitch: float = PITCH_M,
     *,
     dragon: Dragon = CONTEST_DRAGON,
-    head_speed: float = 1.0,
-    start_turn: float = 16,
+    head_speed: float = HEAD_SPEED_M_S,
+    start_turn: float = START_TURN,
     margin_m: float = _MARGIN_M,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The smallest separation over all non-adjacent bench pairs at each of ``times``.
@@ -125,11 +126,11 @@ def separation_curve(
 
 
 def collision_stop(
-    pitch: float = 0.55,
+    pitch: float = PITCH_M,
     *,
     dragon: Dragon = CONTEST_DRAGON,
-    head_speed: float = 1.0,
-    start_turn: float = 16,
+    head_speed: float = HEAD_SPEED_M_S,
+    start_turn: float = START_TURN,
     scan_step_s: float = 1.0,
     t_start: float = 0.0,
 ) -> CollisionStop:

@@ -9,9 +9,10 @@ import sympy as sp
 from scipy.optimize import brentq, fsolve
 
 import dragon_lib
+from dragon_lib.head_speed import max_head_speed
 from dragon_lib.paths import UTurnPath
 from dragon_lib.symbolic import s_curve_expressions
-from dragon_lib.uturn import max_head_speed, tail_exit_arc_m, u_turn, u_turn_clearance
+from dragon_lib.uturn import tail_exit_arc_m, u_turn, u_turn_clearance
 
 from reference import arc_between
 

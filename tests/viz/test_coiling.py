@@ -14,15 +14,8 @@ from matplotlib.animation import FuncAnimation  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON, Dragon, coil_in  # noqa: E402
-from dragon_lib.plotting import (  # noqa: E402
-    animate_coil_in,
-    bench_outlines,
-    handle_name,
-    plot_bench_geometry,
-    plot_dragon,
-    plot_dragon_snapshots,
-    plot_speed_profile,
-)
+from dragon_lib.viz.coiling import animate_coil_in, plot_dragon_snapshots, plot_speed_profile  # noqa: E402
+from dragon_lib.viz.dragon import bench_outlines, handle_name, plot_bench_geometry, plot_dragon  # noqa: E402
 
 TOL = 1e-12
 # FuncAnimation warns when one is garbage-collected unrendered, as most here are, by design
@@ -210,7 +203,7 @@ def test_animation_rejects_bad_frames(motion):
 
 def test_widget_slider_covers_0_to_300_seconds():
     pytest.importorskip("ipywidgets")
-    from dragon_lib.widgets import coil_in_explorer, key_handle_table
+    from dragon_lib.viz.coiling import coil_in_explorer, key_handle_table
 
     explorer = coil_in_explorer()
     slider = explorer.kwargs_widgets[0]

@@ -32,12 +32,13 @@ from typing import Any
 
 import numpy as np
 
-from .coiling import coil_in
-from .contest import check_output_dir, unwritable_file, write_atomically
-from .paths import UTurnPath
-from .pitch import min_pitch
-from .stopping import collision_stop
-from .uturn import max_head_speed, tail_exit_arc_m, u_turn
+from ..coiling import coil_in
+from ..contest import check_output_dir, unwritable_file, write_atomically
+from ..head_speed import max_head_speed
+from ..paths import UTurnPath
+from ..pitch import min_pitch
+from ..stopping import collision_stop
+from ..uturn import tail_exit_arc_m, u_turn
 
 __all__ = [
     "ANIMATION_NAMES",
@@ -102,56 +103,56 @@ def _fewer(n: int, frames: int | None) -> np.ndarray:
 
 
 def _q1_dragon_300s(data: _Data, frames: int | None):
-    from .plotting import plot_dragon
+    from .dragon import plot_dragon
 
     return plot_dragon(coil_in([300.0]), 0)
 
 
 def _q1_snapshots(data: _Data, frames: int | None):
-    from .plotting import plot_dragon_snapshots
+    from .coiling import plot_dragon_snapshots
 
     return plot_dragon_snapshots(data.q1, range(len(data.q1.t)))
 
 
 def _q1_speed_profile(data: _Data, frames: int | None):
-    from .plotting import plot_speed_profile
+    from .coiling import plot_speed_profile
 
     return plot_speed_profile(data.q1, range(len(data.q1.t)))
 
 
 def _q2_contact(data: _Data, frames: int | None):
-    from .collision_plots import plot_contact
+    from .stopping import plot_contact
 
     stop = data.stop
     return plot_contact(stop.motion, pair=stop.benches, contact_point=stop.contact_point)
 
 
 def _q3_critical_contact(data: _Data, frames: int | None):
-    from .pitch_plots import plot_critical_contact
+    from .pitch import plot_critical_contact
 
     return plot_critical_contact(data.q3)
 
 
 def _q4_construction(data: _Data, frames: int | None):
-    from .uturn_plots import plot_construction
+    from .uturn import plot_construction
 
     return plot_construction(data.path)
 
 
 def _q4_u_turn_20s(data: _Data, frames: int | None):
-    from .uturn_plots import plot_u_turn_moment
+    from .uturn import plot_u_turn_moment
 
     return plot_u_turn_moment(2.0, 4.5, 20.0)
 
 
 def _q5_ratio_map(data: _Data, frames: int | None):
-    from .speed_plots import plot_ratio_map
+    from .head_speed import plot_ratio_map
 
     return plot_ratio_map(data.field, data.q5)
 
 
 def _q5_peak(data: _Data, frames: int | None):
-    from .speed_plots import plot_speed_state
+    from .head_speed import plot_speed_state
 
     answer = data.q5
     peak = u_turn([answer.t_s], head_speed=answer.speed_m_s)
@@ -159,26 +160,26 @@ def _q5_peak(data: _Data, frames: int | None):
 
 
 def _anim_coil_in(data: _Data, frames: int | None):
-    from .plotting import animate_coil_in
+    from .coiling import animate_coil_in
 
     motion = coil_in(np.arange(0.0, 301.0, 5.0))  # 61 frames, as in the chapter
     return animate_coil_in(motion, frames=_fewer(len(motion.t), frames))
 
 
 def _anim_final_approach(data: _Data, frames: int | None):
-    from .collision_plots import animate_final_approach
+    from .stopping import animate_final_approach
 
     return animate_final_approach(data.stop, frames=45 if frames is None else min(frames, 45))
 
 
 def _anim_critical_passage(data: _Data, frames: int | None):
-    from .pitch_plots import animate_critical_passage
+    from .pitch import animate_critical_passage
 
     return animate_critical_passage(data.q3, frames=20 if frames is None else min(frames, 20))
 
 
 def _anim_u_turn(data: _Data, frames: int | None):
-    from .uturn_plots import animate_u_turn
+    from .uturn import animate_u_turn
 
     t_end = tail_exit_arc_m(data.path) + 5.0
     times = np.r_[np.arange(-10.0, 40.0, 2.0), np.linspace(40.0, t_end, 15)]  # the chapter's

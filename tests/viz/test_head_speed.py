@@ -14,9 +14,9 @@ from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.container import BarContainer  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON, Dragon, max_head_speed, u_turn  # noqa: E402
-from dragon_lib import speed_plots as spp  # noqa: E402
+from dragon_lib.head_speed import HeadSpeed
 from dragon_lib.paths import UTurnPath  # noqa: E402
-from dragon_lib.uturn import HeadSpeed  # noqa: E402
+from dragon_lib.viz import head_speed as spp  # noqa: E402
 
 PATH = UTurnPath()
 

@@ -1,14 +1,12 @@
-r"""Figures and animations of the bench dragon, built on the library's results.
+r"""The dragon drawn: one bench with its dimensions, and the whole chain at one moment.
 
-Every function returns a matplotlib object (a ``Figure`` or a ``FuncAnimation``) and never
-shows or saves it: the chapters display what they get, the command line saves it.
-
-Benches are drawn as the rectangles of ``dragon_lib.collision.bench_outlines`` (re-exported
-here as :func:`bench_outlines`), the same ones the collision analysis uses.
+Benches are drawn as the rectangles of :func:`dragon_lib.collision.bench_outlines`, the
+same ones the collision analysis uses. Every function returns a matplotlib object and never
+shows or saves it.
 
 Used in chapters "The problem" (``book/02_problem.md``: :func:`plot_bench_geometry`) and
-"Coiling in" (``book/04_coiling_in.md``: :func:`plot_dragon`,
-:func:`plot_dragon_snapshots`, :func:`plot_speed_profile`, :func:`animate_coil_in`).
+"Coiling in" (``book/04_coiling_in.md``: :func:`plot_dragon`), and by every figure that
+draws the chain.
 """
 
 from __future__ import annotations
@@ -16,32 +14,20 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.animation import FuncAnimation
 from matplotlib.axes import Axes
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon
 
-from .coiling import Motion
-from .collision import bench_outlines, outlines
-from .contest import KEY_HANDLES
-from .dragon import CONTEST_DRAGON, Dragon
+from ..coiling import Motion
+from ..collision import bench_outlines, outlines
+from ..contest import KEY_HANDLES
+from ..dragon import CONTEST_DRAGON, Dragon
 
-__all__ = [
-    "bench_outlines",
-    "handle_name",
-    "plot_bench_geometry",
-    "plot_dragon",
-    "plot_dragon_snapshots",
-    "plot_speed_profile",
-    "animate_coil_in",
-    "closed_animation",
-    "CoilInAnimation",
-]
+__all__ = ["bench_outlines", "handle_name", "plot_bench_geometry", "plot_dragon"]
 
 HEAD_COLOUR = "#c0392b"  # the head bench: red
 BODY_COLOUR = "#e8b94a"  # body and tail benches: gold
@@ -380,247 +366,3 @@ def plot_dragon(
             frameon=False,
         )
     return ax.figure
-
-
-def plot_dragon_snapshots(
-    motion: Motion,
-    indices: Sequence[int],
-    ncols: int = 3,
-    *,
-    highlight: Sequence[int] = (0, 223),
-    panel_size_in: float = 3.6,
-) -> Figure:
-    """A grid of :func:`plot_dragon` panels at several moments, on shared axes.
-
-    Parameters
-    ----------
-    motion : Motion
-        A coil-in result.
-    indices : sequence of int
-        The moments to show, indices into ``motion.t``.
-    ncols : int
-        Panels per row.
-    highlight : sequence of int
-        Handles labelled in every panel (default: head and tail's rear handle, few
-        enough to stay readable in small panels).
-    panel_size_in : float
-        Width and height of one panel, inches.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        One axes per moment (unused grid cells removed), one legend below the grid.
-
-    Notes
-    -----
-    Used in chapter "Coiling in" (``book/04_coiling_in.md``).
-    """
-    indices = list(indices)
-    if not indices:
-        raise ValueError("indices is empty; valid: at least one index into motion.t")
-    ncols = max(1, min(int(ncols), len(indices)))
-    nrows = math.ceil(len(indices) / ncols)
-    fig, axes = plt.subplots(
-        nrows,
-        ncols,
-        figsize=(panel_size_in * ncols, panel_size_in * nrows),
-        sharex=True,
-        sharey=True,
-        squeeze=False,
-        layout="constrained",
-    )
-    for j, ax in enumerate(axes.flat):
-        if j >= len(indices):
-            ax.remove()
-            continue
-        plot_dragon(motion, indices[j], ax=ax, highlight=highlight, legend=False)
-        ax.label_outer()
-    fig.legend(handles=_legend_handles(), loc="outside lower center", ncols=3, frameon=False)
-    fig.suptitle(f"Coiling in along the spiral of pitch {_cm(motion.spiral.pitch_m)}")
-    return fig
-
-
-def plot_speed_profile(motion: Motion, indices: Sequence[int] | None = None) -> Figure:
-    """Speed of every handle along the dragon, one line per moment.
-
-    Parameters
-    ----------
-    motion : Motion
-        A coil-in result.
-    indices : sequence of int, optional
-        Moments to draw (indices into ``motion.t``); default: up to six, evenly spread
-        over the motion.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        x: handle index (0 = head's front handle ... ``n_handles - 1`` = tail's rear
-        handle); y: speed, m/s. One ``Line2D`` per moment, legend with the times.
-
-    Notes
-    -----
-    Used in chapter "Coiling in" (``book/04_coiling_in.md``).
-    """
-    if indices is None:
-        indices = np.unique(np.linspace(0, len(motion.t) - 1, min(6, len(motion.t))).round())
-    indices = [int(i) for i in indices]
-    handle = np.arange(motion.dragon.n_handles)
-    fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
-    colours = plt.cm.viridis(np.linspace(0.0, 0.9, len(indices)))
-    for i, colour in zip(indices, colours, strict=True):
-        ax.plot(handle, motion.speed[i], color=colour, lw=1.6, label=f"t = {motion.t[i]:g} s")
-    ticks = sorted({0, *(k for k in KEY_HANDLES[2:] if k < handle[-1]), int(handle[-1])})
-    ax.set_xticks(ticks)
-    ax.set_xlim(0, handle[-1])
-    ax.set_xlabel(
-        "handle index (0 = head, 1–221 = body benches, 222–223 = tail)"
-        if motion.dragon == CONTEST_DRAGON
-        else "handle index (0 = head)"
-    )
-    ax.set_ylabel("speed (m/s)")
-    ax.ticklabel_format(axis="y", useOffset=False)
-    ax.grid(alpha=0.3)
-    ax.legend(title="time", fontsize=8.5, ncols=2 if len(indices) > 6 else 1)
-    ax.set_title("Handle speeds along the dragon")
-    return fig
-
-
-class CoilInAnimation(FuncAnimation):
-    """A ``FuncAnimation`` whose ``to_jshtml`` embeds frames in a chosen image format.
-
-    Matplotlib embeds PNG frames by default; a frame of 223 anti-aliased benches is
-    about 120 kB as PNG and 30 kB as JPEG, so 61 PNG frames would make a ~9 MB page.
-    ``frame_format`` (``"jpeg"`` or ``"png"``) applies to :meth:`to_jshtml` and to the
-    notebook's rich display; ``save`` is unchanged.
-    """
-
-    def __init__(self, *args, frame_format: str = "jpeg", **kwargs) -> None:
-        self.frame_format = frame_format
-        super().__init__(*args, **kwargs)
-
-    def to_jshtml(self, fps=None, embed_frames=True, default_mode=None) -> str:
-        with mpl.rc_context({"animation.frame_format": self.frame_format}):
-            return super().to_jshtml(fps, embed_frames, default_mode)
-
-
-def closed_animation(fig, draw, frames, interval_ms: int, frame_format: str) -> CoilInAnimation:
-    """The animation of ``fig`` redrawn by ``draw(frame)`` over ``frames``, with the figure
-    closed (so a notebook shows only the player): the common end of every animation here."""
-    anim = CoilInAnimation(
-        fig,
-        draw,
-        frames=frames,
-        interval=interval_ms,
-        blit=False,
-        cache_frame_data=False,
-        frame_format=frame_format,
-    )
-    plt.close(fig)
-    return anim
-
-
-def animate_coil_in(
-    motion: Motion,
-    *,
-    frames: int | Sequence[int] | None = None,
-    dpi: int = 72,
-    interval_ms: int = 100,
-    figsize_in: float = 5.5,
-    frame_format: str = "jpeg",
-) -> CoilInAnimation:
-    """An animation of the dragon coiling in, one frame per moment of ``motion``.
-
-    Parameters
-    ----------
-    motion : Motion
-        A coil-in result.
-    frames : int or sequence of int, optional
-        The moments to show: all of ``motion.t`` if omitted, that many evenly spread
-        moments for an int, or explicit indices into ``motion.t``.
-    dpi : int
-        Resolution of the rendered frames, dots per inch.
-    interval_ms : int
-        Delay between frames, ms.
-    figsize_in : float
-        Width and height of the figure, inches (``figsize_in * dpi`` pixels a side).
-    frame_format : {"jpeg", "png"}
-        Image format of the frames embedded by ``to_jshtml`` (see `CoilInAnimation`).
-
-    Returns
-    -------
-    CoilInAnimation
-        A ``matplotlib.animation.FuncAnimation``; call ``.to_jshtml()`` for a
-        self-contained player. The figure is closed before returning, so a notebook
-        shows only the animation. With the defaults (396 x 396 px JPEG frames), the 61
-        frames of ``coil_in(np.arange(0, 301, 5))`` make a jshtml page of about 2.6 MB,
-        rendered in about 4 s; PNG frames would make it about 9 MB.
-
-    Notes
-    -----
-    Each frame moves one ``PolyCollection`` of benches, the head's trail (the stretch
-    of spiral its front handle has covered since the first frame) and the labelled
-    head and tail handles. Used in chapter "Coiling in" (``book/04_coiling_in.md``).
-    """
-    n = len(motion.t)
-    if frames is None:
-        frames = range(n)
-    elif isinstance(frames, (int, np.integer)):
-        frames = np.unique(np.linspace(0, n - 1, max(1, int(frames))).round().astype(int))
-    frames = [int(i) for i in frames]
-    if not frames or min(frames) < -n or max(frames) >= n:
-        raise ValueError(
-            f"frames = {frames!r} is invalid; valid: indices into motion.t (0..{n - 1})"
-        )
-    dragon = motion.dragon
-    corners = bench_outlines(motion.xy, dragon)
-    fig, ax = plt.subplots(figsize=(figsize_in, figsize_in), dpi=dpi, layout="constrained")
-    extent = _extent(motion)
-    ax.plot(*_spiral_xy(motion).T, color=SPIRAL_COLOUR, lw=0.5, zorder=0)
-    (trail,) = ax.plot([], [], color=HEAD_COLOUR, lw=1.0, alpha=0.8, zorder=3)
-    benches = PolyCollection(
-        corners[frames[0]],
-        facecolors=_bench_colours(dragon),
-        edgecolors=EDGE_COLOUR,
-        linewidths=0.3,
-        zorder=2,
-    )
-    ax.add_collection(benches)
-    ends_idx = [0, dragon.n_handles - 1]
-    (ends,) = ax.plot([], [], "o", ms=4, mfc="white", mec="k", zorder=4)
-    labels = [
-        ax.annotate(
-            handle_name(k, dragon),
-            (0, 0),
-            xytext=(0, 0),
-            textcoords="offset points",
-            fontsize=9,
-            ha="center",
-            va="center",
-            zorder=5,
-            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "0.6", "alpha": 0.85},
-            arrowprops={"arrowstyle": "-", "color": "0.35", "lw": 0.7},
-        )
-        for k in ends_idx
-    ]
-    ax.set_xlim(-extent, extent)
-    ax.set_ylim(-extent, extent)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    title = ax.set_title("")
-
-    def draw(i: int):
-        xy = motion.xy[i]
-        benches.set_verts(corners[i])
-        covered = np.linspace(motion.theta[frames[0], 0], motion.theta[i, 0], 400)
-        trail.set_data(*motion.spiral.position(covered).T)
-        ends.set_data(*xy[ends_idx].T)
-        for label, k in zip(labels, ends_idx, strict=True):
-            radial = xy[k] / max(np.linalg.norm(xy[k]), 1e-9)
-            label.xy = tuple(xy[k])
-            label.xyann = tuple(24 * radial)
-        title.set_text(f"Coiling in: t = {motion.t[i]:g} s")
-        return benches, trail, ends, title, *labels
-
-    draw(frames[0])
-    return closed_animation(fig, draw, frames, interval_ms, frame_format)

@@ -33,7 +33,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from scipy.optimize import brentq
 
-from .symbolic import spiral_functions
+from ..symbolic import spiral_functions
 
 __all__ = [
     "cancellation_errors",

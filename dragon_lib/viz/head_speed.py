@@ -33,11 +33,14 @@ from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-from .coiling import Motion
-from .dragon import CONTEST_DRAGON, Dragon
-from .paths import UTurnPath
-from .plotting import HEAD_COLOUR, plot_dragon, plot_speed_profile
-from .uturn import HeadSpeed, u_turn
+from ..coiling import Motion
+from ..contest import MAX_HANDLE_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
+from ..dragon import CONTEST_DRAGON, Dragon
+from ..head_speed import HeadSpeed
+from ..paths import UTurnPath
+from ..uturn import u_turn
+from .coiling import plot_speed_profile
+from .dragon import HEAD_COLOUR, plot_dragon
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -561,9 +564,9 @@ def plot_scan_steps(
     *,
     half_width_m: float = 1.5,
     fine_step_m: float = 0.001,
-    pitch: float = 1.7,
-    ratio: float = 2.0,
-    turn_radius: float = 4.5,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    turn_radius: float = TURN_RADIUS_M,
     dragon: Dragon = CONTEST_DRAGON,
 ) -> Figure:
     """The sampled peak ratio near the peak at several scan steps, and what each finds.
@@ -686,7 +689,7 @@ def speed_explorer(
     motion: Motion | None = None,
     *,
     head_speed: float | None = None,
-    limit_m_s: float = 2.0,
+    limit_m_s: float = MAX_HANDLE_SPEED_M_S,
     step_m: float = 0.25,
     speed_range: tuple[float, float] = (0.5, 2.0),
 ) -> ipywidgets.interactive:
@@ -722,7 +725,8 @@ def speed_explorer(
     import ipywidgets as widgets
     from IPython.display import display
 
-    from .uturn import max_head_speed, tail_exit_arc_m
+    from ..head_speed import max_head_speed
+    from ..uturn import tail_exit_arc_m
 
     if motion is None:
         if head_speed is None:

@@ -29,13 +29,15 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 
-from .coiling import Motion, coil_in
-from .collision import bench_outlines
-from .collision_plots import PAIR_COLOURS, plot_contact
-from .dragon import CONTEST_DRAGON, Dragon
-from .paths import Spiral
-from .pitch import MinPitch, PathClearance, clearance_along_path
-from .plotting import EDGE_COLOUR, CoilInAnimation, closed_animation, plot_dragon
+from ..coiling import Motion, coil_in
+from ..collision import bench_outlines
+from ..contest import HEAD_SPEED_M_S, START_TURN, TURN_RADIUS_M
+from ..dragon import CONTEST_DRAGON, Dragon
+from ..paths import Spiral
+from ..pitch import MinPitch, PathClearance, clearance_along_path
+from .animation import CoilInAnimation, closed_animation
+from .dragon import EDGE_COLOUR, plot_dragon
+from .stopping import PAIR_COLOURS, plot_contact
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -68,7 +70,7 @@ def motion_at_radius(
     head_radius_m: float | Sequence[float],
     *,
     dragon: Dragon = CONTEST_DRAGON,
-    start_turn: float = 16,
+    start_turn: float = START_TURN,
 ) -> Motion:
     """The coil-in motion at the moments the head's front handle is at given radii.
 
@@ -94,7 +96,7 @@ def motion_at_radius(
     r = np.atleast_1d(np.asarray(head_radius_m, dtype=float))
     start = spiral.arc_length(2 * np.pi * start_turn)
     t = start - spiral.arc_length(r / spiral.b)
-    return coil_in(t, pitch, dragon=dragon, head_speed=1.0, start_turn=start_turn)
+    return coil_in(t, pitch, dragon=dragon, head_speed=HEAD_SPEED_M_S, start_turn=start_turn)
 
 
 class ClearanceCurves(NamedTuple):
@@ -117,8 +119,8 @@ class ClearanceCurves(NamedTuple):
 def clearance_curves(
     pitches: Sequence[float],
     *,
-    turn_radius: float = 4.5,
-    start_turn: float = 16,
+    turn_radius: float = TURN_RADIUS_M,
+    start_turn: float = START_TURN,
     n_path: int = 150,
     zoom_m: float = 1.0,
     n_zoom: int = 200,
@@ -388,7 +390,7 @@ def plot_critical_contact(
     answer: MinPitch,
     *,
     dragon: Dragon = CONTEST_DRAGON,
-    start_turn: float = 16,
+    start_turn: float = START_TURN,
     extent_m: float = 7.0,
     zoom_m: float = 1.0,
 ) -> Figure:
@@ -449,7 +451,7 @@ def plot_boundary_shortcut(
     worst: PathClearance,
     *,
     dragon: Dragon = CONTEST_DRAGON,
-    start_turn: float = 16,
+    start_turn: float = START_TURN,
 ) -> Figure:
     """One pitch, two moments: the worst one on the way in, and the head at the boundary.
 
@@ -604,10 +606,10 @@ def plot_pitch_state(
     pitch: float,
     head_radius_m: float,
     *,
-    turn_radius: float = 4.5,
+    turn_radius: float = TURN_RADIUS_M,
     curve: tuple[np.ndarray, np.ndarray] | None = None,
     dragon: Dragon = CONTEST_DRAGON,
-    start_turn: float = 16,
+    start_turn: float = START_TURN,
     extent_m: float = 6.5,
 ) -> Figure:
     """One pitch at one moment: the clearance curve, the inner turns, the closest pair.
@@ -680,14 +682,14 @@ def plot_pitch_state(
 
 def pitch_explorer(
     *,
-    turn_radius: float = 4.5,
+    turn_radius: float = TURN_RADIUS_M,
     pitch_range: tuple[float, float] = (0.40, 0.55),
     pitch_step: float = 0.005,
     pitch: float = 0.45,
     radius_span_m: float = 1.5,
     radius_step_m: float = 0.005,
     dragon: Dragon = CONTEST_DRAGON,
-    start_turn: float = 16,
+    start_turn: float = START_TURN,
 ) -> ipywidgets.interactive:
     """Two sliders, the pitch and the head's radius, that redraw :func:`plot_pitch_state`.
 
@@ -773,7 +775,7 @@ def animate_critical_passage(
     from_radius_m: float | None = None,
     frames: int = 20,
     dragon: Dragon = CONTEST_DRAGON,
-    start_turn: float = 16,
+    start_turn: float = START_TURN,
     window_m: float = 1.9,
     dpi: int = 68,
     interval_ms: int = 180,

@@ -11,12 +11,12 @@ from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON, coil_in  # noqa: E402
-from dragon_lib import pitch_plots as pp  # noqa: E402
 from dragon_lib.collision import bench_outlines  # noqa: E402
-from dragon_lib.collision_plots import PAIR_COLOURS  # noqa: E402
 from dragon_lib.paths import Spiral  # noqa: E402
 from dragon_lib.pitch import clearance_along_path, min_pitch, path_clearance  # noqa: E402
-from dragon_lib.plotting import CoilInAnimation  # noqa: E402
+from dragon_lib.viz import pitch as pp  # noqa: E402
+from dragon_lib.viz.animation import CoilInAnimation  # noqa: E402
+from dragon_lib.viz.stopping import PAIR_COLOURS  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 

@@ -14,11 +14,11 @@ from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON, coil_in, paper  # noqa: E402
-from dragon_lib import collision_plots as cp  # noqa: E402
 from dragon_lib.collision import bench_outlines, clearance, outlines  # noqa: E402
-from dragon_lib.plotting import CoilInAnimation  # noqa: E402
 from dragon_lib.review import PAPER_HANDLES, paper_table3  # noqa: E402
 from dragon_lib.stopping import collision_stop, separation_curve  # noqa: E402
+from dragon_lib.viz import stopping as cp  # noqa: E402
+from dragon_lib.viz.animation import CoilInAnimation  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 
@@ -184,7 +184,7 @@ def test_final_approach_needs_a_contact():
 
 def test_contact_explorer(stop):
     pytest.importorskip("ipywidgets")
-    from dragon_lib.collision_widgets import contact_explorer, pair_clearance_text
+    from dragon_lib.viz.stopping import contact_explorer, pair_clearance_text
 
     explorer = contact_explorer(stop, before_s=2.0, after_s=0.5, step_s=0.5)
     slider = explorer.kwargs_widgets[0]

@@ -13,8 +13,8 @@ from hypothesis import strategies as st  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON, Spiral, coil_in  # noqa: E402
-from dragon_lib import formula_plots as fp  # noqa: E402
 from dragon_lib.chain import spiral_chain  # noqa: E402
+from dragon_lib.viz import symbolic as fp  # noqa: E402
 
 B = Spiral(0.55).b
 THETA0 = 32 * math.pi

@@ -8,7 +8,7 @@ import pytest
 from PIL import Image
 
 from dragon_lib.cli import main
-from dragon_lib.figures import (
+from dragon_lib.viz.export import (
     ANIMATION_NAMES,
     FIGURE_NAMES,
     NAMES,

@@ -12,8 +12,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from dragon_lib import limit_cycle_plots as lcp  # noqa: E402
 from dragon_lib.limit_cycle import PAPER_MIN_PITCH_CM, LimitCycle, bisect_b  # noqa: E402
+from dragon_lib.viz import limit_cycle as lcp  # noqa: E402
 
 MODEL = LimitCycle()
 INWARD = MODEL.with_(reading="inward")

@@ -10,12 +10,14 @@ import pytest  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON  # noqa: E402
-from dragon_lib import uturn_plots as up  # noqa: E402
 from dragon_lib.collision import bench_boxes, bench_outlines, min_separation  # noqa: E402
-from dragon_lib.collision_plots import PAIR_COLOURS  # noqa: E402
+from dragon_lib.head_speed import max_head_speed
 from dragon_lib.paths import UTurnPath  # noqa: E402
-from dragon_lib.plotting import HEAD_COLOUR, CoilInAnimation  # noqa: E402
-from dragon_lib.uturn import UTurnClearance, max_head_speed, u_turn  # noqa: E402
+from dragon_lib.uturn import UTurnClearance, u_turn
+from dragon_lib.viz import uturn as up  # noqa: E402
+from dragon_lib.viz.animation import CoilInAnimation  # noqa: E402
+from dragon_lib.viz.dragon import HEAD_COLOUR  # noqa: E402
+from dragon_lib.viz.stopping import PAIR_COLOURS  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 

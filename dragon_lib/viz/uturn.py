@@ -34,21 +34,17 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from scipy.optimize import brentq
 
-from .coiling import Motion
-from .collision import bench_boxes, bench_outlines, min_separation
-from .collision_plots import PAIR_COLOURS, plot_contact
-from .dragon import CONTEST_DRAGON, Dragon
-from .paths import Spiral, UTurnPath
-from .pitch_plots import DISC_COLOUR
-from .plotting import (
-    BODY_COLOUR,
-    EDGE_COLOUR,
-    HEAD_COLOUR,
-    CoilInAnimation,
-    closed_animation,
-    plot_dragon,
-)
-from .uturn import UTurnClearance, chain_leaps, max_head_speed, u_turn
+from ..coiling import Motion
+from ..collision import bench_boxes, bench_outlines, min_separation
+from ..contest import RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
+from ..dragon import CONTEST_DRAGON, Dragon
+from ..head_speed import max_head_speed
+from ..paths import Spiral, UTurnPath
+from ..uturn import UTurnClearance, chain_leaps, u_turn
+from .animation import CoilInAnimation, closed_animation
+from .dragon import BODY_COLOUR, EDGE_COLOUR, HEAD_COLOUR, plot_dragon
+from .pitch import DISC_COLOUR
+from .stopping import PAIR_COLOURS, plot_contact
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -117,7 +113,7 @@ def _draw_path(
     ax: Axes,
     path: UTurnPath,
     *,
-    space_radius_m: float = 4.5,
+    space_radius_m: float = TURN_RADIUS_M,
     arrows: bool = True,
     lw: float = 1.8,
     turns: float = 3.0,
@@ -178,7 +174,7 @@ def plot_construction(
     ax: Axes | None = None,
     motion: Motion | None = None,
     index: int = 0,
-    space_radius_m: float = 4.5,
+    space_radius_m: float = TURN_RADIUS_M,
     extent_m: float | None = None,
     labels: bool = True,
     legend: bool = True,
@@ -277,8 +273,8 @@ def plot_construction(
 def plot_ratio_family(
     ratios: Sequence[float] = (0.5, 1.0, 2.0, 4.0),
     *,
-    pitch: float = 1.7,
-    turn_radius: float = 4.5,
+    pitch: float = U_TURN_PITCH_M,
+    turn_radius: float = TURN_RADIUS_M,
     k_range: tuple[float, float] = (0.2, 8.0),
 ) -> Figure:
     """S-curves with different radius ratios between the same two points, and their lengths.
@@ -366,10 +362,10 @@ class SampledSeparation(NamedTuple):
 
 
 def sampled_separation(
-    turn_radius: float = 4.5,
+    turn_radius: float = TURN_RADIUS_M,
     *,
-    pitch: float = 1.7,
-    ratio: float = 2.0,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
     dragon: Dragon = CONTEST_DRAGON,
     before_m: float = 10.0,
     after_m: float = 30.0,
@@ -427,8 +423,8 @@ class ChainJump(NamedTuple):
 def chain_jump(
     turn_radius: float,
     *,
-    pitch: float = 1.7,
-    ratio: float = 2.0,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
     dragon: Dragon = HEAD_BENCH,
     step_m: float = 0.002,
 ) -> ChainJump | None:
@@ -485,8 +481,8 @@ def chain_jump(
 def chain_breaks(
     turn_radius: float,
     *,
-    pitch: float = 1.7,
-    ratio: float = 2.0,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
     dragon: Dragon = CONTEST_DRAGON,
 ) -> bool:
     """Whether the chain has no continuous motion on this S-curve (exact condition).
@@ -503,8 +499,8 @@ def chain_break_radius(
     lo: float = 4.0,
     hi: float = 4.5,
     *,
-    pitch: float = 1.7,
-    ratio: float = 2.0,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
     dragon: Dragon = HEAD_BENCH,
 ) -> float:
     r"""The smallest entry radius at which the chain still moves continuously, R*.
@@ -552,8 +548,8 @@ def chain_break_radius(
 def head_peak_ratios(
     radii: Sequence[float],
     *,
-    pitch: float = 1.7,
-    ratio: float = 2.0,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
     dragon: Dragon = HEAD_BENCH,
     scan_step_m: float = 0.01,
 ) -> np.ndarray:
@@ -588,8 +584,8 @@ def plot_deeper_entry(
     head_peaks: tuple[Sequence[float], Sequence[float]],
     dragon_peaks: tuple[Sequence[float], Sequence[float]] = ((), ()),
     certified: Sequence[tuple[float, UTurnClearance]] = (),
-    pitch: float = 1.7,
-    ratio: float = 2.0,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
     contest_radius_m: float = 4.5,
 ) -> Figure:
     """What entering deeper buys (a shorter S-curve) and costs, against the entry radius.
@@ -703,8 +699,8 @@ def _head_bench_view(ax: Axes, path: UTurnPath, xy: np.ndarray, dragon: Dragon, 
 def plot_chain_break(
     turn_radius: float = 4.2,
     *,
-    pitch: float = 1.7,
-    ratio: float = 2.0,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
     compare: Sequence[float] = (4.5,),
     dragon: Dragon = HEAD_BENCH,
     step_m: float = 0.002,
@@ -797,13 +793,13 @@ def plot_chain_break(
 
 
 def plot_u_turn_moment(
-    ratio: float = 2.0,
-    turn_radius: float = 4.5,
+    ratio: float = RATIO,
+    turn_radius: float = TURN_RADIUS_M,
     t_s: float = 10.0,
     *,
-    pitch: float = 1.7,
+    pitch: float = U_TURN_PITCH_M,
     dragon: Dragon = CONTEST_DRAGON,
-    space_radius_m: float = 4.5,
+    space_radius_m: float = TURN_RADIUS_M,
     extent_m: float = 7.0,
     ax: Axes | None = None,
 ) -> Figure:
@@ -872,9 +868,9 @@ def plot_u_turn_moment(
 def plot_closest_approach(
     clearance: UTurnClearance,
     *,
-    pitch: float = 1.7,
-    ratio: float = 2.0,
-    turn_radius: float = 4.5,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    turn_radius: float = TURN_RADIUS_M,
     dragon: Dragon = CONTEST_DRAGON,
 ) -> Figure:
     """The moment of the closest approach of two benches during the U-turn.
@@ -920,11 +916,11 @@ def plot_closest_approach(
 def animate_u_turn(
     times: Sequence[float],
     *,
-    pitch: float = 1.7,
-    ratio: float = 2.0,
-    turn_radius: float = 4.5,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    turn_radius: float = TURN_RADIUS_M,
     dragon: Dragon = CONTEST_DRAGON,
-    space_radius_m: float = 4.5,
+    space_radius_m: float = TURN_RADIUS_M,
     extent_m: float = 7.0,
     dpi: int = 72,
     figsize_in: float = 5.5,
@@ -990,13 +986,13 @@ def animate_u_turn(
 
 def u_turn_explorer(
     *,
-    ratio: float = 2.0,
-    turn_radius: float = 4.5,
+    ratio: float = RATIO,
+    turn_radius: float = TURN_RADIUS_M,
     t_s: float = 10.0,
     ratio_range: tuple[float, float] = (0.5, 4.0),
     radius_range: tuple[float, float] = (3.0, 6.0),
     time_range: tuple[float, float] = (-30.0, 80.0),
-    pitch: float = 1.7,
+    pitch: float = U_TURN_PITCH_M,
     dragon: Dragon = CONTEST_DRAGON,
 ) -> ipywidgets.interactive:
     """Sliders for the ratio k, the entry radius R and the time, redrawing :func:`plot_u_turn_moment`.

@@ -30,14 +30,15 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-from .collision_plots import PAIR_COLOURS
-from .limit_cycle import (
+from ..contest import TURN_RADIUS_M
+from ..limit_cycle import (
     PAPER_MIN_PITCH_CM,
     Bisection,
     LimitCycle,
     bisect_b,
 )
-from .tables import Table
+from ..tables import Table
+from .stopping import PAIR_COLOURS
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -246,7 +247,9 @@ def _draw_steps(ax_b: Axes, ax_r: Axes, result: Bisection, rc: float, title: str
     ax_r.legend(loc="best", fontsize=8.5)
 
 
-def plot_bisection(printed: Bisection, corrected: Bisection, *, rc: float = 4.5) -> Figure:
+def plot_bisection(
+    printed: Bisection, corrected: Bisection, *, rc: float = TURN_RADIUS_M
+) -> Figure:
     """The steps of the printed and the corrected bisection side by side.
 
     Parameters
