@@ -19,11 +19,9 @@ from ..coiling import Motion, coil_in
 from ..collision import bench_outlines
 from ..contest import KEY_HANDLES, PITCH_M
 from ..dragon import CONTEST_DRAGON
+from . import style
 from .animation import CoilInAnimation, closed_animation
 from .dragon import (
-    EDGE_COLOUR,
-    HEAD_COLOUR,
-    SPIRAL_COLOUR,
     _bench_colours,
     _cm,
     _extent,
@@ -205,12 +203,12 @@ def animate_coil_in(
     corners = bench_outlines(motion.xy, dragon)
     fig, ax = plt.subplots(figsize=(figsize_in, figsize_in), dpi=dpi, layout="constrained")
     extent = _extent(motion)
-    ax.plot(*_spiral_xy(motion).T, color=SPIRAL_COLOUR, lw=0.5, zorder=0)
-    (trail,) = ax.plot([], [], color=HEAD_COLOUR, lw=1.0, alpha=0.8, zorder=3)
+    ax.plot(*_spiral_xy(motion).T, color=style.PATH, lw=0.5, zorder=0)
+    (trail,) = ax.plot([], [], color=style.HEAD, lw=1.0, alpha=0.8, zorder=3)
     benches = PolyCollection(
         corners[frames[0]],
         facecolors=_bench_colours(dragon),
-        edgecolors=EDGE_COLOUR,
+        edgecolors=style.EDGE,
         linewidths=0.3,
         zorder=2,
     )

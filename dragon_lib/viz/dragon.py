@@ -26,13 +26,9 @@ from ..coiling import Motion
 from ..collision import bench_outlines, outlines
 from ..contest import KEY_HANDLES
 from ..dragon import CONTEST_DRAGON, Dragon
+from . import style
 
 __all__ = ["bench_outlines", "handle_name", "plot_bench_geometry", "plot_dragon"]
-
-HEAD_COLOUR = "#c0392b"  # the head bench: red
-BODY_COLOUR = "#e8b94a"  # body and tail benches: gold
-EDGE_COLOUR = "#5a3e1b"
-SPIRAL_COLOUR = "0.78"
 
 
 def handle_name(k: int, dragon: Dragon = CONTEST_DRAGON) -> str:
@@ -87,9 +83,9 @@ def _draw_board(
         100 * dragon.hole_offset_m,
         100 * dragon.width_m,
     )
-    ax.add_patch(Polygon(corners, closed=True, fc=colour, ec=EDGE_COLOUR, lw=1.2, alpha=alpha))
+    ax.add_patch(Polygon(corners, closed=True, fc=colour, ec=style.EDGE, lw=1.2, alpha=alpha))
     for p in (front, rear):
-        ax.add_patch(Circle(p, 50 * hole_diameter, fc="white", ec=EDGE_COLOUR, lw=0.9))
+        ax.add_patch(Circle(p, 50 * hole_diameter, fc="white", ec=style.EDGE, lw=0.9))
         ax.plot(*p, marker="+", color="k", ms=7, mew=0.9)
 
 
@@ -124,7 +120,7 @@ def _dimensioned_bench(
         va="bottom",
         arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.7},
     )
-    ink = "white" if colour == HEAD_COLOUR else "0.15"
+    ink = "white" if colour == style.HEAD else "0.15"
     ax.text(rear[0] + 7, 0, "rear handle", fontsize=8, va="center", color=ink)
     ax.text(front[0] - 7, 0, "front handle", fontsize=8, va="center", ha="right", color=ink)
     ax.set_title(title, loc="left", fontsize=10.5)
@@ -162,7 +158,7 @@ def plot_bench_geometry(dragon: Dragon = CONTEST_DRAGON, *, hole_diameter: float
     ax_body = fig.add_subplot(grid[1], sharex=ax_head)
     ax_pair = fig.add_subplot(grid[2])
     _dimensioned_bench(
-        ax_head, head_L, head_d, dragon, hole_diameter, HEAD_COLOUR, "Head bench (bench 1)"
+        ax_head, head_L, head_d, dragon, hole_diameter, style.HEAD, "Head bench (bench 1)"
     )
     _dimensioned_bench(
         ax_body,
@@ -170,7 +166,7 @@ def plot_bench_geometry(dragon: Dragon = CONTEST_DRAGON, *, hole_diameter: float
         body_d,
         dragon,
         hole_diameter,
-        BODY_COLOUR,
+        style.BODY,
         "Body bench (benches 2 to 222; the tail bench is the same)"
         if dragon == CONTEST_DRAGON
         else "Body and tail benches",
@@ -184,7 +180,7 @@ def plot_bench_geometry(dragon: Dragon = CONTEST_DRAGON, *, hole_diameter: float
     shared = np.array([0.0, 0.0])
     ahead = shared + d * np.array([1.0, 0.0])
     behind = shared - d * np.array([math.cos(turn), math.sin(turn)])
-    _draw_board(ax_pair, shared, behind, dragon, hole_diameter, BODY_COLOUR, alpha=0.85)
+    _draw_board(ax_pair, shared, behind, dragon, hole_diameter, style.BODY, alpha=0.85)
     _draw_board(ax_pair, ahead, shared, dragon, hole_diameter, "#f3d88a", alpha=0.85)
     ax_pair.plot(*shared, "o", ms=6, color="k")
     for p, name in (
@@ -268,14 +264,14 @@ def _spiral_xy(motion: Motion) -> np.ndarray:
 
 def _legend_handles() -> list:
     return [
-        Patch(fc=HEAD_COLOUR, ec=EDGE_COLOUR, label="head bench"),
-        Patch(fc=BODY_COLOUR, ec=EDGE_COLOUR, label="body and tail benches"),
+        Patch(fc=style.HEAD, ec=style.EDGE, label="head bench"),
+        Patch(fc=style.BODY, ec=style.EDGE, label="body and tail benches"),
         Line2D([], [], ls="", marker="o", mfc="white", mec="k", label="labelled handles"),
     ]
 
 
 def _bench_colours(dragon: Dragon) -> list[str]:
-    return [HEAD_COLOUR] + [BODY_COLOUR] * (dragon.n_benches - 1)
+    return [style.HEAD] + [style.BODY] * (dragon.n_benches - 1)
 
 
 def plot_dragon(
@@ -323,11 +319,11 @@ def plot_dragon(
         fig, ax = plt.subplots(figsize=(7, 7), layout="constrained")
     extent = _extent(motion)
     if show_spiral:
-        ax.plot(*_spiral_xy(motion).T, color=SPIRAL_COLOUR, lw=0.6, zorder=0)
+        ax.plot(*_spiral_xy(motion).T, color=style.PATH, lw=0.6, zorder=0)
     benches = PolyCollection(
         bench_outlines(xy, dragon),
         facecolors=_bench_colours(dragon),
-        edgecolors=EDGE_COLOUR,
+        edgecolors=style.EDGE,
         linewidths=0.4,
         zorder=2,
     )

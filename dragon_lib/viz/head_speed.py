@@ -39,15 +39,14 @@ from ..dragon import CONTEST_DRAGON, Dragon
 from ..head_speed import HeadSpeed
 from ..paths import UTurnPath
 from ..uturn import u_turn
+from . import style
 from .coiling import plot_speed_profile
-from .dragon import HEAD_COLOUR, plot_dragon
+from .dragon import plot_dragon
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
 
 __all__ = [
-    "JUNCTIONS",
-    "JUNCTION_COLOURS",
     "bench_angles_deg",
     "bench_factors",
     "head_arc_m",
@@ -69,10 +68,6 @@ JUNCTION_NAMES = {
     "T": "T: arc 1 → arc 2",
     "B": "B: arc 2 → coil-out spiral",
 }
-JUNCTION_COLOURS = {"A": "#1a7f37", "T": "#7a4eb0", "B": "#2e6fb7"}
-ARC_COLOURS = ("#e07b39", "#8e44ad")  # arc 1, arc 2
-PATH_COLOUR = "0.72"
-PEAK_COLOUR = "#111111"
 
 
 # --- quantities along the body --------------------------------------------------------------
@@ -148,7 +143,7 @@ def _ratios(motion: Motion) -> np.ndarray:
 
 def _mark_peak(ax: Axes, answer: HeadSpeed | None, y: float) -> None:
     if answer is not None:
-        ax.plot(answer.head_arc_m, y, "*", ms=15, mfc="white", mec=PEAK_COLOUR, mew=1.3, zorder=6)
+        ax.plot(answer.head_arc_m, y, "*", ms=15, mfc="white", mec=style.INK, mew=1.3, zorder=6)
 
 
 def plot_ratio_map(
@@ -217,14 +212,12 @@ def plot_ratio_map(
     for j, name in enumerate(JUNCTIONS):
         k = across[:, j].astype(float)
         k[k < 0] = np.nan
-        axes[1, 1].plot(
-            s, k + 0.5, color=JUNCTION_COLOURS[name], lw=1.4, label=JUNCTION_NAMES[name]
-        )
+        axes[1, 1].plot(s, k + 0.5, color=style.JUNCTIONS[name], lw=1.4, label=JUNCTION_NAMES[name])
     axes[1, 1].set_ylim(-0.5, min(n, 40) - 0.5)
     axes[1, 1].legend(title="the bench straddling", fontsize=8, loc="upper left")
     if answer is not None:
         axes[1, 1].plot(
-            answer.head_arc_m, answer.handle, "*", ms=14, mfc="white", mec=PEAK_COLOUR, zorder=6
+            answer.head_arc_m, answer.handle, "*", ms=14, mfc="white", mec=style.INK, zorder=6
         )
     axes[0, 0].set_ylabel("largest ratio")
     axes[1, 0].set_ylabel("handle index (0 = head)")
@@ -269,7 +262,7 @@ def plot_ratio_profiles(
     for line, i in zip(ax.get_lines(), indices, strict=True):
         line.set_label(f"head at s = {s[i]:.2f} m")
     if peak_ratio is not None:
-        ax.axhline(peak_ratio, color=PEAK_COLOUR, lw=0.9, ls=":", label="largest ratio")
+        ax.axhline(peak_ratio, color=style.INK, lw=0.9, ls=":", label="largest ratio")
     ax.legend(fontsize=8.5, loc="lower right", ncols=2)
     ax.set_ylabel("handle speed / head speed")
     ax.set_title("Speeds along the dragon, as multiples of the head's speed")
@@ -283,10 +276,10 @@ def _draw_path(ax: Axes, path: UTurnPath, reach_m: float = 60.0) -> None:
     """The coil-in spiral, the two arcs, the coil-out spiral and the junctions."""
     joins = junction_arcs_m(path)
     pieces = (
-        (-reach_m, joins[0], PATH_COLOUR, "coil-in spiral"),
-        (joins[0], joins[1], ARC_COLOURS[0], f"arc 1 (r = {path.radii[0]:.3f} m)"),
-        (joins[1], joins[2], ARC_COLOURS[1], f"arc 2 (r = {path.radii[1]:.3f} m)"),
-        (joins[2], joins[2] + reach_m, PATH_COLOUR, None),
+        (-reach_m, joins[0], style.PATH, "coil-in spiral"),
+        (joins[0], joins[1], style.ARCS[0], f"arc 1 (r = {path.radii[0]:.3f} m)"),
+        (joins[1], joins[2], style.ARCS[1], f"arc 2 (r = {path.radii[1]:.3f} m)"),
+        (joins[2], joins[2] + reach_m, style.PATH, None),
     )
     for lo, hi, colour, label in pieces:
         xy = path.position(path.q_at(np.linspace(lo, hi, 1500)))
@@ -302,7 +295,7 @@ def _draw_path(ax: Axes, path: UTurnPath, reach_m: float = 60.0) -> None:
     ax.add_patch(Circle((0, 0), path.turn_radius_m, fill=False, ec="0.55", lw=0.8, ls=":"))
     points = path.position(path.q_at(joins))
     for name, p in zip(JUNCTIONS, points, strict=True):
-        ax.plot(*p, "D", ms=7, mfc=JUNCTION_COLOURS[name], mec="k", zorder=7)
+        ax.plot(*p, "D", ms=7, mfc=style.JUNCTIONS[name], mec="k", zorder=7)
         ax.annotate(
             name,
             p,
@@ -310,7 +303,7 @@ def _draw_path(ax: Axes, path: UTurnPath, reach_m: float = 60.0) -> None:
             textcoords="offset points",
             fontsize=12,
             fontweight="bold",
-            color=JUNCTION_COLOURS[name],
+            color=style.JUNCTIONS[name],
             zorder=8,
         )
 
@@ -379,7 +372,7 @@ def plot_speed_state(
     colours = list(benches.get_facecolors())
     for name, k in zip(JUNCTIONS, across, strict=True):
         if k >= 0:
-            colours[k] = JUNCTION_COLOURS[name]
+            colours[k] = style.JUNCTIONS[name]
     benches.set_facecolors(colours)
     dots = ax.scatter(
         *motion.xy[index].T,
@@ -411,7 +404,7 @@ def plot_speed_state(
         "o",
         ms=9,
         mfc="none",
-        mec=HEAD_COLOUR,
+        mec=style.HEAD,
         mew=1.8,
         label=f"fastest: {who}, {speed[ties[0]]:.4f} m/s",
     )
@@ -420,13 +413,13 @@ def plot_speed_state(
             bx.axvspan(
                 k,
                 k + 1,
-                color=JUNCTION_COLOURS[name],
+                color=style.JUNCTIONS[name],
                 alpha=0.3,
                 lw=0,
                 label=f"{dragon.bench_name(k)} straddles {name}",
             )
     if limit_m_s is not None:
-        bx.axhline(limit_m_s, color=HEAD_COLOUR, ls="--", lw=1, label=f"limit {limit_m_s:g} m/s")
+        bx.axhline(limit_m_s, color=style.HEAD, ls="--", lw=1, label=f"limit {limit_m_s:g} m/s")
     bx.set_xscale("symlog", linthresh=20, linscale=1.5)
     bx.set_xlim(0, handle[-1])
     bx.set_xticks([0, 2, 4, 6, 8, 10, 15, 20, 50, 100, 223])
@@ -467,7 +460,7 @@ def plot_bench_factors(motion: Motion, index: int, *, front_benches: int = 12) -
     colours = ["#e8b94a"] * n
     for name, k in zip(JUNCTIONS, across, strict=True):
         if 0 <= k < n:
-            colours[k] = JUNCTION_COLOURS[name]
+            colours[k] = style.JUNCTIONS[name]
     ax.bar(np.arange(n), factors[:n], color=colours, edgecolor="0.3", width=0.75)
     for k in range(n):
         ax.annotate(
@@ -487,7 +480,7 @@ def plot_bench_factors(motion: Motion, index: int, *, front_benches: int = 12) -
     ax.set_xticklabels(["head"] + [str(k) for k in range(1, n)])
     ax.set_xlabel("bench (head, then body bench 1, 2, ...)")
     ax.set_ylabel("factor (T_front·e) / (T_rear·e)")
-    handles = [plt.Rectangle((0, 0), 1, 1, color=JUNCTION_COLOURS[m]) for m in JUNCTIONS]
+    handles = [plt.Rectangle((0, 0), 1, 1, color=style.JUNCTIONS[m]) for m in JUNCTIONS]
     ax.legend(
         handles,
         [f"straddles {JUNCTION_NAMES[m]}" for m in JUNCTIONS],
@@ -500,7 +493,7 @@ def plot_bench_factors(motion: Motion, index: int, *, front_benches: int = 12) -
     bx.plot(np.arange(16), product[:16], "o", color="k", ms=3)
     for name, k in zip(JUNCTIONS, across, strict=True):
         if k >= 0:
-            bx.axvspan(k, k + 1, color=JUNCTION_COLOURS[name], alpha=0.3, lw=0)
+            bx.axvspan(k, k + 1, color=style.JUNCTIONS[name], alpha=0.3, lw=0)
     bx.set_xscale("symlog", linthresh=20, linscale=1.5)
     bx.set_xlim(0, dragon.n_handles - 1)
     bx.set_xticks([0, 2, 4, 6, 8, 10, 15, 20, 50, 100, 223])
@@ -541,11 +534,11 @@ def plot_junction_factors(motion: Motion, answer: HeadSpeed | None = None) -> Fi
         ax.plot(
             s,
             value,
-            color=JUNCTION_COLOURS[name],
+            color=style.JUNCTIONS[name],
             lw=1.5,
             label=f"{JUNCTION_NAMES[name]}: factor of the bench across it",
         )
-    ax.plot(s, factors[:, 0], ls="--", color=HEAD_COLOUR, lw=1.2, label="head bench", zorder=4)
+    ax.plot(s, factors[:, 0], ls="--", color=style.HEAD, lw=1.2, label="head bench", zorder=4)
     ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
     _mark_peak(ax, answer, 0.0 if answer is None else answer.peak_ratio)
     ax.set_xlim(s[0], s[-1])
@@ -673,8 +666,8 @@ def plot_speed_vs_ratio(
     ax.grid(alpha=0.3)
     fine = np.linspace(k.min(), k.max(), 200)
     diameter = np.array([2 * UTurnPath(ratio=float(x)).radii[1] for x in fine])
-    bx.plot(fine, diameter, color=ARC_COLOURS[1], label="diameter of arc 2")
-    bx.axhline(head_spacing_m, color=HEAD_COLOUR, ls="--", label="head bench's handle spacing")
+    bx.plot(fine, diameter, color=style.ARCS[1], label="diameter of arc 2")
+    bx.axhline(head_spacing_m, color=style.HEAD, ls="--", label="head bench's handle spacing")
     bx.set_xlabel("k = r1 / r2")
     bx.set_ylabel("m")
     bx.grid(alpha=0.3)

@@ -38,7 +38,7 @@ from ..limit_cycle import (
     bisect_b,
 )
 from ..tables import Table
-from .stopping import PAIR_COLOURS
+from . import style
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -60,9 +60,6 @@ ALPHA_CHECKED_MAX = 3.0
 """Largest :math:`\\alpha` (1/m) at which the chapter checks ``LimitCycle.trajectory``
 against an independent integrator; the widget's slider stops there."""
 
-DISC_COLOUR = PAIR_COLOURS[0]  # the U-turn circle r = rc: red
-TARGET_COLOUR = "#111111"  # the collision-based pitch
-LOW_COLOUR, HIGH_COLOUR = PAIR_COLOURS[1], "#e08a00"  # b_low blue, b_high orange
 READING_TITLES = {
     "published": "eq. (25) as printed: coils out",
     "inward": "sign reversed (inward reading): coils in",
@@ -151,9 +148,7 @@ def bisection_table(result: Bisection, rows: int | None = None) -> Table:
 
 
 def _draw_disc(ax: Axes, rc: float, label: str | None = None) -> None:
-    ax.add_patch(
-        Circle((0, 0), rc, fc=DISC_COLOUR, alpha=0.08, ec=DISC_COLOUR, lw=1.2, label=label)
-    )
+    ax.add_patch(Circle((0, 0), rc, fc=style.DISC, alpha=0.08, ec=style.DISC, lw=1.2, label=label))
 
 
 def plot_trajectories(
@@ -203,7 +198,7 @@ def plot_trajectories(
                 ax_r.axhline(stall, color=colour, lw=0.9, ls=":")
             ax_xy.plot(r * np.cos(theta), r * np.sin(theta), color=colour, lw=0.8)
             extent = max(extent, float(np.abs(r).max()))
-        ax_r.axhline(model.rc, color=DISC_COLOUR, lw=1.0, ls="--", label=f"$r_c$ = {model.rc:g} m")
+        ax_r.axhline(model.rc, color=style.DISC, lw=1.0, ls="--", label=f"$r_c$ = {model.rc:g} m")
         ax_r.set_xlabel(r"$\theta / 2\pi$ (turns)")
         ax_r.set_ylabel("r (m)")
         ax_r.set_xlim(0.0, model.theta_max / (2 * math.pi))
@@ -232,15 +227,15 @@ def plot_trajectories(
 def _draw_steps(ax_b: Axes, ax_r: Axes, result: Bisection, rc: float, title: str) -> None:
     history = np.array(result.history, dtype=float)
     step = np.arange(1, len(history) + 1)
-    ax_b.plot(step, history[:, 0], "s-", color=LOW_COLOUR, ms=3.5, lw=1.0, label="$b_{low}$")
-    ax_b.plot(step, history[:, 1], "^-", color=HIGH_COLOUR, ms=3.5, lw=1.0, label="$b_{high}$")
+    ax_b.plot(step, history[:, 0], "s-", color=style.LOW, ms=3.5, lw=1.0, label="$b_{low}$")
+    ax_b.plot(step, history[:, 1], "^-", color=style.HIGH, ms=3.5, lw=1.0, label="$b_{high}$")
     ax_b.plot(step, history[:, 2], "o", color="k", ms=2.5, label="$b_{mid}$")
     ax_b.set_ylabel("b (m/rad)")
     ax_b.set_title(title, fontsize=10)
     ax_b.grid(alpha=0.3)
     ax_b.legend(loc="best", fontsize=8.5)
     ax_r.plot(step, history[:, 3], "o-", color="k", ms=2.5, lw=0.8, label=r"$r(\theta_{max})$")
-    ax_r.axhline(rc, color=DISC_COLOUR, ls="--", lw=1.0, label=f"$r_c$ = {rc:g} m")
+    ax_r.axhline(rc, color=style.DISC, ls="--", lw=1.0, label=f"$r_c$ = {rc:g} m")
     ax_r.set_xlabel("step")
     ax_r.set_ylabel(r"$r(\theta_{max})$ at $b_{mid}$ (m)")
     ax_r.grid(alpha=0.3)
@@ -335,7 +330,7 @@ def plot_final_radius(
         a.plot(
             bs, plain, color="0.55", lw=1.0, ls="-.", label=r"plain spiral $r_0 - b\theta_{max}$"
         )
-        a.axhline(inward.rc, color=DISC_COLOUR, ls="--", lw=1.0)
+        a.axhline(inward.rc, color=style.DISC, ls="--", lw=1.0)
         a.axvline(inward.lam, color="0.3", ls="--", lw=0.8)
         a.set_xlabel("b (m/rad)")
         a.grid(alpha=0.3)
@@ -370,13 +365,13 @@ def _reference_lines(ax: Axes, collision_pitch_m: float | None) -> None:
     if collision_pitch_m is not None:
         ax.axhline(
             collision_pitch_m,
-            color=TARGET_COLOUR,
+            color=style.INK,
             lw=1.0,
             label=f"collision-based pitch {collision_pitch_m:.4f} m",
         )
     ax.axhline(
         PAPER_MIN_PITCH_CM / 100,
-        color=DISC_COLOUR,
+        color=style.DISC,
         lw=1.4,
         ls=(0, (2, 3)),
         label=f'printed "R = {PAPER_MIN_PITCH_CM:g} cm"',
@@ -453,7 +448,7 @@ def plot_pitch_dependence(
         ),
     )
     for ax, x, pitch, plain, xlabel in panels:
-        ax.plot(x, pitch, "o-", color=LOW_COLOUR, ms=3.5, lw=1.3, label="bisection")
+        ax.plot(x, pitch, "o-", color=style.LOW, ms=3.5, lw=1.3, label="bisection")
         ax.plot(x, plain, color="0.5", ls="-.", lw=1.0, label="λ = 0")
         _reference_lines(ax, collision_pitch_m)
         ax.set_xlabel(xlabel)

@@ -35,9 +35,10 @@ from ..contest import HEAD_SPEED_M_S, START_TURN, TURN_RADIUS_M
 from ..dragon import CONTEST_DRAGON, Dragon
 from ..paths import Spiral
 from ..pitch import MinPitch, PathClearance, clearance_along_path
+from . import style
 from .animation import CoilInAnimation, closed_animation
-from .dragon import EDGE_COLOUR, plot_dragon
-from .stopping import PAIR_COLOURS, plot_contact
+from .dragon import plot_dragon
+from .stopping import plot_contact
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -56,10 +57,6 @@ __all__ = [
     "plot_pitch_state",
     "plot_separation_vs_pitch",
 ]
-
-DISC_COLOUR = "#7a4eb0"  # the U-turn disc: purple
-ANSWER_COLOUR = "#111111"
-OVERLAP_COLOUR = "#b3261e"
 
 
 # --- states and curves ----------------------------------------------------------------------
@@ -169,7 +166,7 @@ def clearance_curves(
 
 def _radius_axis(ax: Axes, turn_radius_m: float) -> None:
     """Head radius decreasing to the right (the head coils in), the disc's boundary marked."""
-    ax.axvline(turn_radius_m, color=DISC_COLOUR, lw=1.2, ls="-.")
+    ax.axvline(turn_radius_m, color=style.DISC, lw=1.2, ls="-.")
     ax.axhline(0, color="0.3", lw=0.8)
     lo, hi = ax.get_xlim()
     ax.set_xlim(max(lo, hi), min(lo, hi))
@@ -208,23 +205,23 @@ def plot_clearance_curves(curves: ClearanceCurves, *, answer_pitch: float | None
     star = None
     for k, p in enumerate(curves.pitches):
         is_answer = answer_pitch is not None and np.isclose(p, answer_pitch, rtol=0, atol=1e-12)
-        style = (
-            {"color": ANSWER_COLOUR, "lw": 2.0, "zorder": 4}
+        line = (
+            {"color": style.INK, "lw": 2.0, "zorder": 4}
             if is_answer
             else {"color": colours[k], "lw": 1.3}
         )
         label = f"p = {p:.4f} m" + (" (smallest)" if is_answer else "")
-        ax.plot(curves.path_r_m[k], 100 * curves.path_value_m[k], label=label, **style)
+        ax.plot(curves.path_r_m[k], 100 * curves.path_value_m[k], label=label, **line)
         v = curves.zoom_value_m[k]
-        zoom.plot(curves.zoom_r_m, 100 * v, label=label, **style)
+        zoom.plot(curves.zoom_r_m, 100 * v, label=label, **line)
         zoom.fill_between(
-            curves.zoom_r_m, 100 * v, 0, where=v < 0, color=OVERLAP_COLOUR, alpha=0.18, lw=0
+            curves.zoom_r_m, 100 * v, 0, where=v < 0, color=style.OVERLAP, alpha=0.18, lw=0
         )
-        zoom.plot(curves.zoom_r_m[0], 100 * v[0], "o", color=style["color"], ms=5, zorder=5)
+        zoom.plot(curves.zoom_r_m[0], 100 * v[0], "o", color=line["color"], ms=5, zorder=5)
         if is_answer:
             star = (curves.zoom_r_m[int(np.argmin(v))], 0.0)
     if star is not None:
-        zoom.plot(*star, "*", ms=15, mfc="white", mec=ANSWER_COLOUR, mew=1.3, zorder=6)
+        zoom.plot(*star, "*", ms=15, mfc="white", mec=style.INK, mew=1.3, zorder=6)
         zoom.annotate(
             "contact on the way in",
             star,
@@ -250,7 +247,7 @@ def plot_clearance_curves(curves: ClearanceCurves, *, answer_pitch: float | None
         ha="right",
         va="top",
         fontsize=8.5,
-        color=DISC_COLOUR,
+        color=style.DISC,
     )
     fig.legend(
         *ax.get_legend_handles_labels(),
@@ -323,7 +320,7 @@ def plot_separation_vs_pitch(
     ax.axvspan(
         boundary_pitch_m,
         answer_pitch,
-        color=OVERLAP_COLOUR,
+        color=style.OVERLAP,
         alpha=0.12,
         lw=0,
         label="clear at the boundary, collided on the way",
@@ -334,7 +331,7 @@ def plot_separation_vs_pitch(
         "*",
         ms=15,
         mfc="white",
-        mec=ANSWER_COLOUR,
+        mec=style.INK,
         mew=1.3,
         zorder=5,
         label=f"smallest pitch {answer_pitch:.6f} m",
@@ -375,13 +372,11 @@ def _draw_inner_turns(
     red and blue, the U-turn disc dashed, a contact corner starred."""
     plot_dragon(motion, index, ax=ax, highlight=(), legend=False)
     corners = bench_outlines(motion.xy[index], motion.dragon)
-    for k, colour in zip(pair, PAIR_COLOURS, strict=False):
-        ax.add_patch(Polygon(corners[k], fc=colour, ec=EDGE_COLOUR, lw=0.6, zorder=3))
-    ax.add_patch(
-        Circle((0, 0), turn_radius_m, fc="none", ec=DISC_COLOUR, lw=1.3, ls="--", zorder=4)
-    )
+    for k, colour in zip(pair, style.PAIR, strict=False):
+        ax.add_patch(Polygon(corners[k], fc=colour, ec=style.EDGE, lw=0.6, zorder=3))
+    ax.add_patch(Circle((0, 0), turn_radius_m, fc="none", ec=style.DISC, lw=1.3, ls="--", zorder=4))
     if contact_point is not None:
-        ax.plot(*contact_point, "*", ms=14, mfc="white", mec=ANSWER_COLOUR, mew=1.3, zorder=6)
+        ax.plot(*contact_point, "*", ms=14, mfc="white", mec=style.INK, mew=1.3, zorder=6)
     ax.set_xlim(-extent_m, extent_m)
     ax.set_ylim(-extent_m, extent_m)
 
@@ -655,14 +650,14 @@ def plot_pitch_state(
     r, v = curve
     ax.plot(r, 100 * np.asarray(v), color="#2e6fb7", lw=1.4)
     ax.fill_between(
-        r, 100 * np.asarray(v), 0, where=np.asarray(v) < 0, color=OVERLAP_COLOUR, alpha=0.18, lw=0
+        r, 100 * np.asarray(v), 0, where=np.asarray(v) < 0, color=style.OVERLAP, alpha=0.18, lw=0
     )
     ax.axvline(head_radius_m, color="0.4", lw=0.9, ls="--")
     ax.plot(
         head_radius_m,
         100 * value,
         "o",
-        color=OVERLAP_COLOUR if value < 0 else "#1a7f37",
+        color=style.OVERLAP if value < 0 else "#1a7f37",
         ms=7,
         zorder=5,
     )
@@ -829,7 +824,7 @@ def animate_critical_passage(
         ax.clear()
         view.clear()
         ax.plot(r_curve, 100 * v_curve, color="#2e6fb7", lw=1.3)
-        ax.plot(radii[k], 100 * value[k], "o", color=OVERLAP_COLOUR, ms=7, zorder=5)
+        ax.plot(radii[k], 100 * value[k], "o", color=style.OVERLAP, ms=7, zorder=5)
         ax.set_xlim(r0, big_r)
         _radius_axis(ax, big_r)
         ax.set_xlabel("head's distance from the centre (m)")

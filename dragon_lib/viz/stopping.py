@@ -44,8 +44,8 @@ from ..collision import (
 from ..contest import HEAD_SPEED_M_S, START_TURN, TURN_RADIUS_M
 from ..dragon import CONTEST_DRAGON, Dragon
 from ..stopping import CollisionStop, collision_stop, separation_curve
+from . import style
 from .animation import CoilInAnimation, closed_animation
-from .dragon import BODY_COLOUR, EDGE_COLOUR, HEAD_COLOUR, SPIRAL_COLOUR
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -59,11 +59,6 @@ __all__ = [
     "plot_stop_vs_pitch",
     "animate_final_approach",
 ]
-
-PAIR_COLOURS = ("#c0392b", "#2e6fb7")  # the two benches that meet: red, blue
-NEIGHBOUR_COLOUR = "#c9d3df"  # their neighbours: light grey-blue
-FAINT_COLOUR = "#f1e2b8"  # every other bench
-CONTACT_COLOUR = "#111111"
 
 
 # --- geometry helpers -----------------------------------------------------------------------
@@ -179,7 +174,7 @@ def _along(start, angle_deg: float, length: float) -> np.ndarray:
 
 def _draw(ax: Axes, corners: np.ndarray, colour: str, **kw) -> None:
     ax.add_patch(
-        Polygon(corners, closed=True, fc=colour, ec=EDGE_COLOUR, lw=1.0, **({"alpha": 0.85} | kw))
+        Polygon(corners, closed=True, fc=colour, ec=style.EDGE, lw=1.0, **({"alpha": 0.85} | kw))
     )
 
 
@@ -216,7 +211,7 @@ def plot_collision_model(dragon: Dragon = CONTEST_DRAGON, *, margin_m: float = 0
     ax = axes[0]
     shared = np.zeros(2)
     ahead, behind = _along(shared, 0, d), _along(shared, 200, d)
-    _draw(ax, _bench(ahead, shared, dragon), BODY_COLOUR)
+    _draw(ax, _bench(ahead, shared, dragon), style.BODY)
     _draw(ax, _bench(shared, behind, dragon), "#f3d88a")
     ax.plot(*np.stack([ahead, shared, behind]).T, "o", color="k", ms=3.5)
     ax.annotate(
@@ -245,8 +240,8 @@ def plot_collision_model(dragon: Dragon = CONTEST_DRAGON, *, margin_m: float = 0
         (axes[2], -0.06, "(c) overlapping", "#b3261e"),
     ):
         a, b = pair(gap)
-        _draw(ax, a, PAIR_COLOURS[1], alpha=0.55)
-        _draw(ax, b, PAIR_COLOURS[0], alpha=0.55)
+        _draw(ax, a, style.PAIR[1], alpha=0.55)
+        _draw(ax, b, style.PAIR[0], alpha=0.55)
         c = float(clearance(a, b))
         p, q = closest_points(a, b)
         ax.annotate(
@@ -281,7 +276,7 @@ def plot_collision_model(dragon: Dragon = CONTEST_DRAGON, *, margin_m: float = 0
     ca = a.mean(axis=0)
     cb = ca + (2 * rho + 4 * margin_m) * np.array([math.cos(-0.2), math.sin(-0.2)])
     b = _bench(_along(cb, 20, 0.5 * d), _along(cb, 200, 0.5 * d), dragon)
-    for corners, colour in ((a, PAIR_COLOURS[1]), (b, PAIR_COLOURS[0])):
+    for corners, colour in ((a, style.PAIR[1]), (b, style.PAIR[0])):
         _draw(ax, corners, colour, alpha=0.55)
         centre = corners.mean(axis=0)
         ax.add_patch(Circle(centre, rho, fc="none", ec=colour, lw=1.0, ls="--"))
@@ -459,22 +454,20 @@ def plot_contact(
     half = auto_half if half_width_m is None else float(half_width_m)
     if ax is None:
         _, ax = plt.subplots(figsize=(6.4, 6.8), layout="constrained")
-    colours = [FAINT_COLOUR] * dragon.n_benches
+    colours = [style.FAINT] * dragon.n_benches
     labelled = []
     for k in pair:
         for nb in (k - 1, k + 1):
             if 0 <= nb < dragon.n_benches and nb not in pair:
-                colours[nb] = NEIGHBOUR_COLOUR
+                colours[nb] = style.NEIGHBOUR
                 labelled.append((nb, "0.2"))
-    for k, strong in zip(pair, PAIR_COLOURS, strict=True):
+    for k, strong in zip(pair, style.PAIR, strict=True):
         colours[k] = strong
         labelled.append((k, strong))
     spiral = motion.spiral.position(np.linspace(0, float(motion.theta[index].max()), 3000))
-    ax.plot(*spiral.T, color=SPIRAL_COLOUR, lw=0.6, zorder=0)
+    ax.plot(*spiral.T, color=style.PATH, lw=0.6, zorder=0)
     ax.add_collection(
-        PolyCollection(
-            corners, facecolors=colours, edgecolors=EDGE_COLOUR, linewidths=0.6, zorder=2
-        )
+        PolyCollection(corners, facecolors=colours, edgecolors=style.EDGE, linewidths=0.6, zorder=2)
     )
     ax.plot(*xy.T, "o", color="k", ms=2.5, zorder=3)
     box = {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85}
@@ -497,13 +490,9 @@ def plot_contact(
         note = f"clearance {1e3 * c:.1f} mm"
     else:
         note = f"overlapping by {1e3 * -c:.1f} mm"
-    ax.plot(
-        *np.stack([p, q]).T, "-", color=CONTACT_COLOUR if c > 0 else "#b3261e", lw=1.6, zorder=5
-    )
+    ax.plot(*np.stack([p, q]).T, "-", color=style.INK if c > 0 else "#b3261e", lw=1.6, zorder=5)
     if contact_point is not None:
-        ax.plot(
-            *contact_point, marker="*", ms=15, mfc="white", mec=CONTACT_COLOUR, mew=1.3, zorder=7
-        )
+        ax.plot(*contact_point, marker="*", ms=15, mfc="white", mec=style.INK, mew=1.3, zorder=7)
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_aspect("equal")
@@ -512,10 +501,10 @@ def plot_contact(
     names = f"{dragon.bench_name(i)} and {dragon.bench_name(j)}"
     ax.set_title(f"t = {motion.t[index]:.6f} s: {names}, {note}", fontsize=10)
     handles = [
-        Patch(fc=PAIR_COLOURS[0], ec=EDGE_COLOUR, label=_bench_label(dragon, i)),
-        Patch(fc=PAIR_COLOURS[1], ec=EDGE_COLOUR, label=_bench_label(dragon, j)),
-        Patch(fc=NEIGHBOUR_COLOUR, ec=EDGE_COLOUR, label="their neighbours"),
-        Line2D([], [], color=CONTACT_COLOUR, label="closest approach"),
+        Patch(fc=style.PAIR[0], ec=style.EDGE, label=_bench_label(dragon, i)),
+        Patch(fc=style.PAIR[1], ec=style.EDGE, label=_bench_label(dragon, j)),
+        Patch(fc=style.NEIGHBOUR, ec=style.EDGE, label="their neighbours"),
+        Line2D([], [], color=style.INK, label="closest approach"),
     ]
     if contact_point is not None:
         handles.append(
@@ -608,12 +597,12 @@ def plot_stop_vs_pitch(
             "label": "benches overlap already at 0 s",
         },
     }
-    for kind, style in styles.items():
+    for kind, kind_style in styles.items():
         sel = kinds == kind
         if sel.any():
-            ax.plot(pitches[sel], t[sel], **style)
+            ax.plot(pitches[sel], t[sel], **kind_style)
             if kind != "start":
-                ax_r.plot(pitches[sel], r[sel], **style)
+                ax_r.plot(pitches[sel], r[sel], **kind_style)
     for a in (ax, ax_r):
         a.axvline(contest_pitch, color="0.4", lw=0.8, ls=":")
         a.set_xlabel("pitch (m)")
@@ -701,18 +690,18 @@ def animate_final_approach(
     i, j = stop.benches
     gap, gi, gj = min_separation(bench_boxes(motion.xy, dragon), 0.3)
     trail_s = 8.0  # the head's trail: the last 8 s of its path
-    colours = [FAINT_COLOUR] * dragon.n_benches
-    colours[0] = HEAD_COLOUR
-    colours[i], colours[j] = PAIR_COLOURS
+    colours = [style.FAINT] * dragon.n_benches
+    colours[0] = style.HEAD
+    colours[i], colours[j] = style.PAIR
     extent = float(np.abs(motion.xy[:, : j + 2]).max()) + 0.8
     fig, ax = plt.subplots(figsize=(figsize_in, figsize_in), dpi=dpi, layout="constrained")
     spiral = motion.spiral.position(np.linspace(0, float(motion.theta.max()), 3000))
-    ax.plot(*spiral.T, color=SPIRAL_COLOUR, lw=0.5, zorder=0)
+    ax.plot(*spiral.T, color=style.PATH, lw=0.5, zorder=0)
     benches = PolyCollection(
-        corners[0], facecolors=colours, edgecolors=EDGE_COLOUR, linewidths=0.4, zorder=2
+        corners[0], facecolors=colours, edgecolors=style.EDGE, linewidths=0.4, zorder=2
     )
     ax.add_collection(benches)
-    (trail,) = ax.plot([], [], color=HEAD_COLOUR, lw=1.0, alpha=0.8, zorder=3)
+    (trail,) = ax.plot([], [], color=style.HEAD, lw=1.0, alpha=0.8, zorder=3)
     (mark,) = ax.plot([], [], marker="*", ms=13, mfc="white", mec="k", ls="", zorder=5)
     ax.set_xlim(-extent, extent)
     ax.set_ylim(-extent, extent)

@@ -11,6 +11,7 @@ from __future__ import annotations
 __all__ = [
     "ARC_1",
     "ARC_2",
+    "ARCS",
     "BODY",
     "BROKEN",
     "COIL_IN",
@@ -53,6 +54,7 @@ COIL_IN = "#2e6fb7"  # blue
 ARC_1 = "#e07b00"  # orange
 ARC_2 = "#b8336a"  # magenta
 COIL_OUT = "#1a7f37"  # green
+ARCS = (ARC_1, ARC_2)
 PIECES = {"coil-in": COIL_IN, "arc 1": ARC_1, "arc 2": ARC_2, "coil-out": COIL_OUT}
 JUNCTIONS = {"A": "#00798c", "T": "#555555", "B": "#3d348b"}  # teal, grey, indigo
 BROKEN = "0.55"  # settings without a continuous motion (the chain leaps): grey

@@ -34,6 +34,7 @@ from matplotlib.figure import Figure
 from scipy.optimize import brentq
 
 from ..symbolic import spiral_functions
+from . import style
 
 __all__ = [
     "cancellation_errors",
@@ -44,10 +45,6 @@ __all__ = [
     "plot_constraint_branches",
     "plot_speed_ratios",
 ]
-
-NEAREST_COLOUR = "#c0392b"
-LATER_COLOUR = "#2c7fb8"
-SPIRAL_COLOUR = "0.7"
 
 
 def _chord(theta1: float | np.ndarray, delta: np.ndarray, b: float) -> np.ndarray:
@@ -121,15 +118,15 @@ def plot_arc_length_newton(s_target_m: float, b: float, n_steps: int = 4) -> Fig
     fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
     ax.plot(theta, f.s(theta, b), color="k", label=r"$s(\theta)$")
     ax.plot(theta, 0.5 * b * theta**2, color="0.5", ls="--", label=r"$b\theta^2/2 \leq s(\theta)$")
-    ax.axhline(s_target_m, color=LATER_COLOUR, lw=0.8, label=r"target $s$")
+    ax.axhline(s_target_m, color=style.LATER, lw=0.8, label=r"target $s$")
     for th, nxt in zip(iterates[:-1], iterates[1:], strict=True):
-        ax.plot([th, th], [s_target_m, float(f.s(th, b))], color=NEAREST_COLOUR, lw=0.8, ls=":")
-        ax.plot([th, nxt], [float(f.s(th, b)), s_target_m], color=NEAREST_COLOUR, lw=1.0)
+        ax.plot([th, th], [s_target_m, float(f.s(th, b))], color=style.NEAREST, lw=0.8, ls=":")
+        ax.plot([th, nxt], [float(f.s(th, b)), s_target_m], color=style.NEAREST, lw=1.0)
     ax.plot(
         iterates,
         np.full(len(iterates), s_target_m),
         "o",
-        color=NEAREST_COLOUR,
+        color=style.NEAREST,
         ms=4,
         label="Newton iterates",
     )
@@ -178,12 +175,12 @@ def plot_chord_roots(theta1: float, b: float, d: float, turns: float = 6.0) -> F
     )
 
     th = np.linspace(max(theta1 - 1.0, 0.0), theta1 + delta_max + 1.0, 4000)
-    ax_xy.plot(b * th * np.cos(th), b * th * np.sin(th), color=SPIRAL_COLOUR, lw=0.8)
+    ax_xy.plot(b * th * np.cos(th), b * th * np.sin(th), color=style.PATH, lw=0.8)
     head = np.array([b * theta1 * math.cos(theta1), b * theta1 * math.sin(theta1)])
     for k, root in enumerate(roots):
         th2 = theta1 + root
         pt = np.array([b * th2 * math.cos(th2), b * th2 * math.sin(th2)])
-        colour = NEAREST_COLOUR if k == 0 else LATER_COLOUR
+        colour = style.NEAREST if k == 0 else style.LATER
         ax_xy.plot(*zip(head, pt, strict=True), color=colour, lw=1.6 if k == 0 else 0.7)
         ax_xy.plot(*pt, "o", color=colour, ms=4)
     ax_xy.plot(*head, "ko", ms=5)
@@ -203,7 +200,7 @@ def plot_chord_roots(theta1: float, b: float, d: float, turns: float = 6.0) -> F
         roots[:1] / (2 * math.pi),
         [d] * min(1, roots.size),
         "o",
-        color=NEAREST_COLOUR,
+        color=style.NEAREST,
         ms=7,
         label="nearest root",
     )
@@ -211,7 +208,7 @@ def plot_chord_roots(theta1: float, b: float, d: float, turns: float = 6.0) -> F
         roots[1:] / (2 * math.pi),
         [d] * max(roots.size - 1, 0),
         "o",
-        color=LATER_COLOUR,
+        color=style.LATER,
         ms=5,
         label="later roots",
     )
@@ -297,7 +294,7 @@ def plot_cancellation(theta1: float, b: float, deltas: Sequence[float] | np.ndar
         deltas,
         np.maximum(naive, 1e-18),
         "o-",
-        color=NEAREST_COLOUR,
+        color=style.NEAREST,
         ms=3,
         label=r"naive: $\theta_1^2+\theta_2^2-2\theta_1\theta_2\cos\Delta$",
     )
@@ -305,7 +302,7 @@ def plot_cancellation(theta1: float, b: float, deltas: Sequence[float] | np.ndar
         deltas,
         np.maximum(stable, 1e-18),
         "s-",
-        color=LATER_COLOUR,
+        color=style.LATER,
         ms=3,
         label=r"stable: $\Delta^2+4\theta_1\theta_2\sin^2(\Delta/2)$",
     )

@@ -41,10 +41,10 @@ from ..dragon import CONTEST_DRAGON, Dragon
 from ..head_speed import max_head_speed
 from ..paths import Spiral, UTurnPath
 from ..uturn import UTurnClearance, chain_leaps, u_turn
+from . import style
 from .animation import CoilInAnimation, closed_animation
-from .dragon import BODY_COLOUR, EDGE_COLOUR, HEAD_COLOUR, plot_dragon
-from .pitch import DISC_COLOUR
-from .stopping import PAIR_COLOURS, plot_contact
+from .dragon import plot_dragon
+from .stopping import plot_contact
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -71,14 +71,6 @@ __all__ = [
 HEAD_BENCH = Dragon(n_benches=2)
 """The front of the contest's dragon: the head bench and body bench 1 (handles 0, 1, 2 are
 the contest dragon's handles 0, 1, 2, since each handle only depends on the ones ahead)."""
-
-PIECE_COLOURS = {
-    "coil-in": "#2e6fb7",  # blue
-    "arc 1": "#e07b00",  # orange
-    "arc 2": "#b8336a",  # magenta
-    "coil-out": "#1a7f37",  # green
-}
-BROKEN_COLOUR = "0.55"  # entry radii without a continuous motion
 
 
 # --- the path, drawn ------------------------------------------------------------------------
@@ -123,7 +115,7 @@ def _draw_path(
         Circle(
             (0, 0),
             space_radius_m,
-            fc=DISC_COLOUR,
+            fc=style.DISC,
             alpha=0.07,
             ec="none",
             zorder=0,
@@ -135,7 +127,7 @@ def _draw_path(
             (0, 0),
             space_radius_m,
             fill=False,
-            ec=DISC_COLOUR,
+            ec=style.DISC,
             ls="--",
             lw=1.0,
             zorder=0,
@@ -147,7 +139,7 @@ def _draw_path(
         ax.plot(*(sign * inner).T, color="0.75", lw=0.7, ls=":", zorder=0)
     phi = path.turn_angle
     for name, xy in _pieces(path, turns).items():
-        ax.plot(*xy.T, color=PIECE_COLOURS[name], lw=lw, zorder=1, label=name, gid=name)
+        ax.plot(*xy.T, color=style.PIECES[name], lw=lw, zorder=1, label=name, gid=name)
     if arrows:
         for name, q in (
             ("coil-in", -1.2),
@@ -155,7 +147,7 @@ def _draw_path(
             ("arc 2", 1.5 * phi),
             ("coil-out", 2 * phi + 1.2),
         ):
-            _arrow(ax, path, q, PIECE_COLOURS[name])
+            _arrow(ax, path, q, style.PIECES[name])
 
 
 def _square(ax: Axes, half_m: float, title: str | None = None) -> None:
@@ -231,16 +223,16 @@ def plot_construction(
         ax.plot(0, 0, "+", color="k", ms=8)
         ax.annotate("O", (0, 0), (-12, -12), textcoords="offset points", fontsize=10)
     box = {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8}
-    for name, style in (
+    for name, marker in (
         ("A", "o"),
         ("B", "o"),
         ("T", "o"),
         ("C1", "x"),
         ("C2", "x"),
     ):
-        colour = {"C1": PIECE_COLOURS["arc 1"], "C2": PIECE_COLOURS["arc 2"]}.get(name, "k")
+        colour = {"C1": style.PIECES["arc 1"], "C2": style.PIECES["arc 2"]}.get(name, "k")
         ax.plot(
-            *pts[name], style, ms=6, mfc="white" if style == "o" else colour, mec=colour,
+            *pts[name], marker, ms=6, mfc="white" if marker == "o" else colour, mec=colour,
             mew=1.6, color=colour, zorder=6, gid=name,
         )  # fmt: skip
         if labels:
@@ -301,7 +293,7 @@ def plot_ratio_family(
     """
     fig, (ax, ax_len) = plt.subplots(1, 2, figsize=(11.5, 5.2), layout="constrained")
     colours = plt.cm.viridis(np.linspace(0.0, 0.85, len(ratios)))
-    ax.add_patch(Circle((0, 0), turn_radius, fill=False, ec=DISC_COLOUR, ls="--", lw=1.0))
+    ax.add_patch(Circle((0, 0), turn_radius, fill=False, ec=style.DISC, ls="--", lw=1.0))
     for k, colour in zip(ratios, colours, strict=True):
         path = UTurnPath(pitch, turn_radius, float(k))
         q = np.linspace(0.0, 2 * path.turn_angle, 400)
@@ -318,8 +310,8 @@ def plot_ratio_family(
     ax.legend(loc="lower left", fontsize=9)
     k = np.geomspace(*k_range, 200)
     arcs = np.array([UTurnPath(pitch, turn_radius, float(x)).arc_lengths for x in k])
-    ax_len.plot(k, arcs[:, 0], color=PIECE_COLOURS["arc 1"], lw=1.6, label="arc 1")
-    ax_len.plot(k, arcs[:, 1], color=PIECE_COLOURS["arc 2"], lw=1.6, label="arc 2")
+    ax_len.plot(k, arcs[:, 0], color=style.PIECES["arc 1"], lw=1.6, label="arc 1")
+    ax_len.plot(k, arcs[:, 1], color=style.PIECES["arc 2"], lw=1.6, label="arc 2")
     ax_len.plot(k, arcs.sum(axis=1), color="k", lw=2.2, label="S-curve")
     ax_len.set_xscale("log")
     ax_len.set_xticks([t for t in (0.2, 0.5, 1, 2, 5, 10) if k_range[0] <= t <= k_range[1]])
@@ -654,7 +646,7 @@ def plot_deeper_entry(
     )
     hr, hv = (np.asarray(x, float) for x in head_peaks)
     order = np.argsort(hr)
-    ax_v.plot(hr[order], hv[order], ".-", color=HEAD_COLOUR, lw=1.3, ms=4, label="head bench")
+    ax_v.plot(hr[order], hv[order], ".-", color=style.HEAD, lw=1.3, ms=4, label="head bench")
     dr, dv = (np.asarray(x, float) for x in dragon_peaks)
     if dr.size:
         ax_v.plot(dr, dv, "o", color="k", ms=6, mfc="white", mew=1.5, label="whole dragon")
@@ -671,9 +663,9 @@ def plot_deeper_entry(
         (ax_s, (lo_r, hi_r)),
         (ax_v, (v_lo, max(float(hr.max()), contest_radius_m) + 0.05)),
     ):
-        ax.axvspan(x0, break_bracket[1], color=BROKEN_COLOUR, alpha=0.18, lw=0,
+        ax.axvspan(x0, break_bracket[1], color=style.BROKEN, alpha=0.18, lw=0,
                    label="no continuous motion")  # fmt: skip
-        ax.axvline(contest_radius_m, color=DISC_COLOUR, lw=1.0, ls="-.", label="contest")
+        ax.axvline(contest_radius_m, color=style.DISC, lw=1.0, ls="-.", label="contest")
         ax.grid(alpha=0.3)
         ax.set_xlim(x0, x1)
     for ax in (ax_l, ax_s, ax_v):
@@ -686,8 +678,8 @@ def _head_bench_view(ax: Axes, path: UTurnPath, xy: np.ndarray, dragon: Dragon, 
     ax.add_collection(
         PolyCollection(
             corners,
-            facecolors=[HEAD_COLOUR] + [BODY_COLOUR] * (len(corners) - 1),
-            edgecolors=EDGE_COLOUR,
+            facecolors=[style.HEAD] + [style.BODY] * (len(corners) - 1),
+            edgecolors=style.EDGE,
             linewidths=0.6,
             alpha=alpha,
             zorder=3,
@@ -743,7 +735,7 @@ def plot_chain_break(
     fig, (ax, view) = plt.subplots(1, 2, figsize=(12, 5.6), layout="constrained")
     span = float(dragon.spacings_m.sum())
     colours = plt.cm.viridis(np.linspace(0.0, 0.7, len(compare)))
-    for r, colour in [*zip(compare, colours, strict=True), (turn_radius, HEAD_COLOUR)]:
+    for r, colour in [*zip(compare, colours, strict=True), (turn_radius, style.HEAD)]:
         path = UTurnPath(pitch, float(r), ratio)
         s = np.arange(0.0, path.length + span, 0.01)
         m = u_turn(s, pitch, ratio=ratio, turn_radius=float(r), dragon=dragon)
@@ -761,7 +753,7 @@ def plot_chain_break(
         np.array(jump.head_arc_m), pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon
     )
     for name, xy in _pieces(path, 1.0).items():
-        view.plot(*xy.T, color=PIECE_COLOURS[name], lw=1.5, zorder=1)
+        view.plot(*xy.T, color=style.PIECES[name], lw=1.5, zorder=1)
     _head_bench_view(view, path, m.xy[0], dragon, 0.35)
     _head_bench_view(view, path, m.xy[1], dragon, 1.0)
     d = float(dragon.spacings_m[h - 1])
@@ -903,13 +895,13 @@ def plot_closest_approach(
     pair = list(clearance.benches)
     ax.add_collection(
         PolyCollection(
-            corners[pair], facecolors=PAIR_COLOURS, edgecolors=EDGE_COLOUR, linewidths=0.6, zorder=5
+            corners[pair], facecolors=style.PAIR, edgecolors=style.EDGE, linewidths=0.6, zorder=5
         )
     )
     ax.set_title(f"Closest approach: t = {clearance.head_arc_m:g} s", fontsize=10)
     plot_contact(motion, 0, pair=clearance.benches, ax=zoom)
     for name, xy in _pieces(path).items():
-        zoom.plot(*xy.T, color=PIECE_COLOURS[name], lw=0.8, alpha=0.6, zorder=1)
+        zoom.plot(*xy.T, color=style.PIECES[name], lw=0.8, alpha=0.6, zorder=1)
     return fig
 
 
@@ -963,13 +955,13 @@ def animate_u_turn(
         ax.plot(*path.points[name], "o", ms=5, mfc="white", mec="k", zorder=6)
     benches = PolyCollection(
         corners[0],
-        facecolors=[HEAD_COLOUR] + [BODY_COLOUR] * (dragon.n_benches - 1),
-        edgecolors=EDGE_COLOUR,
+        facecolors=[style.HEAD] + [style.BODY] * (dragon.n_benches - 1),
+        edgecolors=style.EDGE,
         linewidths=0.3,
         zorder=2,
     )
     ax.add_collection(benches)
-    (trail,) = ax.plot([], [], color=HEAD_COLOUR, lw=1.2, alpha=0.8, zorder=3)
+    (trail,) = ax.plot([], [], color=style.HEAD, lw=1.2, alpha=0.8, zorder=3)
     _square(ax, extent_m)
     title = ax.set_title("")
 

@@ -14,8 +14,8 @@ from matplotlib.animation import FuncAnimation  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON, Dragon, coil_in  # noqa: E402
-from dragon_lib.viz.coiling import animate_coil_in, plot_dragon_snapshots, plot_speed_profile  # noqa: E402
-from dragon_lib.viz.dragon import bench_outlines, handle_name, plot_bench_geometry, plot_dragon  # noqa: E402
+from dragon_lib.viz.coiling import animate_coil_in, plot_dragon_snapshots, plot_speed_profile
+from dragon_lib.viz.dragon import bench_outlines, handle_name, plot_bench_geometry, plot_dragon
 
 TOL = 1e-12
 # FuncAnimation warns when one is garbage-collected unrendered, as most here are, by design

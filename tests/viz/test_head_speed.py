@@ -17,6 +17,7 @@ from dragon_lib import CONTEST_DRAGON, Dragon, max_head_speed, u_turn  # noqa: E
 from dragon_lib.head_speed import HeadSpeed
 from dragon_lib.paths import UTurnPath  # noqa: E402
 from dragon_lib.viz import head_speed as spp  # noqa: E402
+from dragon_lib.viz import style  # noqa: E402
 
 PATH = UTurnPath()
 
@@ -149,9 +150,7 @@ def test_speed_state_at_the_peak(peak):
     assert benches.get_gid() == "benches" and len(benches.get_paths()) == 223
     colours = benches.get_facecolors()
     for name, k in zip(spp.JUNCTIONS, (7, 2, 0), strict=True):
-        np.testing.assert_allclose(
-            colours[k], matplotlib.colors.to_rgba(spp.JUNCTION_COLOURS[name])
-        )
+        np.testing.assert_allclose(colours[k], matplotlib.colors.to_rgba(style.JUNCTIONS[name]))
     speed = next(ln for ln in bx.get_lines() if ln.get_gid() == "speed")
     np.testing.assert_array_equal(speed.get_ydata(), peak.speed[0])
     labels = _by_label(bx)

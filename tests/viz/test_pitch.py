@@ -15,8 +15,8 @@ from dragon_lib.collision import bench_outlines  # noqa: E402
 from dragon_lib.paths import Spiral  # noqa: E402
 from dragon_lib.pitch import clearance_along_path, min_pitch, path_clearance  # noqa: E402
 from dragon_lib.viz import pitch as pp  # noqa: E402
-from dragon_lib.viz.animation import CoilInAnimation  # noqa: E402
-from dragon_lib.viz.stopping import PAIR_COLOURS  # noqa: E402
+from dragon_lib.viz import style  # noqa: E402
+from dragon_lib.viz.animation import CoilInAnimation
 
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 
@@ -76,7 +76,7 @@ def test_clearance_curves_figure(answer):
     lines = _by_label(zoom)
     black = lines[f"p = {p:.4f} m (smallest)"]
     np.testing.assert_allclose(black.get_ydata(), 100 * curves.zoom_value_m[1])  # cm
-    assert black.get_color() == pp.ANSWER_COLOUR
+    assert black.get_color() == style.INK
     np.testing.assert_allclose(
         _by_label(ax)["p = 0.4300 m"].get_ydata(), 100 * curves.path_value_m[0]
     )
@@ -132,7 +132,7 @@ def test_critical_contact_figure(answer):
     highlighted = [p for p in overview.patches if isinstance(p, Polygon)]
     assert len(highlighted) == 2
     corners = bench_outlines(c.xy)
-    for patch, k, colour in zip(highlighted, c.benches, PAIR_COLOURS, strict=True):
+    for patch, k, colour in zip(highlighted, c.benches, style.PAIR, strict=True):
         np.testing.assert_allclose(patch.get_xy()[:4], corners[k])
         np.testing.assert_allclose(patch.get_facecolor(), matplotlib.colors.to_rgba(colour))
     # the contact corner starred in both panels; the zoom is centred on it and says touching

@@ -18,7 +18,8 @@ from dragon_lib.collision import bench_outlines, clearance, outlines  # noqa: E4
 from dragon_lib.review import PAPER_HANDLES, paper_table3  # noqa: E402
 from dragon_lib.stopping import collision_stop, separation_curve  # noqa: E402
 from dragon_lib.viz import stopping as cp  # noqa: E402
-from dragon_lib.viz.animation import CoilInAnimation  # noqa: E402
+from dragon_lib.viz import style  # noqa: E402
+from dragon_lib.viz.animation import CoilInAnimation
 
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 
@@ -107,8 +108,8 @@ def test_contact_figure_colours_pair_and_neighbours(stop):
     (benches,) = [c for c in ax.collections if isinstance(c, PolyCollection)]
     assert len(benches.get_paths()) == CONTEST_DRAGON.n_benches
     face = benches.get_facecolors()
-    red, blue = (matplotlib.colors.to_rgba(c) for c in cp.PAIR_COLOURS)
-    grey = matplotlib.colors.to_rgba(cp.NEIGHBOUR_COLOUR)
+    red, blue = (matplotlib.colors.to_rgba(c) for c in style.PAIR)
+    grey = matplotlib.colors.to_rgba(style.NEIGHBOUR)
     np.testing.assert_allclose(face[0], red)
     np.testing.assert_allclose(face[8], blue)
     for k in (1, 7, 9):

@@ -14,10 +14,9 @@ from dragon_lib.collision import bench_boxes, bench_outlines, min_separation  # 
 from dragon_lib.head_speed import max_head_speed
 from dragon_lib.paths import UTurnPath  # noqa: E402
 from dragon_lib.uturn import UTurnClearance, u_turn
+from dragon_lib.viz import style  # noqa: E402
 from dragon_lib.viz import uturn as up  # noqa: E402
-from dragon_lib.viz.animation import CoilInAnimation  # noqa: E402
-from dragon_lib.viz.dragon import HEAD_COLOUR  # noqa: E402
-from dragon_lib.viz.stopping import PAIR_COLOURS  # noqa: E402
+from dragon_lib.viz.animation import CoilInAnimation
 
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 
@@ -249,7 +248,7 @@ def test_closest_approach_colours_the_pair():
         np.array([p.vertices[:4] for p in pair.get_paths()]), corners[[0, 16]]
     )
     np.testing.assert_allclose(
-        pair.get_facecolors()[:, :3], [matplotlib.colors.to_rgb(c) for c in PAIR_COLOURS]
+        pair.get_facecolors()[:, :3], [matplotlib.colors.to_rgb(c) for c in style.PAIR]
     )
     assert "head bench and body bench 16" in zoom.get_title()
 
@@ -269,7 +268,7 @@ def test_animation_has_its_frames():
         np.testing.assert_allclose(
             np.array([p.vertices[:4] for p in benches.get_paths()]), bench_outlines(m.xy[k])
         )
-        trail = [ln for ln in ax.get_lines() if ln.get_color() == HEAD_COLOUR][0]
+        trail = [ln for ln in ax.get_lines() if ln.get_color() == style.HEAD][0]
         np.testing.assert_allclose(trail.get_xydata()[-1], m.xy[k, 0], atol=1e-9)
 
 
