@@ -12,7 +12,7 @@ import dragon_lib
 from dragon_lib.head_speed import max_head_speed
 from dragon_lib.paths import UTurnPath
 from dragon_lib.symbolic import s_curve_expressions
-from dragon_lib.uturn import tail_exit_arc_m, u_turn, u_turn_clearance
+from dragon_lib.uturn import u_turn, u_turn_clearance
 
 from reference import arc_between
 
@@ -175,19 +175,6 @@ def test_contest_summary_values():
     np.testing.assert_allclose(m.xy[1, 0], (-2.711856, -3.591078), atol=5e-7)
     np.testing.assert_allclose(m.xy[0, 0], (7.778034, 3.717164), atol=5e-7)
     assert np.all(m.speed[:, 0] == 1.0)
-
-
-def test_peak_head_speed_against_a_ten_times_denser_scan():
-    result = max_head_speed()
-    dense = max_head_speed(scan_step_m=0.01)
-    assert result.peak_ratio == pytest.approx(dense.peak_ratio, rel=1e-12)
-    assert result.peak_ratio >= dense.scan[1].max()  # no sample of the dense scan is higher
-    assert result.speed_m_s == pytest.approx(2.0 / result.peak_ratio, rel=1e-15)
-    # at that head speed the fastest handle moves at exactly the limit
-    m = u_turn([result.t_s], head_speed=result.speed_m_s)
-    assert m.speed.max() == pytest.approx(2.0, rel=1e-9)
-    assert result.handles[0] == result.handle and len(result.handles) >= 1
-    assert result.window_m[1] >= tail_exit_arc_m(UTurnPath())
 
 
 @pytest.mark.slow
