@@ -1,12 +1,48 @@
 """dragon_lib: the bench-dragon path problem (2024 CUMCM Problem A), computed exactly.
 
-One function per question answered so far:
+One function per question, re-exported here:
 
 * :func:`coil_in` (Q1): every handle's position and speed while coiling in;
 * :func:`collision_stop` (Q2): the latest moment coiling in can go on without collision;
 * :func:`min_pitch` (Q3): the smallest pitch with which the head reaches the U-turn disc;
 * :func:`u_turn` (Q4): every handle through the S-shaped U-turn;
-* :func:`max_head_speed` (Q5): the largest head speed with every handle at or below 2 m/s.
+* :func:`max_head_speed` (Q5): the largest head speed with every handle at or below 2 m/s;
+
+and :func:`dragon_lib.answers.solve`, all five at once, as data.
+
+The map: two floors.
+
+**The model** (this package's flat modules; numpy, scipy, sympy, and openpyxl for the
+answer files) computes:
+
+=================  ==========================================================================
+``dragon``         the dragon as data (benches, boards, holes, spacings)
+``symbolic``       the sympy derivations, the single source of every formula
+``paths``          the spiral and the U-turn's path, by arc length
+``chain``          every handle from the one ahead (nearest root of the chain constraint)
+``kinematics``     speeds from the rigid-bench condition
+``collision``      bench rectangles, the signed clearance, the broad phase
+``coiling``        Q1 (:func:`coil_in`)
+``stopping``       Q2 (:func:`collision_stop`)
+``pitch``          Q3 (:func:`min_pitch`, :func:`path_clearance`)
+``uturn``          Q4 (:func:`u_turn`, :func:`u_turn_clearance`, where the chain leaps)
+``head_speed``     Q5 (:func:`max_head_speed`)
+``answers``        the five answers as data, and the contest's answer files
+``contest``        the contest's parameters (named constants, the defaults everywhere),
+                   its tables and its workbooks
+``validation``     every parameter check, one message form (name, value, valid range)
+``paper``,         the seed paper's model, method and tables, reproduced as published
+``review``,
+``limit_cycle``
+``tables``         fixed-width and HTML tables of rounded numbers
+``cli``            ``python -m dragon_lib``: parses and prints, nothing else
+=================  ==========================================================================
+
+**The drawing floor**, :mod:`dragon_lib.viz` (``pip install "dragon_lib[viz]"``: matplotlib and
+ipywidgets), draws: one module per model module it draws (``viz.coiling``, ``viz.stopping``,
+``viz.pitch``, ``viz.uturn``, ...), plus ``viz.style`` (one palette), ``viz.widgets`` (the one
+explorer helper) and ``viz.export`` (the figures as files). The model never imports it:
+``import dragon_lib`` needs neither matplotlib nor ipywidgets.
 
 The chapters of *The Bench Dragon* book import this package; so do the tests and the
 command line (``python -m dragon_lib --help``).

@@ -2,7 +2,9 @@
 
 ``answers`` prints the answers for a person (``--json``: one JSON object, full float
 precision); ``export DIR`` writes the contest's answer workbooks; ``figures DIR`` writes
-the book's key figures and animations (``dragon_lib.figures``). Bad input gets one
+the book's key figures and animations (``dragon_lib.viz.export``; it needs the ``viz``
+extra). This module only parses and prints: the answers and the answer files are
+:mod:`dragon_lib.answers`'s, computed there as data. Bad input gets one
 line on standard error naming the parameter, its value and the valid range, and exit
 status 2; no traceback and no partial file.
 
@@ -19,45 +21,25 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
-import math
-import os
 import sys
 import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import NamedTuple
 
-import numpy as np
-
-from .coiling import Motion, centre_time, coil_in
+from .answers import Answers, answers, solve, write_answer_files
 from .contest import (
     HEAD_SPEED_M_S,
-    KEY_HANDLES,
     MAX_HANDLE_SPEED_M_S,
     PITCH_M,
     RATIO,
     START_TURN,
     TURN_RADIUS_M,
     U_TURN_PITCH_M,
-    check_digits,
-    check_output_dir,
-    key_handle_names,
     position_table,
     speed_table,
-    unwritable_file,
-    write_motion_workbook,
-    write_state_workbook,
 )
-from .head_speed import HeadSpeed, max_head_speed
-from .pitch import MinPitch, boundary_pitch, min_pitch
-from .stopping import CollisionStop, collision_stop
-from .uturn import u_turn
-from .validation import check_positive
 
 __all__ = ["main", "answers"]
-
-SUMMARY_TIMES_S = (0.0, 60.0, 120.0, 180.0, 240.0, 300.0)
-U_TURN_TIMES_S = (-100.0, -50.0, 0.0, 50.0, 100.0)
 
 
 class _Progress:
@@ -146,37 +128,41 @@ def _parser() -> argparse.ArgumentParser:
 
     def common(p: argparse.ArgumentParser) -> None:
         p.add_argument(
-            "--pitch", type=float, default=0.55, metavar="M", help="spiral pitch, m (default 0.55)"
+            "--pitch",
+            type=float,
+            default=PITCH_M,
+            metavar="M",
+            help=f"spiral pitch, m (default {PITCH_M:g})",
         )
         p.add_argument(
             "--head-speed",
             type=float,
-            default=1.0,
+            default=HEAD_SPEED_M_S,
             metavar="M_S",
-            help="speed of the head's front handle, m/s (default 1)",
+            help=f"speed of the head's front handle, m/s (default {HEAD_SPEED_M_S:g})",
         )
         p.add_argument(
             "--start-turn",
             type=float,
-            default=16,
+            default=START_TURN,
             metavar="N",
-            help="the head starts on this turn of the spiral, on the +x axis (default 16)",
+            help=f"the head starts on this turn of the spiral, on the +x axis (default {START_TURN:g})",
         )
 
     def u_turn_options(p: argparse.ArgumentParser) -> None:
         p.add_argument(
             "--u-turn-pitch",
             type=float,
-            default=1.7,
+            default=U_TURN_PITCH_M,
             metavar="M",
-            help="pitch of the spirals of the U-turn, Q4 and Q5, m (default 1.7)",
+            help=f"pitch of the spirals of the U-turn, Q4 and Q5, m (default {U_TURN_PITCH_M:g})",
         )
         p.add_argument(
             "--ratio",
             type=float,
-            default=2.0,
+            default=RATIO,
             metavar="K",
-            help="radius of the S-curve's first arc over its second's (default 2)",
+            help=f"radius of the S-curve's first arc over its second's (default {RATIO:g})",
         )
 
     p_answers = sub.add_parser(
@@ -193,17 +179,18 @@ def _parser() -> argparse.ArgumentParser:
     p_answers.add_argument(
         "--turn-radius",
         type=float,
-        default=4.5,
+        default=TURN_RADIUS_M,
         metavar="M",
-        help="radius of the U-turn disc for Q3, Q4 and Q5, m (default 4.5: the 9 m disc)",
+        help=f"radius of the U-turn disc for Q3, Q4 and Q5, m (default {TURN_RADIUS_M:g}: "
+        f"the {2 * TURN_RADIUS_M:g} m disc)",
     )
     u_turn_options(p_answers)
     p_answers.add_argument(
         "--speed-limit",
         type=float,
-        default=2.0,
+        default=MAX_HANDLE_SPEED_M_S,
         metavar="M_S",
-        help="Q5: no handle may move faster than this, m/s (default 2)",
+        help=f"Q5: no handle may move faster than this, m/s (default {MAX_HANDLE_SPEED_M_S:g})",
     )
     p_answers.add_argument(
         "--json", action="store_true", help="print one JSON object at full float precision"
@@ -283,220 +270,34 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _check_q1_window(pitch: float, head_speed: float, start_turn: float) -> None:
-    """Question 1 needs the head on the spiral for 300 s: say which settings prevent it."""
-    t_end = centre_time(pitch, head_speed, start_turn)
-    if t_end < SUMMARY_TIMES_S[-1]:
-        raise ValueError(
-            f"pitch = {pitch!r} m, head_speed = {head_speed!r} m/s, start_turn = "
-            f"{start_turn!r} are invalid together: the head reaches the spiral's centre at "
-            f"{t_end:.6g} s, before the {SUMMARY_TIMES_S[-1]:g} s of question 1; valid: "
-            f"settings with which it reaches the centre after {SUMMARY_TIMES_S[-1]:g} s "
-            "(a larger start_turn or pitch, or a smaller head_speed)"
-        )
-
-
-_STEPS = (
-    "Q1 coil-in at 0, 60, ..., 300 s",
-    "Q2 when coiling in must stop",
-    "Q3 the smallest pitch",
-    "Q4 the U-turn at -100, -50, ..., 100 s",
-    "Q5 the largest head speed",
-)
-
-
-class _Solved(NamedTuple):
-    """The five questions' results, for ``answers`` (JSON) and the printed tables."""
-
-    q1: Motion
-    stop: CollisionStop
-    q3: MinPitch
-    boundary_pitch_m: float
-    turn: Motion
-    q5: HeadSpeed
-
-
-def _solve(
-    pitch: float,
-    head_speed: float,
-    start_turn: float,
-    turn_radius: float,
-    u_turn_pitch: float,
-    ratio: float,
-    speed_limit: float,
-    progress,
-) -> _Solved:
-    """Compute the five answers, one progress step each (see ``_Progress``)."""
-    _check_q1_window(pitch, head_speed, start_turn)
-    with progress(_STEPS[0], 1, 5):
-        q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
-    with progress(_STEPS[1], 2, 5):
-        stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
-    with progress(_STEPS[2], 3, 5):
-        q3 = min_pitch(turn_radius, start_turn=start_turn)
-        boundary = boundary_pitch(turn_radius)
-    with progress(_STEPS[3], 4, 5):
-        turn = u_turn(U_TURN_TIMES_S, u_turn_pitch, ratio=ratio, turn_radius=turn_radius)
-    with progress(_STEPS[4], 5, 5):
-        q5 = max_head_speed(speed_limit, u_turn_pitch, ratio=ratio, turn_radius=turn_radius)
-    return _Solved(q1, stop, q3, boundary, turn, q5)
-
-
-def answers(
-    pitch: float = PITCH_M,
-    head_speed: float = HEAD_SPEED_M_S,
-    start_turn: float = START_TURN,
-    turn_radius: float = TURN_RADIUS_M,
-    u_turn_pitch: float = U_TURN_PITCH_M,
-    ratio: float = RATIO,
-    speed_limit: float = MAX_HANDLE_SPEED_M_S,
-    *,
-    progress=_NO_PROGRESS,
-) -> dict:
-    """All answers computed so far, as a JSON-ready dict of plain floats (full precision).
-
-    ``progress(label, index, total)``, if given, returns a context manager around each of
-    the five questions' computations (see ``_Progress``; the default shows nothing).
-    """
-    q1, stop, q3, boundary, turn, q5 = _solve(
-        pitch, head_speed, start_turn, turn_radius, u_turn_pitch, ratio, speed_limit, progress
-    )
-    names = key_handle_names(q1.dragon, "en")
-    labels = key_handle_names(q1.dragon, "zh")
-    handles = [
-        {
-            "index": i,
-            "name": name,
-            "label": label,
-            "x_m": q1.xy[:, i, 0].tolist(),
-            "y_m": q1.xy[:, i, 1].tolist(),
-            "speed_m_s": q1.speed[:, i].tolist(),
-        }
-        for i, name, label in zip(KEY_HANDLES, names, labels, strict=True)
-    ]
+def _settings(args: argparse.Namespace) -> dict:
+    """The parameters of :func:`dragon_lib.answers.solve`, from the options."""
     return {
-        "q1": {
-            "pitch_m": float(pitch),
-            "head_speed_m_s": float(head_speed),
-            "start_turn": float(start_turn),
-            "times_s": list(SUMMARY_TIMES_S),
-            "handles": handles,
-        },
-        "stop_time_s": stop.t if stop.collides else None,
-        "q2": _state_json(stop),
-        **_min_pitch_json(q3, boundary),
-        **_u_turn_json(turn, q5, u_turn_pitch, ratio, turn_radius),
+        "pitch": args.pitch,
+        "head_speed": args.head_speed,
+        "start_turn": args.start_turn,
+        "turn_radius": args.turn_radius,
+        "u_turn_pitch": args.u_turn_pitch,
+        "ratio": args.ratio,
+        "speed_limit": args.speed_limit,
     }
-
-
-def _u_turn_json(motion, q5, pitch: float, ratio: float, turn_radius: float) -> dict:
-    """Questions 4 and 5: the S-curve, the summary handles, the largest head speed."""
-    path = motion.path
-    names = key_handle_names(motion.dragon, "en")
-    return {
-        "u_turn_length_m": path.length,
-        "u_turn_radii_m": list(path.radii),
-        "max_head_speed_m_s": q5.speed_m_s,
-        "q4": {
-            "pitch_m": float(pitch),
-            "ratio": float(ratio),
-            "turn_radius_m": float(turn_radius),
-            "arc_lengths_m": list(path.arc_lengths),
-            "turn_angle_rad": path.turn_angle,
-            "times_s": list(U_TURN_TIMES_S),
-            "handles": [
-                {
-                    "index": i,
-                    "name": name,
-                    "x_m": motion.xy[:, i, 0].tolist(),
-                    "y_m": motion.xy[:, i, 1].tolist(),
-                    "speed_m_s": motion.speed[:, i].tolist(),
-                }
-                for i, name in zip(KEY_HANDLES, names, strict=True)
-            ],
-        },
-        "q5": {
-            "speed_limit_m_s": q5.limit_m_s,
-            "max_head_speed_m_s": q5.speed_m_s,
-            "peak_ratio": q5.peak_ratio,
-            "handles": list(q5.handles),
-            "head_arc_m": q5.head_arc_m,
-            "t_s": q5.t_s,
-        },
-    }
-
-
-def _min_pitch_json(q3: MinPitch, boundary_pitch_m: float) -> dict:
-    """Question 3: ``min_pitch_m`` and the critical contact, full precision."""
-    c = q3.critical
-    return {
-        "min_pitch_m": q3.pitch_m,
-        "q3": {
-            "turn_radius_m": q3.turn_radius_m,
-            "min_pitch_m": q3.pitch_m,
-            "head_radius_m": c.head_radius_m,
-            "benches": list(c.benches),
-            "contact": {**c.contact._asdict(), "point_m": c.contact_point.tolist()},
-            "boundary_only_pitch_m": boundary_pitch_m,
-        },
-    }
-
-
-def _state_json(stop) -> dict:
-    """The dragon when coiling in must stop: key handles, contact, full precision."""
-    names = key_handle_names(stop.motion.dragon, "en")
-    out = {
-        "collides": stop.collides,
-        "t_s": stop.t,
-        "handles": [
-            {
-                "index": i,
-                "name": name,
-                "x_m": float(stop.xy[i, 0]),
-                "y_m": float(stop.xy[i, 1]),
-                "speed_m_s": float(stop.speed[i]),
-            }
-            for i, name in zip(KEY_HANDLES, names, strict=True)
-        ],
-    }
-    if stop.collides:
-        out["contact"] = {**stop.contact._asdict(), "point_m": stop.contact_point.tolist()}
-    return out
 
 
 def _print_answers(args: argparse.Namespace) -> None:
-    # checked before anything is printed
-    check_positive("turn_radius", args.turn_radius, "m")
-    check_positive("u_turn_pitch", args.u_turn_pitch, "m")
-    check_positive("ratio", args.ratio, "")
-    check_positive("speed_limit", args.speed_limit, "m/s")
     progress = _progress(args)
-    if args.json:
-        result = answers(
-            args.pitch,
-            args.head_speed,
-            args.start_turn,
-            args.turn_radius,
-            args.u_turn_pitch,
-            args.ratio,
-            args.speed_limit,
-            progress=progress,
-        )
-        progress.done()
-        print(json.dumps(result, ensure_ascii=False))
-        return
-    # Everything first, so that the summary can lead.
-    q1, stop, q3, boundary, turn, q5 = _solve(
-        args.pitch,
-        args.head_speed,
-        args.start_turn,
-        args.turn_radius,
-        args.u_turn_pitch,
-        args.ratio,
-        args.speed_limit,
-        progress,
-    )
+    solved: Answers = solve(**_settings(args), progress=progress)  # checks come first
     progress.done()
+    if args.json:
+        print(json.dumps(solved.to_json(), ensure_ascii=False))
+        return
+    q1, stop, q3, boundary, turn, q5 = (
+        solved.q1,
+        solved.stop,
+        solved.q3,
+        solved.boundary_pitch_m,
+        solved.turn,
+        solved.q5,
+    )
     r1, r2 = turn.path.radii
     print("The bench dragon (2024 CUMCM Problem A): the five answers\n")
     q2_value = f"{stop.t:.6f} s" if stop.collides else "never (the head reaches the centre)"
@@ -541,59 +342,20 @@ def _print_answers(args: argparse.Namespace) -> None:
     print(f"\nQ5  {q5.describe()}")
 
 
-def _check_output_dir_early(directory: str) -> None:
-    """Fail now, creating nothing, if ``check_output_dir(directory)`` would fail later.
-
-    The directory is created only once there is something to write; this finds the
-    usual failures (a path under a file, an unwritable parent) before the long steps,
-    with ``check_output_dir``'s own message: in each case its ``mkdir`` fails at once.
-    """
-    path = Path(directory)
-    existing = path
-    try:
-        while not existing.exists() and existing.parent != existing:
-            existing = existing.parent
-        usable = existing.is_dir() and os.access(existing, os.W_OK | os.X_OK)
-    except OSError:  # e.g. a parent that cannot be searched: mkdir fails too
-        usable = False
-    if existing == path or not usable:
-        check_output_dir(path)  # creates nothing: the path exists, or mkdir fails
-
-
 def _export(args: argparse.Namespace) -> None:
-    digits = check_digits(args.digits)
-    check_positive("u_turn_pitch", args.u_turn_pitch, "m")
-    check_positive("ratio", args.ratio, "")
-    t_end = centre_time(args.pitch, args.head_speed, args.start_turn)
-    if not (math.isfinite(args.duration) and 0 <= args.duration <= t_end):
-        raise ValueError(
-            f"duration = {args.duration!r} s is invalid; valid range: 0 <= duration <= "
-            f"{t_end:.6g} s (the head reaches the spiral's centre at {t_end:.6g} s)"
-        )
-    _check_output_dir_early(args.directory)
     progress = _progress(args)
-    times = np.arange(0.0, math.floor(args.duration) + 1.0)
-    with progress(f"result1: every handle, 0 to {times[-1]:g} s", 1, 6):
-        motion = coil_in(times, args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
-    with progress("result2: when coiling in must stop", 2, 6):
-        stop = collision_stop(args.pitch, head_speed=args.head_speed, start_turn=args.start_turn)
-    with progress("result4: every handle, -100 to 100 s of the U-turn", 3, 6):
-        turn = u_turn(np.arange(-100.0, 101.0), args.u_turn_pitch, ratio=args.ratio)
-    directory = check_output_dir(args.directory)  # only once there is something to write
-    writers = {
-        "result1.xlsx": lambda path: write_motion_workbook(motion, path, digits),
-        "result2.xlsx": lambda path: write_state_workbook(
-            stop.xy, stop.speed, stop.motion.dragon, path, digits
-        ),
-        "result4.xlsx": lambda path: write_motion_workbook(turn, path, digits),
-    }
-    for index, (name, write) in enumerate(writers.items(), 4):
-        with progress(f"writing {name}", index, 6):
-            try:
-                path = write(directory / name)
-            except OSError as error:
-                raise unwritable_file(directory / name, error) from None
-        print(f"wrote {path}", flush=True)  # after the step's line has ended
+    _, stop = write_answer_files(
+        args.directory,
+        args.pitch,
+        args.head_speed,
+        args.start_turn,
+        args.u_turn_pitch,
+        args.ratio,
+        digits=args.digits,
+        duration_s=args.duration,
+        progress=progress,
+        wrote=lambda path: print(f"wrote {path}", flush=True),
+    )
     progress.done()
     print(f"(result2.xlsx holds the moment coiling in must stop, {stop.t:.6f} s)")
 
@@ -612,12 +374,18 @@ def _count(n: int, noun: str) -> str:
 
 
 def _figures(args: argparse.Namespace) -> None:
+    try:  # not in the core install (the model, the answers and the answer files only)
+        import matplotlib
+        import PIL  # noqa: F401  (GIF frames)
+    except ImportError as error:
+        raise ValueError(
+            f"figures needs {error.name}, which is not installed; valid: an install with "
+            "the figures extra, pip install 'dragon_lib[viz]' (or the book's requirements.txt)"
+        ) from None
     from .viz.export import animation_formats, write_figures
 
     formats = list(dict.fromkeys(args.formats or ["png"]))  # once each, in order
     if "matplotlib.pyplot" not in sys.modules:  # no window, no GUI toolkit needed
-        import matplotlib
-
         matplotlib.use("Agg")
     progress = _progress(args)
     paths = write_figures(

@@ -55,6 +55,7 @@ __all__ = [
     "write_state_workbook",
     "check_digits",
     "check_output_dir",
+    "check_output_dir_early",
     "write_atomically",
     "unwritable_file",
 ]
@@ -168,6 +169,25 @@ def check_output_dir(directory: str | os.PathLike) -> Path:
             "valid: a directory that exists or can be created, and is writable"
         )
     return path
+
+
+def check_output_dir_early(directory: str | os.PathLike) -> None:
+    """Fail now, creating nothing, if ``check_output_dir(directory)`` would fail later.
+
+    The directory is created only once there is something to write; this finds the
+    usual failures (a path under a file, an unwritable parent) before the long steps,
+    with ``check_output_dir``'s own message: in each case its ``mkdir`` fails at once.
+    """
+    path = Path(directory)
+    existing = path
+    try:
+        while not existing.exists() and existing.parent != existing:
+            existing = existing.parent
+        usable = existing.is_dir() and os.access(existing, os.W_OK | os.X_OK)
+    except OSError:  # e.g. a parent that cannot be searched: mkdir fails too
+        usable = False
+    if existing == path or not usable:
+        check_output_dir(path)  # creates nothing: the path exists, or mkdir fails
 
 
 def _number_format(digits: int) -> str:

@@ -12,25 +12,12 @@ a model function, computed and tested there. The model never imports this packag
 Use it as ``from dragon_lib import viz`` and then ``viz.coiling.plot_dragon_snapshots(...)``.
 """
 
-from . import (
-    animation,
-    coiling,
-    dragon,
-    export,
-    head_speed,
-    limit_cycle,
-    paper,
-    pitch,
-    stopping,
-    style,
-    symbolic,
-    uturn,
-    widgets,
-)
+import importlib
 
-__all__ = [
+_MODULES = (
     "animation",
     "coiling",
+    "collision",
     "dragon",
     "export",
     "head_speed",
@@ -42,4 +29,18 @@ __all__ = [
     "symbolic",
     "uturn",
     "widgets",
-]
+)
+
+__all__ = list(_MODULES)
+
+
+def __getattr__(name: str):
+    """``viz.pitch`` and the others are imported when first used (so that the command line
+    can list the figures without importing matplotlib)."""
+    if name in _MODULES:
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

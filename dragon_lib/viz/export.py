@@ -39,6 +39,7 @@ from ..paths import UTurnPath
 from ..pitch import min_pitch
 from ..stopping import collision_stop
 from ..uturn import tail_exit_arc_m, u_turn
+from ..validation import check_integer
 
 __all__ = [
     "ANIMATION_NAMES",
@@ -260,13 +261,6 @@ def _selection(
     return items
 
 
-def _check_count(name: str, value, low: int) -> None:
-    if value is None:
-        return
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-        raise ValueError(f"{name} = {value!r} is invalid; valid range: integer {name} >= {low}")
-
-
 def _save(path: Path, save: Callable[..., Any], **options) -> Path:
     """:func:`~dragon_lib.contest.write_atomically`, an ``OSError`` as a one-line
     ``ValueError``."""
@@ -335,8 +329,9 @@ def write_figures(
     """
     formats = tuple(dict.fromkeys(formats))  # once each, in order
     items = _selection(only, animations, formats)
-    _check_count("frames", frames, 2)
-    _check_count("dpi", dpi, 1)
+    if frames is not None:
+        check_integer("frames", frames, low=2)
+    check_integer("dpi", dpi, low=1)
     directory = check_output_dir(directory)
 
     import matplotlib.pyplot as plt

@@ -1,0 +1,66 @@
+"""dragon_lib.answers: the five answers as data, against each question's own function."""
+
+import json
+
+import pytest
+
+import dragon_lib
+from dragon_lib.answers import Answers, answers, solve
+from dragon_lib.contest import SUMMARY_TIMES_S
+from dragon_lib.stopping import collision_stop
+
+
+def test_answers_are_full_precision():
+    data = json.loads(json.dumps(answers()))  # what --json prints
+    motion = dragon_lib.coil_in(SUMMARY_TIMES_S)
+    handles = data["q1"]["handles"]
+    assert [h["index"] for h in handles] == [0, 1, 51, 101, 151, 201, 223]
+    for h in handles:
+        assert h["x_m"] == motion.xy[:, h["index"], 0].tolist()
+        assert h["speed_m_s"] == motion.speed[:, h["index"]].tolist()
+    stop = collision_stop()
+    assert data["stop_time_s"] == stop.t  # full precision
+    assert data["q2"]["contact"]["edge_bench"] == 8
+    assert data["q2"]["handles"][-1]["speed_m_s"] == float(stop.speed[223])
+    q3 = dragon_lib.min_pitch()
+    assert data["min_pitch_m"] == q3.pitch_m == data["q3"]["min_pitch_m"]  # full precision
+    assert data["q3"]["benches"] == [0, 19] and data["q3"]["contact"]["corner"] == "rear-left"
+    assert data["q3"]["boundary_only_pitch_m"] < q3.pitch_m
+    path = dragon_lib.UTurnPath()
+    assert data["u_turn_length_m"] == path.length
+    assert data["u_turn_radii_m"] == list(path.radii)
+    assert data["max_head_speed_m_s"] == dragon_lib.max_head_speed().speed_m_s
+    turn = dragon_lib.u_turn([-100.0, -50.0, 0.0, 50.0, 100.0])
+    assert data["q4"]["handles"][3]["x_m"] == turn.xy[:, 101, 0].tolist()
+
+
+def test_solve_returns_the_results_and_the_settings():
+    progress_steps = []
+
+    def progress(label, index, total):
+        progress_steps.append((index, total, label))
+        return __import__("contextlib").nullcontext()
+
+    solved = solve(progress=progress)
+    assert isinstance(solved, Answers)
+    assert [s[:2] for s in progress_steps] == [(i, 5) for i in range(1, 6)]
+    assert (solved.pitch_m, solved.turn_radius_m, solved.ratio) == (0.55, 4.5, 2.0)
+    assert solved.stop.t == collision_stop().t and solved.q5.limit_m_s == 2.0
+    assert solved.to_json() == answers()
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"turn_radius": -1}, "turn_radius = -1 m is invalid; valid range: turn_radius > 0"),
+        ({"ratio": 0}, "ratio = 0 is invalid; valid range: ratio > 0"),
+        ({"speed_limit": float("inf")}, "speed_limit = inf m/s is invalid"),
+        ({"start_turn": 3}, "are invalid together"),
+    ],
+)
+def test_bad_settings_are_refused_before_any_computation(kwargs, message):
+    def progress(label, index, total):  # pragma: no cover - must not be reached
+        raise AssertionError("a computation started")
+
+    with pytest.raises(ValueError, match=message):
+        solve(**kwargs, progress=progress)

@@ -1,0 +1,187 @@
+"""The layout is the architecture: the model never reaches up into viz, viz mirrors the
+model, each rule and each contest value has one home, and the core install works alone."""
+
+import ast
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import dragon_lib
+
+PACKAGE = Path(dragon_lib.__file__).parent
+MODEL = sorted(p for p in PACKAGE.glob("*.py") if p.name not in ("__init__.py", "__main__.py"))
+VIZ = sorted(p for p in (PACKAGE / "viz").glob("*.py") if p.name != "__init__.py")
+VIZ_ONLY = {"style", "widgets", "animation", "export"}  # viz's own rooms, no model twin
+DRAWING = {"matplotlib", "ipywidgets", "IPython", "PIL"}
+
+BLOCK_DRAWING = f"""
+import importlib.abc, sys
+class _Blocked(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in {sorted(DRAWING)!r}:
+            raise ModuleNotFoundError(f"No module named {{name!r}} (core install)", name=name)
+        return None
+sys.meta_path.insert(0, _Blocked())
+"""
+
+
+def _imports(path: Path) -> list[tuple[str, int]]:
+    """Every module ``path`` imports, anywhere in it (functions too), absolute, with line."""
+    found = []
+    package = ["dragon_lib"] + (["viz"] if path.parent.name == "viz" else [])
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found += [(alias.name, node.lineno) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = package[: len(package) - node.level + 1] if node.level else []
+            module = ".".join([*base, *([node.module] if node.module else [])])
+            found.append((module, node.lineno))
+            if node.module is None:  # from . import x
+                found += [(f"{module}.{alias.name}", node.lineno) for alias in node.names]
+    return found
+
+
+@pytest.mark.parametrize("path", [p for p in MODEL if p.stem != "cli"], ids=lambda p: p.stem)
+def test_the_model_never_imports_drawing_or_viz(path):
+    """(The command line is the front door, not the model: it opens viz for ``figures``
+    only, inside that command; the core install tests below hold it to that.)"""
+    bad = [
+        f"{path.name}:{line} imports {name}"
+        for name, line in _imports(path)
+        if name.split(".")[0] in DRAWING or name.startswith("dragon_lib.viz")
+    ]
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("path", VIZ, ids=lambda p: p.stem)
+def test_viz_draws_and_does_not_compute(path):
+    """Root finders, optimisers and integrators belong to the model, tested there."""
+    bad = [
+        f"{path.name}:{line} imports {name}"
+        for name, line in _imports(path)
+        if name.split(".")[0] in ("scipy", "mpmath", "sympy")
+    ]
+    assert not bad, bad
+
+
+def test_viz_mirrors_the_model_and_tests_mirror_viz():
+    tests = Path(__file__).parent
+    model_names = {p.stem for p in MODEL}
+    for path in VIZ:
+        if path.stem not in VIZ_ONLY:
+            assert path.stem in model_names, f"viz/{path.name} has no model module of its name"
+        assert (tests / "viz" / f"test_{path.stem}.py").is_file() or path.stem == "style", (
+            f"viz/{path.name} has no tests/viz/test_{path.stem}.py"
+        )
+
+
+def test_every_parameter_check_lives_in_validation():
+    """One rule, one message form: no module writes its own "finite and positive" check."""
+    own = []
+    for path in [*MODEL, *VIZ]:
+        if path.name == "validation.py":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef) and node.name in (
+                "check_positive",
+                "_check_positive",
+                "_finite",
+                "check_start_turn",
+                "_check_count",
+            ):
+                own.append(f"{path.name}:{node.lineno} defines {node.name}")
+    assert not own, own
+
+
+CONTEST_PARAMETERS = {
+    "pitch",
+    "pitch_m",
+    "u_turn_pitch",
+    "head_speed",
+    "start_turn",
+    "turn_radius",
+    "turn_radius_m",
+    "space_radius_m",
+    "u_turn_radius_m",
+    "ratio",
+    "limit",
+    "speed_limit",
+    "limit_m_s",
+}
+
+
+def test_the_contests_parameters_are_typed_once():
+    """A default of a contest parameter is one of dragon_lib.contest's constants (or a
+    deliberate other value), never the contest's number typed again."""
+    contest_values = {0.55, 1.7, 4.5, 16, 2.0, 1.0}
+    typed = []
+    for path in [*MODEL, *VIZ]:
+        if path.name in ("contest.py", "paper.py"):  # paper: the seed paper's own values
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                continue
+            args = node.args
+            pairs = list(
+                zip(args.args[len(args.args) - len(args.defaults) :], args.defaults, strict=True)
+            )
+            pairs += [
+                (a, d)
+                for a, d in zip(args.kwonlyargs, args.kw_defaults, strict=True)
+                if d is not None
+            ]
+            for arg, default in pairs:
+                if (
+                    arg.arg in CONTEST_PARAMETERS
+                    and isinstance(default, ast.Constant)
+                    and default.value in contest_values
+                ):
+                    typed.append(
+                        f"{path.name}:{node.lineno} {node.name}({arg.arg}={default.value})"
+                    )
+    assert not typed, typed
+
+
+def _core_only(*argv: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    """``python -m dragon_lib ARGV`` with matplotlib, ipywidgets, IPython and PIL made
+    unimportable, as in an install of the core dependencies only."""
+    code = BLOCK_DRAWING + "import runpy\nsys.argv = ['dragon_lib', *sys.argv[1:]]\n"
+    code += "runpy.run_module('dragon_lib', run_name='__main__', alter_sys=True)\n"
+    return subprocess.run(
+        [sys.executable, "-c", code, *argv], capture_output=True, text=True, timeout=300, cwd=cwd
+    )
+
+
+def test_every_model_module_imports_without_drawing_packages():
+    modules = ", ".join(f"dragon_lib.{p.stem}" for p in MODEL if p.stem != "cli")
+    code = BLOCK_DRAWING + f"import dragon_lib, {modules}\n"
+    code += (
+        "assert not any(m.split('.')[0] in " + repr(sorted(DRAWING)) + " for m in sys.modules)\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+
+
+@pytest.mark.slow
+def test_the_core_install_answers_and_exports(tmp_path):
+    from dragon_lib.answers import answers
+
+    proc = _core_only("answers", "--json")
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout) == json.loads(json.dumps(answers()))
+    proc = _core_only("export", str(tmp_path / "out"), "--duration", "3")
+    assert proc.returncode == 0, proc.stderr
+    written = sorted(p.name for p in (tmp_path / "out").iterdir())
+    assert written == ["result1.xlsx", "result2.xlsx", "result4.xlsx"]
+
+
+def test_the_core_install_says_what_figures_need(tmp_path):
+    proc = _core_only("figures", str(tmp_path / "slides"))
+    assert proc.returncode == 2 and proc.stdout == ""
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1 and "figures needs matplotlib" in lines[0], proc.stderr
+    assert "pip install 'dragon_lib[viz]'" in lines[0]
+    assert not (tmp_path / "slides").exists()
