@@ -20,6 +20,11 @@ All head positions (the time axis) are solved at once with numpy; the loop runs 
 the handles, each depending on the one ahead. Every result is checked: each spacing is
 recomputed from the positions.
 
+:func:`chord_roots` lists *every* root of :math:`F` up to a given angle step (a grid scan
+and ``brentq``), independently of the solver: the chapter shows them, and the tests check
+that the solver's root is the nearest of them. :func:`spiral_chord` is the distance whose
+crossings of :math:`d` they are.
+
 Explained in chapter "Deriving the formulas" (``book/03_formulas.md``).
 """
 
@@ -28,10 +33,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.optimize import brentq
 
 from .symbolic import spiral_functions
+from .validation import check_number, check_positive
 
-__all__ = ["path_chain", "spiral_chain"]
+__all__ = ["chord_roots", "path_chain", "spiral_chain", "spiral_chord"]
 
 _NEWTON_MAX_ITER = 100
 _FAST_NEWTON_STEPS = 2
@@ -400,3 +407,79 @@ def _bracketed(path, ahead, q_ahead, d, ds_dq):
         raise RuntimeError("path_chain: no handle position found behind")
     x, _, frame = _path_newton(path, ahead, 0.5 * (lo + hi), d, lo, hi)
     return x, frame
+
+
+def spiral_chord(theta1: float | np.ndarray, delta: np.ndarray, b: float) -> np.ndarray:
+    """Distance between the spiral's points at ``theta1`` and ``theta1 + delta``, m.
+
+    ``sqrt(F(theta1, delta) + d^2)`` from the stable form of the chord constraint (with
+    ``d = 0``; rounding below zero clipped).
+
+    Parameters
+    ----------
+    theta1 : float or numpy.ndarray
+        Polar angle of the handle ahead, rad.
+    delta : numpy.ndarray
+        Angle steps behind it, rad.
+    b : float
+        Spiral coefficient ``pitch / (2 pi)``, m/rad (> 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        The distances, m, broadcast over ``theta1`` and ``delta``.
+
+    Notes
+    -----
+    Chapter "Deriving the formulas" (``book/03_formulas.md``), section "Many roots, and the
+    right one".
+    """
+    b = check_positive("b", b, "m/rad")
+    f = spiral_functions()
+    return np.sqrt(np.maximum(f.F(theta1, delta, b, 0.0), 0.0))
+
+
+def chord_roots(theta1: float, b: float, d: float, delta_max: float) -> np.ndarray:
+    """Every angle step ``delta`` in ``(0, delta_max]`` at which the chord equals ``d``.
+
+    Sign changes of the chord constraint ``F(theta1, delta)`` on a grid of step at most
+    1e-4 rad, each refined by ``scipy.optimize.brentq``. A double root (the chord just
+    touching ``d``) may be missed; this is an independent scan for the chapter and the
+    tests, not the solver (:func:`spiral_chain` is).
+
+    Parameters
+    ----------
+    theta1 : float
+        Polar angle of the handle ahead, rad (>= 0).
+    b : float
+        Spiral coefficient ``pitch / (2 pi)``, m/rad (> 0).
+    d : float
+        Handle spacing, m (> 0).
+    delta_max : float
+        Largest angle step searched, rad (> 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        The roots in increasing order, rad; the first is the nearest handle position.
+
+    Notes
+    -----
+    Chapter "Deriving the formulas" (``book/03_formulas.md``), section "Many roots, and the
+    right one".
+    """
+    theta1 = check_number("theta1", theta1, "rad", low=0.0)
+    b = check_positive("b", b, "m/rad")
+    d = check_positive("d", d, "m")
+    delta_max = check_positive("delta_max", delta_max, "rad")
+    f = spiral_functions()
+    n = max(int(math.ceil(delta_max / 1e-4)), 16)
+    grid = np.linspace(0.0, delta_max, n + 1)
+    value = f.F(theta1, grid, b, d)
+    change = np.nonzero(np.sign(value[:-1]) * np.sign(value[1:]) < 0)[0]
+    roots = [
+        brentq(lambda x: float(f.F(theta1, x, b, d)), grid[i], grid[i + 1], xtol=1e-15)
+        for i in change
+    ]
+    roots += [grid[i] for i in np.nonzero(value[1:] == 0)[0] + 1]  # exact hits on the grid
+    return np.sort(np.asarray(roots, dtype=float))

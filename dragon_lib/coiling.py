@@ -13,19 +13,31 @@ Explained in chapter "Coiling in" (``book/04_coiling_in.md``).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
 
 from .chain import spiral_chain
-from .contest import HEAD_SPEED_M_S, PITCH_M, START_TURN
-from .dragon import CONTEST_DRAGON, Dragon
+from .contest import HEAD_SPEED_M_S, KEY_HANDLES, PITCH_M, START_TURN
+from .dragon import CONTEST_DRAGON, Dragon, handle_name
 from .kinematics import spiral_path_rates, spiral_velocities
-from .paths import Spiral
-from .validation import MAX_TURNS, check_positive, check_start_turn
+from .paths import Spiral, UTurnPath
+from .tables import rounded
+from .validation import MAX_TURNS, check_integer, check_positive, check_start_turn, invalid
 
-__all__ = ["MAX_TURNS", "Motion", "check_positive", "check_start_turn", "coil_in", "centre_time"]
+__all__ = [
+    "MAX_TURNS",
+    "Motion",
+    "centre_time",
+    "check_positive",
+    "check_start_turn",
+    "coil_in",
+    "head_trail",
+    "key_handle_table",
+    "path_points",
+]
 
 
 @dataclass(frozen=True)
@@ -135,9 +147,11 @@ def coil_in(
         raise ValueError(f"times has shape {t.shape}; valid: a scalar or a 1-d array")
     bad = ~np.isfinite(t) | (t > t_end)
     if bad.any():
-        raise ValueError(
-            f"times = {float(t[bad][0])!r} s is invalid; valid range: t <= {t_end!r} s "
-            f"(finite), the moment the head reaches the spiral's centre"
+        raise invalid(
+            "times",
+            float(t[bad][0]),
+            f"t <= {t_end!r} s (finite), the moment the head reaches the spiral's centre",
+            "s",
         )
     spiral = Spiral(float(pitch))
     s0 = spiral.arc_length(2 * math.pi * start_turn)
@@ -145,9 +159,12 @@ def coil_in(
     s_far = spiral.arc_length(2 * math.pi * MAX_TURNS) - dragon.spacings_m.sum()
     t_far = (s0 - s_far) / head_speed
     if np.any(t < t_far):
-        raise ValueError(
-            f"times = {float(t[t < t_far][0])!r} s is invalid; valid range: t >= {t_far:.6g} s: "
-            f"earlier, the dragon would reach beyond turn {MAX_TURNS} of the spiral"
+        raise invalid(
+            "times",
+            float(t[t < t_far][0]),
+            f"t >= {t_far:.6g} s: earlier, the dragon would reach beyond turn {MAX_TURNS} "
+            "of the spiral",
+            "s",
         )
     theta_head = spiral.theta_at(np.maximum(s0 - head_speed * t, 0.0))
     theta, xy = spiral_chain(theta_head, spiral.b, dragon.spacings_m)
@@ -161,3 +178,114 @@ def coil_in(
         spiral=spiral,
         dragon=dragon,
     )
+
+
+def _moment(motion: Motion, index: int, name: str = "index") -> int:
+    """``index`` checked as an index into ``motion.t`` (negative ones count from the end)."""
+    n = len(motion.t)
+    return check_integer(name, index, low=-n, high=n - 1)
+
+
+def path_points(
+    motion: Motion, *, margin_rad: float = math.pi, per_rad: float = 40.0, at_least: int = 2000
+) -> np.ndarray:
+    """Points of the path under the dragon, m: what a figure draws the handles moving on.
+
+    Parameters
+    ----------
+    motion : Motion
+        A coil-in result (``coil_in``) or a U-turn one (``dragon_lib.u_turn``, whose path
+        is a :class:`~dragon_lib.paths.UTurnPath` and whose ``theta`` are its parameters).
+    margin_rad : float
+        How far the points reach beyond the handles, rad (of polar angle or path parameter).
+    per_rad : float
+        Points per radian.
+    at_least : int
+        The fewest points returned.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2)
+        For a spiral: from its centre out to ``margin_rad`` beyond the outermost handle at
+        any moment. For a U-turn path: from ``margin_rad`` behind the smallest parameter of
+        any handle (on the coil-in spiral) to ``margin_rad`` beyond the largest.
+
+    Notes
+    -----
+    Drawn under the dragon in chapters "The problem" and "Coiling in"
+    (``book/02_problem.md``, ``book/04_coiling_in.md``) and wherever the chain is drawn.
+    """
+    margin_rad = check_positive("margin_rad", margin_rad, "rad")
+    per_rad = check_positive("per_rad", per_rad, "1/rad")
+    at_least = check_integer("at_least", at_least, low=2)
+    if isinstance(motion.path, UTurnPath):
+        lo = float(motion.theta.min()) - margin_rad
+        hi = float(motion.theta.max()) + margin_rad
+        return motion.path.position(np.linspace(lo, hi, max(at_least, int(per_rad * (hi - lo)))))
+    theta_max = float(motion.theta.max()) + margin_rad
+    theta = np.linspace(0.0, theta_max, max(at_least, int(per_rad * theta_max)))
+    return motion.path.position(theta)
+
+
+def head_trail(motion: Motion, first: int, last: int, samples: int = 400) -> np.ndarray:
+    """Points of the path the head's front handle covers from moment ``first`` to ``last``, m.
+
+    Parameters
+    ----------
+    motion : Motion
+        A coil-in (or U-turn) result.
+    first, last : int
+        Indices into ``motion.t``.
+    samples : int
+        Number of points (>= 2), evenly spread in the head's polar angle (path parameter).
+
+    Returns
+    -------
+    numpy.ndarray, shape (samples, 2)
+        From the head's position at ``motion.t[first]`` to that at ``motion.t[last]``.
+
+    Notes
+    -----
+    The trail of the animation in chapter "Coiling in" (``book/04_coiling_in.md``).
+    """
+    first, last = _moment(motion, first, "first"), _moment(motion, last, "last")
+    samples = check_integer("samples", samples, low=2)
+    theta = np.linspace(motion.theta[first, 0], motion.theta[last, 0], samples)
+    return motion.path.position(theta)
+
+
+def key_handle_table(motion: Motion, index: int, handles: Sequence[int] = KEY_HANDLES) -> str:
+    """A fixed-width text table of some handles' positions and speeds at one moment.
+
+    Parameters
+    ----------
+    motion : Motion
+        A coil-in result.
+    index : int
+        The moment, an index into ``motion.t``.
+    handles : sequence of int
+        Handle indices (default: the seven the contest's tables report; indices beyond
+        the dragon's last handle are skipped).
+
+    Returns
+    -------
+    str
+        A line ``t = ... s``, a header, then one line per handle: name, x (m), y (m) and
+        speed (m/s), rounded to 6 decimals the contest's way (never ``-0.000000``, see
+        :func:`dragon_lib.tables.rounded`).
+
+    Notes
+    -----
+    Printed under the time explorer of chapter "Coiling in" (``book/04_coiling_in.md``).
+    """
+    index = _moment(motion, index)
+    lines = [
+        f"t = {motion.t[index]:g} s",
+        f"{'handle':<13}{'x (m)':>12}{'y (m)':>12}{'v (m/s)':>11}",
+    ]
+    for k in handles:
+        if 0 <= k < motion.dragon.n_handles:
+            x, y = rounded(motion.xy[index, k])
+            v = rounded(motion.speed[index, k])
+            lines.append(f"{handle_name(k, motion.dragon):<13}{x:>12.6f}{y:>12.6f}{v:>11.6f}")
+    return "\n".join(lines)

@@ -25,28 +25,43 @@ so contact moments are roots of :math:`c`. At contact, the normal attaining :mat
 names the edge that is touched and the extreme corner of the other bench the corner
 that touches it.
 
+Where two rectangles come closest (:func:`closest_points`: the segment whose length is
+:math:`|c|`) and the small configurations that picture the model (:func:`adjacent_pair`,
+:func:`closing_pair`, :func:`broad_phase_pair`) live here too, so that a figure only draws
+them (``dragon_lib.viz.collision``).
+
 Explained in chapter "When coiling in must stop" (``book/05_collision.md``).
 """
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
 
 from .dragon import CONTEST_DRAGON, Dragon
+from .validation import check_number, check_positive, invalid
 
 __all__ = [
     "CORNERS",
     "EDGES",
+    "AdjacentPair",
+    "BroadPhasePair",
     "Boxes",
     "Contact",
+    "adjacent_pair",
     "bench_boxes",
     "bench_outlines",
+    "bench_rectangle",
+    "bounding_radius",
     "box_separation",
     "bench_pairs",
+    "broad_phase_pair",
     "candidate_pairs",
     "clearance",
+    "closest_points",
+    "closing_pair",
     "contact_features",
     "min_separation",
     "select_boxes",
@@ -99,9 +114,11 @@ def bench_outlines(xy: np.ndarray, dragon: Dragon = CONTEST_DRAGON) -> np.ndarra
     """
     xy = np.asarray(xy, dtype=float)
     if xy.ndim < 2 or xy.shape[-2:] != (dragon.n_handles, 2):
-        raise ValueError(
-            f"xy has shape {xy.shape}; valid: (..., {dragon.n_handles}, 2), "
-            f"one point per handle of a {dragon.n_benches}-bench dragon"
+        raise invalid(
+            "xy.shape",
+            xy.shape,
+            f"(..., {dragon.n_handles}, 2), one point per handle of a "
+            f"{dragon.n_benches}-bench dragon",
         )
     return outlines(xy[..., :-1, :], xy[..., 1:, :], dragon.hole_offset_m, dragon.width_m)
 
@@ -194,6 +211,58 @@ def contact_features(a: np.ndarray, b: np.ndarray, i: int, j: int) -> Contact:
     return Contact(i, CORNERS[corner], j, EDGES[edge])
 
 
+# --- where two rectangles come closest ------------------------------------------------------
+
+
+def _foot(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
+    """The point of segment ``s0 s1`` nearest to ``p`` (all (2,), m)."""
+    d = s1 - s0
+    t = float(np.clip(np.dot(p - s0, d) / np.dot(d, d), 0.0, 1.0))
+    return s0 + t * d
+
+
+def closest_points(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where two rectangles come closest, or where one penetrates the other.
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray, shape (4, 2)
+        Corners of two rectangles, m (as from :func:`bench_outlines`).
+
+    Returns
+    -------
+    p, q : numpy.ndarray, shape (2,)
+        Apart: the closest points, ``p`` on ``a`` and ``q`` on ``b``, with ``|p - q|``
+        equal to :func:`clearance` (a corner of one and its foot on an edge of the other,
+        the pair of the four corners against the four edges that is closest). Overlapping:
+        the corner that penetrates deepest (by :func:`contact_features`) and its foot on
+        the edge it crosses, whose distance is the penetration depth when the corner
+        crosses that edge alone; ``p`` always lies on (or in) ``a``.
+
+    Notes
+    -----
+    The segment ``p q`` is what chapter "When coiling in must stop"
+    (``book/05_collision.md``) draws as the clearance of two benches.
+    """
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if float(clearance(a, b)) > 0:
+        best = (math.inf, None, None)
+        for p_poly, q_poly, swap in ((a, b, False), (b, a, True)):
+            for corner in p_poly:
+                for k in range(4):
+                    foot = _foot(corner, q_poly[k], q_poly[(k + 1) % 4])
+                    d = float(np.linalg.norm(corner - foot))
+                    if d < best[0]:
+                        best = (d, foot, corner) if swap else (d, corner, foot)
+        return best[1], best[2]
+    contact = contact_features(a, b, 0, 1)
+    corner_poly, edge_poly = (a, b) if contact.corner_bench == 0 else (b, a)
+    corner = corner_poly[CORNERS.index(contact.corner)]
+    k = EDGES.index(contact.edge)
+    foot = _foot(corner, edge_poly[k], edge_poly[(k + 1) % 4])
+    return (corner, foot) if contact.corner_bench == 0 else (foot, corner)
+
+
 class Boxes(NamedTuple):
     """Bench rectangles as oriented boxes: centre (..., 2), unit axis ``u`` (..., 2),
     half-length (...,) and half-width (...,), m."""
@@ -267,6 +336,7 @@ def candidate_pairs(boxes: Boxes, margin_m: float):
     boxes : Boxes
         Bench boxes with fields of shape (n, n_benches, ...) (:func:`bench_boxes`).
     margin_m : float
+        How close two bounding circles may come for the pair to be kept, m (>= 0).
 
     Returns
     -------
@@ -274,9 +344,15 @@ def candidate_pairs(boxes: Boxes, margin_m: float):
         Moment index and bench pair (``i < j - 1``) of every candidate. Every pair left
         out has clearance (and separation) greater than ``margin_m``: a conservative
         broad phase (a k-d tree on the box centres, then the bounding-circle gap).
+
+    Raises
+    ------
+    ValueError
+        If ``margin_m`` is negative or not a finite number.
     """
     from scipy.spatial import cKDTree
 
+    margin_m = check_number("margin_m", margin_m, "m", low=0.0)
     n, nb = boxes.centre.shape[:2]
     centre = boxes.centre.reshape(-1, 2)
     radius = np.hypot(boxes.half_length, boxes.half_width)  # (n, nb), bounding circles
@@ -321,7 +397,7 @@ def min_separation(
     boxes : Boxes
         Bench boxes with fields of shape (n, n_benches, ...) (:func:`bench_boxes`).
     margin_m : float
-        Broad phase: pairs provably further apart than this are not examined.
+        Broad phase: pairs provably further apart than this are not examined, m (>= 0).
 
     Returns
     -------
@@ -330,7 +406,13 @@ def min_separation(
         exactly when two benches overlap.
     i, j : numpy.ndarray of int, shape (n,)
         The pair attaining it (``-1`` where no pair comes within ``margin_m``).
+
+    Raises
+    ------
+    ValueError
+        If ``margin_m`` is negative or not a finite number.
     """
+    margin_m = check_number("margin_m", margin_m, "m", low=0.0)
     n = boxes.centre.shape[0]
     value = np.full(n, float(margin_m))
     best_i = np.full(n, -1)
@@ -345,3 +427,173 @@ def min_separation(
         first = first[s[first] < value[k[first]]]
         value[k[first]], best_i[k[first]], best_j[k[first]] = s[first], i[first], j[first]
     return value, best_i, best_j
+
+
+# --- the configurations that picture the model ----------------------------------------------
+
+
+def bench_rectangle(front, rear, dragon: Dragon = CONTEST_DRAGON) -> np.ndarray:
+    """Corners (4, 2) of one of ``dragon``'s boards with handle centres ``front`` and ``rear``.
+
+    Parameters
+    ----------
+    front, rear : array_like, shape (2,)
+        The two handle centres, m (any distance apart).
+    dragon : Dragon
+        Supplies ``hole_offset_m`` and ``width_m``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4, 2)
+        Corners, m, in the order of :data:`CORNERS`, as :func:`bench_outlines` gives them.
+    """
+    return outlines(
+        np.asarray(front, float), np.asarray(rear, float), dragon.hole_offset_m, dragon.width_m
+    )
+
+
+def bounding_radius(dragon: Dragon = CONTEST_DRAGON) -> float:
+    """Radius of a body bench's bounding circle, m: ``hypot(d / 2 + a, w / 2)``.
+
+    The circle centred midway between the two handles (``d`` apart, the body spacing) that
+    passes through the four corners; :func:`candidate_pairs` compares these circles.
+    """
+    return math.hypot(
+        0.5 * float(dragon.spacings_m[-1]) + dragon.hole_offset_m, 0.5 * dragon.width_m
+    )
+
+
+def _along(start, angle_deg: float, length_m: float) -> np.ndarray:
+    """The point ``length_m`` from ``start`` in direction ``angle_deg`` (degrees), m."""
+    a = math.radians(angle_deg)
+    return np.asarray(start, float) + length_m * np.array([math.cos(a), math.sin(a)])
+
+
+class AdjacentPair(NamedTuple):
+    """Two adjacent body benches around their shared handle: corners (4, 2) of the one ahead
+    and of the one behind, and the three handle centres (3, 2), m (ahead, shared, behind)."""
+
+    ahead: np.ndarray
+    behind: np.ndarray
+    handles: np.ndarray
+
+
+def adjacent_pair(dragon: Dragon = CONTEST_DRAGON, *, turn_deg: float = 200.0) -> AdjacentPair:
+    """Two adjacent body benches sharing the handle at the origin, the one ahead along +x.
+
+    Parameters
+    ----------
+    dragon : Dragon
+        Supplies the body spacing, hole offset and width.
+    turn_deg : float
+        Direction from the shared handle to the rear handle of the bench behind, degrees.
+
+    Returns
+    -------
+    AdjacentPair
+        Their boards overlap around the shared handle by construction; such a pair is
+        never tested. Pictured in chapter "When coiling in must stop"
+        (``book/05_collision.md``).
+    """
+    turn_deg = check_number("turn_deg", turn_deg, "deg")
+    d = float(dragon.spacings_m[-1])
+    shared = np.zeros(2)
+    ahead, behind = _along(shared, 0, d), _along(shared, turn_deg, d)
+    return AdjacentPair(
+        bench_rectangle(ahead, shared, dragon),
+        bench_rectangle(shared, behind, dragon),
+        np.stack([ahead, shared, behind]),
+    )
+
+
+def closing_pair(
+    gap_m: float, dragon: Dragon = CONTEST_DRAGON, *, tilt_deg: float = 14.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """A bench and a tilted bench of the next turn closing on it corner first, ``gap_m`` apart.
+
+    Bench ``a`` runs from its rear handle at the origin to its front handle at ``(d, 0)``
+    (``d`` the body spacing), so its right side is the line ``y = -w/2``. Bench ``b``
+    points at ``tilt_deg`` to the x-axis, below ``a``, with its front-left corner at
+    ``(0.55 d, -w/2 - gap_m)``: that corner is the point of ``b`` nearest to ``a``.
+
+    Parameters
+    ----------
+    gap_m : float
+        How far the corner is below ``a``'s right side, m: positive apart, negative
+        overlapping (finite, ``|gap_m| < w``).
+    dragon : Dragon
+        Supplies the body spacing, hole offset and width.
+    tilt_deg : float
+        Direction of ``b``'s axis, degrees (``0 < tilt_deg < 90``).
+
+    Returns
+    -------
+    a, b : numpy.ndarray, shape (4, 2)
+        Corners, m. Their :func:`clearance` is ``gap_m``: the distance apart, or minus
+        the penetration depth. Pictured in chapter "When coiling in must stop"
+        (``book/05_collision.md``).
+    """
+    d = float(dragon.spacings_m[-1])
+    a_off, half_w = dragon.hole_offset_m, 0.5 * dragon.width_m
+    gap_m = check_number(
+        "gap_m", gap_m, "m", low=-dragon.width_m, high=dragon.width_m, low_open=True, high_open=True
+    )
+    tilt = check_number(
+        "tilt_deg", tilt_deg, "deg", low=0.0, high=90.0, low_open=True, high_open=True
+    )
+    a = bench_rectangle(_along((0, 0), 0, d), (0, 0), dragon)  # right side: y = -w/2
+    u = _along((0, 0), tilt, 1.0)
+    n = np.array([-u[1], u[0]])
+    corner = np.array([0.55 * d, -half_w - gap_m])  # b's front-left corner
+    front = corner - a_off * u - half_w * n
+    return a, bench_rectangle(front, front - d * u, dragon)
+
+
+class BroadPhasePair(NamedTuple):
+    """Two body benches whose bounding circles are apart: corners ``a``, ``b`` (4, 2) and
+    circle centres ``centre_a``, ``centre_b`` (2,), m; the circles' radius
+    (:func:`bounding_radius`) and the gap between the circles, m."""
+
+    a: np.ndarray
+    b: np.ndarray
+    centre_a: np.ndarray
+    centre_b: np.ndarray
+    radius_m: float
+    gap_m: float
+
+
+def broad_phase_pair(
+    dragon: Dragon = CONTEST_DRAGON, *, margin_m: float = 0.1, direction_rad: float = -0.2
+) -> BroadPhasePair:
+    """Two benches whose bounding circles are ``4 margin_m`` apart: a pair the broad phase skips.
+
+    Bench ``a`` is the one of :func:`closing_pair`; bench ``b`` lies in direction
+    ``direction_rad`` from ``a``'s centre, turned by 20 degrees to it.
+
+    Parameters
+    ----------
+    dragon : Dragon
+        Supplies the body spacing, hole offset and width.
+    margin_m : float
+        The broad phase's margin, m (> 0).
+    direction_rad : float
+        Direction from ``a``'s centre to ``b``'s, rad.
+
+    Returns
+    -------
+    BroadPhasePair
+        The two boards, their circles' centres and radius, and the gap between the
+        circles (``4 margin_m``, more than the margin: :func:`candidate_pairs` leaves the
+        pair out, and the boards are further apart than their circles). Pictured in
+        chapter "When coiling in must stop" (``book/05_collision.md``).
+    """
+    margin_m = check_positive("margin_m", margin_m, "m")
+    angle = check_number("direction_rad", direction_rad, "rad")
+    d = float(dragon.spacings_m[-1])
+    rho = bounding_radius(dragon)
+    a = bench_rectangle(_along((0, 0), 0, d), (0, 0), dragon)
+    ca = a.mean(axis=0)
+    cb = ca + (2 * rho + 4 * margin_m) * np.array([math.cos(angle), math.sin(angle)])
+    b = bench_rectangle(_along(cb, 20, 0.5 * d), _along(cb, 200, 0.5 * d), dragon)
+    gap = float(np.linalg.norm(cb - ca)) - 2 * rho
+    return BroadPhasePair(a, b, ca, cb, rho, gap)

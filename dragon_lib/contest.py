@@ -35,6 +35,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "HEAD_SPEED_M_S",
+    "HOLE_DIAMETER_M",
     "KEY_HANDLES",
     "MAX_HANDLE_SPEED_M_S",
     "PITCH_M",
@@ -61,6 +62,8 @@ __all__ = [
 ]
 
 # --- the contest's parameters (the dragon's own are the defaults of dragon.Dragon)
+HOLE_DIAMETER_M = 0.055
+"""Diameter of a bench's handle holes, m (孔径 5.5 cm); only drawn: a handle is a point."""
 PITCH_M = 0.55
 """Pitch of the coil-in spiral in questions 1 and 2, m (螺距 55 cm)."""
 HEAD_SPEED_M_S = 1.0

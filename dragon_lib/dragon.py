@@ -20,7 +20,7 @@ import numpy as np
 
 from .validation import check_integer, check_positive, invalid
 
-__all__ = ["Dragon", "CONTEST_DRAGON"]
+__all__ = ["CONTEST_DRAGON", "Dragon", "handle_name"]
 
 
 @dataclass(frozen=True)
@@ -100,8 +100,7 @@ class Dragon:
 
     def bench_name(self, k: int) -> str:
         """English name of bench ``k`` (it joins handles ``k`` and ``k + 1``)."""
-        if not 0 <= k < self.n_benches:
-            raise ValueError(f"k = {k!r} is invalid; valid range: 0 <= k < {self.n_benches}")
+        check_integer("k", k, low=0, high=self.n_benches - 1)
         if k == 0:
             return "head bench"
         return "tail bench" if k == self.n_benches - 1 else f"body bench {k}"
@@ -114,3 +113,31 @@ class Dragon:
 
 CONTEST_DRAGON = Dragon()
 """The contest's dragon: 223 benches, head 341 cm, others 220 cm, 30 cm wide, holes 27.5 cm in."""
+
+
+def handle_name(k: int, dragon: Dragon = CONTEST_DRAGON) -> str:
+    """English name of handle ``k`` of ``dragon``: ``head``, ``body k``, ``tail`` or ``tail (rear)``.
+
+    Parameters
+    ----------
+    k : int
+        Handle index, 0 (the head's front handle) to ``dragon.n_handles - 1`` (the tail's
+        rear handle).
+    dragon : Dragon
+        The dragon (default: the contest's).
+
+    Returns
+    -------
+    str
+        The name the figures label the handle with, ``dragon.handle_names()[k]``.
+
+    Raises
+    ------
+    ValueError
+        If ``k`` is not an integer in ``0 .. dragon.n_handles - 1``.
+
+    Notes
+    -----
+    The numbering is explained in chapter "The problem" (``book/02_problem.md``).
+    """
+    return dragon.handle_names()[check_integer("k", k, low=0, high=dragon.n_handles - 1)]

@@ -6,25 +6,89 @@ at or below a limit is the limit over the largest ratio, taken over the whole mo
 through the U-turn (:mod:`dragon_lib.uturn`): :func:`max_head_speed` finds it by a dense
 scan of the head's position and a local maximisation around the best samples.
 
+The ratios bench by bench: both handles of a rigid bench have the same velocity component
+along it, so with :math:`e` the unit vector along bench :math:`i` (front handle :math:`i`,
+rear handle :math:`i+1`) and :math:`T` the unit tangents of the path in the direction of
+travel,
+
+.. math:: v_{i+1} = v_i \, f_i, \qquad f_i = \frac{T_i \cdot e}{T_{i+1} \cdot e}
+          = \frac{\cos\alpha_i}{\cos\beta_i}, \qquad \frac{v_k}{v_0} = \prod_{i<k} f_i
+
+(:func:`dragon_lib.kinematics.path_rates`; :func:`bench_factors`, :func:`bench_angles_deg`,
+:func:`factor_products`). A factor is exactly 1 for a bench with both handles on one
+circular arc, close to 1 on the spirals, and far from 1 for a bench that straddles a
+junction of the path where the curvature jumps (:func:`straddling_benches`,
+:func:`junction_factors`): ``A`` (coil-in spiral to arc 1), ``T`` (arc 1 to arc 2, where
+the turning direction reverses) and ``B`` (arc 2 to the coil-out spiral).
+
 Explained in chapter "How fast can the head go" (``book/09_head_speed.md``).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .contest import MAX_HANDLE_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
+from .coiling import Motion
+from .contest import (
+    HEAD_SPEED_M_S,
+    MAX_HANDLE_SPEED_M_S,
+    RATIO,
+    TURN_RADIUS_M,
+    U_TURN_PITCH_M,
+)
 from .dragon import CONTEST_DRAGON, Dragon
-from .uturn import _BLOCK, _arc_range, _check_reachable, _path, _scan_blocks, _state
-from .validation import check_positive
+from .paths import UTurnPath
+from .uturn import (
+    _BLOCK,
+    _arc_range,
+    _check_reachable,
+    _path,
+    _scan_blocks,
+    _state,
+    tail_exit_arc_m,
+    u_turn,
+)
+from .validation import check_integer, check_number, check_positive, check_with
 
-__all__ = ["HeadSpeed", "max_head_speed"]
+__all__ = [
+    "JUNCTIONS",
+    "JUNCTION_NAMES",
+    "HeadSpeed",
+    "arc_2_diameter_m",
+    "at_head_speed",
+    "bench_angles_deg",
+    "bench_factors",
+    "factor_products",
+    "fastest_handles",
+    "fastest_moment",
+    "head_arc_m",
+    "junction_arcs_m",
+    "junction_factors",
+    "largest_ratio",
+    "max_head_speed",
+    "ratio_motion",
+    "speed_ratios",
+    "straddling_benches",
+    "u_turn_window",
+]
 
 _REFINED = 4  # local maxima of the sampled peak ratio polished
+_TIE = 1e-9  # handles within this (relative) of the fastest count as equally fast
+
+JUNCTIONS = ("A", "T", "B")
+"""The S-curve's junctions in path order: the columns of :func:`junction_arcs_m`,
+:func:`straddling_benches` and :func:`junction_factors`."""
+
+JUNCTION_NAMES = {
+    "A": "A: coil-in spiral → arc 1",
+    "T": "T: arc 1 → arc 2",
+    "B": "B: arc 2 → coil-out spiral",
+}
+"""What each junction joins, as the chapter and its figures name it."""
 
 
 @dataclass(frozen=True)
@@ -129,11 +193,13 @@ def max_head_speed(
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     path = _path(pitch, ratio, turn_radius)
     first, _ = _arc_range(path, dragon)
-    if not (math.isfinite(start_arc_m) and first <= start_arc_m < path.length):
-        raise ValueError(
-            f"start_arc_m = {start_arc_m!r} m is invalid; valid range: {first:.6g} <= "
-            f"start_arc_m < {path.length:.6g} m (before the end of the S-curve, finite)"
-        )
+    start_arc_m = check_with(
+        "start_arc_m",
+        start_arc_m,
+        f"{first:.6g} <= start_arc_m < {path.length:.6g} (before the end of the S-curve, finite)",
+        lambda s: first <= s < path.length,
+        "m",
+    )
     _check_reachable(path, dragon)
     # The scan, in blocks, until the tail's rear handle has passed the S-curve's end.
     arcs, best, which = [], [], []
@@ -179,4 +245,286 @@ def max_head_speed(
         t_s=where / speed,
         window_m=(float(start_arc_m), float(s[-1])),
         scan=(s, best, which),
+    )
+
+
+# --- the ratios along the body: what the chapter's figures draw ------------------------------
+
+
+def junction_arcs_m(path: UTurnPath) -> np.ndarray:
+    """Arc lengths of the junctions ``A``, ``T``, ``B`` (:data:`JUNCTIONS`), m.
+
+    Parameters
+    ----------
+    path : UTurnPath
+        The U-turn's path.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        ``(0, l1, l1 + l2)``: m of path from the S-curve's start ``A``, with ``l1`` and
+        ``l2`` the lengths of arc 1 and arc 2.
+    """
+    l1, l2 = path.arc_lengths
+    return np.array([0.0, l1, l1 + l2])
+
+
+def head_arc_m(motion: Motion) -> np.ndarray:
+    """The head's arc length at each moment, m from the S-curve's start (shape (n,)).
+
+    ``motion`` is a U-turn result (:func:`dragon_lib.u_turn`): at head speed ``v`` it is
+    ``v * t``, negative while the head is still on the coil-in spiral.
+    """
+    return motion.path.arc_length(motion.theta[:, 0])
+
+
+def speed_ratios(motion: Motion) -> np.ndarray:
+    """Every handle's speed over the head's at every moment, ``rho_k`` (eq-q5-ratio).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, n_handles)
+        Dimensionless; column 0 (the head) is 1. It depends on the head's position only,
+        not on its speed (chapter "How fast can the head go").
+    """
+    return motion.speed / motion.speed[:, :1]
+
+
+def ratio_motion(motion: Motion) -> Motion:
+    """``motion`` with every speed divided by the head's at the same moment.
+
+    Positions and times are unchanged; ``speed`` becomes :func:`speed_ratios` and
+    ``ds_dt`` the signed path speeds over the head's, so that a figure drawing speeds
+    draws the ratios ``rho_k`` (dimensionless) instead.
+    """
+    return replace(motion, speed=speed_ratios(motion), ds_dt=motion.ds_dt / motion.ds_dt[:, :1])
+
+
+def at_head_speed(motion: Motion, head_speed: float) -> Motion:
+    """The same positions with the head moving at ``head_speed`` instead (exact).
+
+    Positions depend on the head's place only and every speed is proportional to the
+    head's, so a U-turn motion at another constant head speed is the same positions at
+    the times ``t / f`` with every speed times ``f = head_speed / v0`` (``v0`` the head's
+    speed in ``motion``): no new computation.
+
+    Parameters
+    ----------
+    motion : Motion
+        A U-turn result (:func:`dragon_lib.u_turn`).
+    head_speed : float
+        The new head speed, m/s (> 0).
+
+    Returns
+    -------
+    Motion
+        What :func:`dragon_lib.u_turn` returns for the moments ``motion.t / f`` at
+        ``head_speed``, to rounding.
+    """
+    head_speed = check_positive("head_speed", head_speed, "m/s")
+    f = head_speed / float(motion.speed[0, 0])
+    return replace(motion, t=motion.t / f, speed=motion.speed * f, ds_dt=motion.ds_dt * f)
+
+
+def bench_factors(motion: Motion) -> np.ndarray:
+    """The speed factor of every bench, ``v_rear / v_front``, at every moment.
+
+    Parameters
+    ----------
+    motion : Motion
+        A U-turn result (:func:`dragon_lib.u_turn`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, n_benches)
+        ``f_i = (T_front . e) / (T_rear . e)`` for each bench (dimensionless): the ratio
+        of the signed path speeds of its rear and front handles. Their running product
+        along the body (:func:`factor_products`) is each handle's speed over the head's.
+    """
+    return motion.ds_dt[:, 1:] / motion.ds_dt[:, :-1]
+
+
+def factor_products(motion: Motion) -> np.ndarray:
+    """The running product of the bench factors along the body, 1 at the head.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, n_handles)
+        ``prod_{i<k} f_i`` (dimensionless): handle ``k``'s speed over the head's, built
+        bench by bench from :func:`bench_factors` (equal to :func:`speed_ratios` to
+        rounding while the chain moves forwards).
+    """
+    factors = bench_factors(motion)
+    return np.concatenate([np.ones((factors.shape[0], 1)), np.cumprod(factors, axis=1)], axis=1)
+
+
+def bench_angles_deg(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
+    """Angles between each bench and the path's tangent at its front and rear handles.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray), each of shape (n, n_benches)
+        Front and rear angles ``alpha_i``, ``beta_i``, degrees, in [0, 90) while the chain
+        moves forwards: the factor of :func:`bench_factors` is
+        ``cos(alpha_i) / cos(beta_i)``.
+    """
+    e = motion.xy[:, :-1] - motion.xy[:, 1:]
+    e /= np.linalg.norm(e, axis=-1, keepdims=True)
+    tangent = motion.path.tangent(motion.theta)
+    front = np.sum(tangent[:, :-1] * e, axis=-1)
+    rear = np.sum(tangent[:, 1:] * e, axis=-1)
+    return np.degrees(np.arccos(np.clip(front, -1, 1))), np.degrees(np.arccos(np.clip(rear, -1, 1)))
+
+
+def straddling_benches(motion: Motion) -> np.ndarray:
+    """Which bench straddles each junction, at every moment.
+
+    Returns
+    -------
+    numpy.ndarray of int, shape (n, 3)
+        For ``A``, ``T``, ``B`` (columns, :data:`JUNCTIONS`): the bench whose front handle
+        is past the junction and whose rear handle is not yet (0 the head bench), or -1
+        if none.
+    """
+    s = motion.path.arc_length(motion.theta)
+    joins = junction_arcs_m(motion.path)
+    across = (s[:, :-1, None] > joins) & (s[:, 1:, None] <= joins)  # (n, benches, 3)
+    return np.where(across.any(axis=1), across.argmax(axis=1), -1)
+
+
+def junction_factors(motion: Motion) -> np.ndarray:
+    """The factor of the bench straddling each junction, at every moment.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 3)
+        For ``A``, ``T``, ``B`` (columns): :func:`bench_factors` of the bench
+        :func:`straddling_benches` names (dimensionless), NaN while no bench straddles
+        that junction.
+    """
+    factors = bench_factors(motion)
+    across = straddling_benches(motion)
+    rows = np.arange(factors.shape[0])[:, None]
+    return np.where(across >= 0, factors[rows, np.maximum(across, 0)], np.nan)
+
+
+def fastest_handles(motion: Motion, index: int) -> np.ndarray:
+    """The handles moving fastest at moment ``index`` (within 1e-9 relative of the top).
+
+    Handles on one circular arc move equally fast, so several can share the top speed.
+
+    Returns
+    -------
+    numpy.ndarray of int
+        Their indices, ascending (0 the head's front handle).
+    """
+    index = check_integer("index", index, low=-len(motion.t), high=len(motion.t) - 1)
+    speed = motion.speed[index]
+    return np.flatnonzero(speed >= speed.max() * (1 - _TIE))
+
+
+def fastest_moment(motion: Motion) -> int:
+    """The moment (index into ``motion.t``) at which the fastest handle is fastest.
+
+    The first such moment: where the largest speed over the handles, sampled at the
+    moments of ``motion``, is largest.
+    """
+    return int(np.argmax(motion.speed.max(axis=1)))
+
+
+def largest_ratio(
+    arc_m: np.ndarray,
+    pitch: float = U_TURN_PITCH_M,
+    *,
+    ratio: float = RATIO,
+    turn_radius: float = TURN_RADIUS_M,
+    dragon: Dragon = CONTEST_DRAGON,
+) -> np.ndarray:
+    """The largest handle speed over the head's with the head at each of ``arc_m``.
+
+    Parameters
+    ----------
+    arc_m : array_like, shape (n,)
+        The head's positions, m of path from the S-curve's start.
+    pitch, ratio, turn_radius, dragon
+        The path and the dragon, as in :func:`dragon_lib.u_turn`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        ``max_k rho_k(s)`` (dimensionless): the quantity whose maximum over the motion
+        :func:`max_head_speed` finds, here on a grid of the caller's choosing (e.g. a
+        fine one round the peak, to check the scan).
+    """
+    arc_m = np.asarray(arc_m, dtype=float)  # the head at 1 m/s: t = s
+    motion = u_turn(arc_m, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
+    return motion.speed.max(axis=1)
+
+
+def arc_2_diameter_m(
+    ratios: np.ndarray, pitch: float = U_TURN_PITCH_M, *, turn_radius: float = TURN_RADIUS_M
+) -> np.ndarray:
+    """The diameter of the S-curve's second arc for each ratio ``k = r1 / r2``, m.
+
+    Parameters
+    ----------
+    ratios : array_like, shape (n,)
+        The ratios of the radii (each > 0).
+    pitch, turn_radius : float
+        The spiral's pitch and the radius where the S-curve starts, m (contest: 1.7, 4.5).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        ``2 r2`` (m), compared in the chapter with the head bench's handle spacing: the
+        largest head speed collapses as they meet.
+    """
+    ratios = np.atleast_1d(np.asarray(ratios, dtype=float))
+    return np.array([2 * UTurnPath(pitch, turn_radius, float(k)).radii[1] for k in ratios])
+
+
+def u_turn_window(
+    head_speed: float = HEAD_SPEED_M_S,
+    *,
+    step_m: float = 0.25,
+    start_arc_m: float = -100.0,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    turn_radius: float = TURN_RADIUS_M,
+    dragon: Dragon = CONTEST_DRAGON,
+) -> Motion:
+    """The U-turn with the head every ``step_m`` of its path, through the whole motion.
+
+    Parameters
+    ----------
+    head_speed : float
+        The head's constant speed, m/s (> 0).
+    step_m : float
+        The head's path between two moments, m (> 0).
+    start_arc_m : float
+        The first moment's head position, m from the S-curve's start (default: -100 m,
+        where question 4's table starts).
+    pitch, ratio, turn_radius, dragon
+        The path and the dragon, as in :func:`dragon_lib.u_turn`.
+
+    Returns
+    -------
+    Motion
+        :func:`dragon_lib.u_turn` at the head positions ``start_arc_m, + step_m, ...`` up
+        to one step past the moment the tail's rear handle leaves the S-curve
+        (:func:`dragon_lib.uturn.tail_exit_arc_m`).
+    """
+    head_speed = check_positive("head_speed", head_speed, "m/s")
+    step_m = check_positive("step_m", step_m, "m")
+    start_arc_m = check_number("start_arc_m", start_arc_m, "m")
+    path = _path(pitch, ratio, turn_radius)
+    end = tail_exit_arc_m(path, dragon) + step_m
+    s = np.arange(start_arc_m, end, step_m)
+    return u_turn(
+        s / head_speed,
+        pitch,
+        ratio=ratio,
+        turn_radius=turn_radius,
+        head_speed=head_speed,
+        dragon=dragon,
     )

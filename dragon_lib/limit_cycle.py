@@ -28,27 +28,48 @@ Eq. (25) is not the derivative of eq. (22) either: :func:`implicit_derivative` d
 with sympy. Nothing in the model involves the benches, so nothing it yields is a
 statement about collisions. Lengths in m, angles in rad.
 
+What the chapter's figures and tables show is computed here too: :func:`corrected_pitch`
+(the corrected bisection on the inward reading) and :func:`pitch_sweep` over one parameter,
+:func:`plain_pitch` (its closed form without the control term), :func:`final_radius_curve`
+(the final radius against ``b``), :func:`bisection_table` and :func:`trajectory_end` (where
+one spiral ends, for the classroom widget). ``dragon_lib.viz.limit_cycle`` only draws them.
+
 Explained in chapter "The paper's limit cycle" (``book/07_limit_cycle.md``).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
 import numpy as np
 import sympy as sp
 from scipy.integrate import odeint
 
 from .contest import TURN_RADIUS_M
+from .tables import Table
+from .validation import check_choice, check_integer, check_number, check_positive, check_with
 
 __all__ = [
+    "ALPHA_CHECKED_MAX",
+    "BOUNDARY_TOL_M",
     "PAPER_MIN_PITCH_CM",
     "PAPER_MIN_PITCH_PARAMETER",
+    "SWEPT_PARAMETERS",
     "Bisection",
+    "FinalRadiusCurve",
     "LimitCycle",
+    "TrajectoryEnd",
     "bisect_b",
+    "bisection_table",
+    "corrected_pitch",
+    "final_radius_curve",
     "implicit_derivative",
+    "pitch_sweep",
+    "plain_pitch",
+    "trajectory_end",
 ]
 
 PAPER_MIN_PITCH_CM = 45.03
@@ -56,18 +77,15 @@ PAPER_MIN_PITCH_CM = 45.03
 PAPER_MIN_PITCH_PARAMETER = 6.242571
 """The paper's conclusion, as printed: "the minimum pitch parameter (determined to be 6.242571)"."""
 
+ALPHA_CHECKED_MAX = 3.0
+"""Largest :math:`\\alpha` (1/m) at which chapter "The paper's limit cycle" checks
+``LimitCycle.trajectory`` against an independent integrator (a quadrature of the separable
+ODE); the classroom widget's slider stops there."""
+
 READINGS = ("published", "inward")
 RULES = ("published", "corrected")
-
-
-def _finite(name: str, value, valid: str, ok) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r} is invalid; valid range: {valid}") from None
-    if not (math.isfinite(value) and ok(value)):
-        raise ValueError(f"{name} = {value!r} is invalid; valid range: {valid}")
-    return value
+SWEPT_PARAMETERS = ("lam", "alpha", "r0", "rc", "theta_max")
+"""The parameters of :class:`LimitCycle` that :func:`pitch_sweep` can vary."""
 
 
 @dataclass(frozen=True)
@@ -99,18 +117,18 @@ class LimitCycle:
     reading: str = "published"
 
     def __post_init__(self) -> None:
-        _finite("lam", self.lam, "lam >= 0 (finite), m/rad", lambda v: v >= 0)
-        _finite("alpha", self.alpha, "alpha > 0 (finite), 1/m", lambda v: v > 0)
-        _finite("r0", self.r0, "r0 > 0 (finite), m", lambda v: v > 0)
-        _finite("rc", self.rc, "rc > 0 (finite), m", lambda v: v > 0)
-        _finite(
+        check_number("lam", self.lam, "m/rad", low=0.0)
+        check_positive("alpha", self.alpha, "1/m")
+        check_positive("r0", self.r0, "m")
+        check_positive("rc", self.rc, "m")
+        check_with(
             "theta_max",
             self.theta_max,
-            "0 < theta_max <= 2000 pi (finite), rad",
+            "0 < theta_max <= 2000 pi (finite)",
             lambda v: 0 < v <= 2000 * math.pi,
+            "rad",
         )
-        if self.reading not in READINGS:
-            raise ValueError(f"reading = {self.reading!r} is invalid; valid: one of {READINGS}")
+        check_choice("reading", self.reading, READINGS)
 
     def with_(self, **changes) -> LimitCycle:
         """A copy with some parameters changed."""
@@ -132,10 +150,9 @@ class LimitCycle:
         ValueError
             For a non-finite ``b`` or ``n < 2``.
         """
-        b = _finite("b", b, "finite b, m/rad", lambda v: True)
-        if int(n) < 2:
-            raise ValueError(f"n = {n!r} is invalid; valid range: n >= 2")
-        theta = np.linspace(0.0, self.theta_max, int(n))
+        b = check_number("b", b, "m/rad")
+        n = check_integer("n", n, low=2)
+        theta = np.linspace(0.0, self.theta_max, n)
         # The control term lives in a band of width ~1/alpha around rc, crossed in about
         # 1/(alpha |b|) radians: cap the step below that, or odeint can stride over it.
         hmax = min(1.0, 0.1 / (self.alpha * max(abs(b), 1e-6)))
@@ -213,16 +230,16 @@ def bisect_b(
     max_iter : int
         At most this many steps (>= 1).
     """
-    if rule not in RULES:
-        raise ValueError(f"rule = {rule!r} is invalid; valid: one of {RULES}")
-    b_low = _finite("b_low", b_low, "finite, b_low < b_high", lambda v: True)
-    b_high = _finite("b_high", b_high, f"finite, b_high > b_low = {b_low!r}", lambda v: v > b_low)
-    tol = _finite("tol", tol, "tol > 0 (finite)", lambda v: v > 0)
-    if int(max_iter) < 1:
-        raise ValueError(f"max_iter = {max_iter!r} is invalid; valid range: max_iter >= 1")
+    check_choice("rule", rule, RULES)
+    b_low = check_number("b_low", b_low, "m/rad")
+    b_high = check_with(
+        "b_high", b_high, f"b_high > b_low = {b_low!r} (finite)", lambda v: v > b_low, "m/rad"
+    )
+    tol = check_positive("tol", tol)
+    max_iter = check_integer("max_iter", max_iter, low=1)
     history = []
     converged = False
-    for _ in range(int(max_iter)):
+    for _ in range(max_iter):
         mid = 0.5 * (b_low + b_high)
         r_end = model.final_radius(mid)
         history.append((b_low, b_high, mid, r_end))
@@ -261,3 +278,236 @@ def implicit_derivative() -> dict[str, sp.Expr]:
         "eq25": eq25,
         "difference": sp.simplify(from_22 - eq25),
     }
+
+
+# --- what the chapter's figures and tables show ---------------------------------------------
+
+
+def corrected_pitch(model: LimitCycle, *, tol: float = 1e-9, **changes: float) -> Bisection:
+    """The corrected bisection on the inward reading of ``model`` with some parameters changed.
+
+    Parameters
+    ----------
+    model : LimitCycle
+        The base model; its ``reading`` is replaced by ``"inward"``.
+    tol : float
+        Bisection tolerance, m (on the final radius) and m/rad (on the bracket); > 0.
+    **changes
+        ``lam``, ``alpha``, ``r0``, ``rc``, ``theta_max`` to override (checked by
+        :class:`LimitCycle`).
+
+    Returns
+    -------
+    Bisection
+        From ``bisect_b(..., rule="corrected")`` over the bracket ``[0, 0.5]`` m/rad;
+        ``.pitch_m`` is ``2 pi b``, m.
+
+    Notes
+    -----
+    "The corrected model" of chapter "The paper's limit cycle" (``book/07_limit_cycle.md``).
+    """
+    return bisect_b(model.with_(reading="inward", **changes), rule="corrected", tol=tol)
+
+
+def pitch_sweep(
+    model: LimitCycle, name: str, values: Sequence[float], *, tol: float = 1e-9
+) -> np.ndarray:
+    """:func:`corrected_pitch` for each value of one parameter, m.
+
+    Parameters
+    ----------
+    model : LimitCycle
+        The base model (inward reading used).
+    name : {"lam", "alpha", "r0", "rc", "theta_max"}
+        The parameter that varies (:data:`SWEPT_PARAMETERS`).
+    values : sequence of float
+        Its values (in its units: m/rad, 1/m, m, m, rad).
+    tol : float
+        Bisection tolerance (> 0).
+
+    Returns
+    -------
+    numpy.ndarray, shape (len(values),)
+        The bisection's pitch ``2 pi b`` for each value, m.
+
+    Notes
+    -----
+    The sweeps of chapter "The paper's limit cycle" (``book/07_limit_cycle.md``), section
+    "Any pitch you like".
+    """
+    check_choice("name", name, SWEPT_PARAMETERS)
+    return np.array([corrected_pitch(model, tol=tol, **{name: v}).pitch_m for v in values])
+
+
+def plain_pitch(model: LimitCycle, **changes: float) -> float:
+    """The corrected bisection's answer without the control term, in closed form, m.
+
+    With :math:`\\lambda = 0` the inward reading is the plain spiral
+    :math:`r = r_0 - b\\theta`, which ends on :math:`r_c` after :math:`\\theta_{max}` for
+    :math:`b = (r_0 - r_c)/\\theta_{max}`: a pitch :math:`2\\pi(r_0 - r_c)/\\theta_{max}`.
+
+    Parameters
+    ----------
+    model : LimitCycle
+        The base model (its ``lam`` and ``reading`` do not matter).
+    **changes
+        ``r0``, ``rc``, ``theta_max`` (or any other parameter) to override.
+
+    Returns
+    -------
+    float
+        ``2 pi (r0 - rc) / theta_max``, m (negative if ``r0 < rc``).
+
+    Notes
+    -----
+    Chapter "The paper's limit cycle" (``book/07_limit_cycle.md``), the line "λ = 0".
+    """
+    m = model.with_(reading="inward", **changes)
+    return 2 * math.pi * (m.r0 - m.rc) / m.theta_max
+
+
+class FinalRadiusCurve(NamedTuple):
+    """Result of :func:`final_radius_curve`: the inward reading's end point against ``b``.
+
+    Attributes
+    ----------
+    b : numpy.ndarray
+        Pitch coefficients, m/rad.
+    final_radius_m : numpy.ndarray
+        :math:`r(\\theta_{max})` at each ``b``, m.
+    stall_radius_m : numpy.ndarray
+        :meth:`LimitCycle.stall_radius` at each ``b``, m (NaN where the spiral does not
+        stall, ``b > lambda``).
+    plain_radius_m : numpy.ndarray
+        The plain spiral's (:math:`\\lambda = 0`) end point :math:`r_0 - b\\theta_{max}`, m.
+    """
+
+    b: np.ndarray
+    final_radius_m: np.ndarray
+    stall_radius_m: np.ndarray
+    plain_radius_m: np.ndarray
+
+
+def final_radius_curve(model: LimitCycle, bs: Sequence[float]) -> FinalRadiusCurve:
+    """The final radius of the inward reading of ``model`` for each ``b``: one odeint per ``b``.
+
+    Parameters
+    ----------
+    model : LimitCycle
+        Supplies ``lam``, ``alpha``, ``r0``, ``rc``, ``theta_max`` (its reading is set to
+        inward).
+    bs : sequence of float
+        Pitch coefficients, m/rad (each finite).
+
+    Returns
+    -------
+    FinalRadiusCurve
+        The final radii, the stall radii and the plain spiral's end points.
+
+    Notes
+    -----
+    The curves of chapter "The paper's limit cycle" (``book/07_limit_cycle.md``), figure
+    "fig-lc-final-radius".
+    """
+    inward = model.with_(reading="inward")
+    bs = np.asarray(bs, dtype=float)
+    return FinalRadiusCurve(
+        bs,
+        np.array([inward.final_radius(b) for b in bs]),
+        np.array([inward.stall_radius(b) for b in bs]),
+        inward.r0 - bs * inward.theta_max,
+    )
+
+
+def bisection_table(result: Bisection, rows: int | None = None) -> Table:
+    """The bisection's steps as a table.
+
+    Parameters
+    ----------
+    result : Bisection
+        From :func:`bisect_b`.
+    rows : int, optional
+        Show only the first ``rows`` steps (>= 1; default: all).
+
+    Returns
+    -------
+    Table
+        One row per step ("step 1", ...): ``b_low``, ``b_high``, ``b_mid`` (m/rad) and the
+        final radius ``r(theta_max)`` at ``b_mid`` (m).
+
+    Notes
+    -----
+    Chapter "The paper's limit cycle" (``book/07_limit_cycle.md``), section "The bisection".
+    """
+    if rows is not None:
+        rows = check_integer("rows", rows, low=1)
+    history = np.array(result.history[:rows], dtype=float)
+    return Table(
+        "Bisection steps",
+        ("b_low (m/rad)", "b_high (m/rad)", "b_mid (m/rad)", "r(θ_max) (m)"),
+        tuple(f"step {k + 1}" for k in range(len(history))),
+        history,
+        (6, 6, 6, 4),
+    )
+
+
+BOUNDARY_TOL_M = 1e-6
+"""A final radius closer than this to :math:`r_c` (m) counts as on the disc's boundary."""
+
+
+@dataclass(frozen=True)
+class TrajectoryEnd:
+    """Where the spiral of one ``b`` ends: the numbers the classroom widget prints.
+
+    Attributes
+    ----------
+    b : float
+        Pitch coefficient, m/rad.
+    pitch_m : float
+        ``2 pi b``, m.
+    final_radius_m : float
+        :math:`r(\\theta_{max})`, m.
+    rc_m : float
+        The disc's radius, m.
+    where : {"inside", "outside", "boundary"}
+        The end point against the disc ``r <= rc``: ``"boundary"`` within
+        :data:`BOUNDARY_TOL_M` of ``rc``.
+    stall_radius_m : float
+        The stall radius (inward reading, ``lambda >= b``), m; NaN if the spiral does not
+        stall (always NaN as printed).
+    """
+
+    b: float
+    pitch_m: float
+    final_radius_m: float
+    rc_m: float
+    where: str
+    stall_radius_m: float
+
+
+def trajectory_end(model: LimitCycle, b: float) -> TrajectoryEnd:
+    """Where the spiral of ``b`` ends after ``theta_max`` and whether it stalls.
+
+    Parameters
+    ----------
+    model : LimitCycle
+        The model (either reading).
+    b : float
+        Pitch coefficient, m/rad (finite).
+
+    Returns
+    -------
+    TrajectoryEnd
+
+    Notes
+    -----
+    Printed under the widget of chapter "The paper's limit cycle"
+    (``book/07_limit_cycle.md``), section "For the classroom".
+    """
+    r_end = model.final_radius(b)
+    stall = model.stall_radius(b) if model.reading == "inward" else math.nan
+    if abs(r_end - model.rc) < BOUNDARY_TOL_M:
+        where = "boundary"
+    else:
+        where = "inside" if r_end < model.rc else "outside"
+    return TrajectoryEnd(float(b), 2 * math.pi * b, r_end, model.rc, where, stall)

@@ -22,6 +22,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .validation import check_choice, check_number, check_with
+
 __all__ = [
     "PITCH_M",
     "B_M",
@@ -81,22 +83,22 @@ PAPER_ROW_INDEX = {"head": 0, "body 1": 1, "body 101": 101, "body 201": 201, "ta
 
 
 def _times(t_s: ArrayLike) -> NDArray[np.float64]:
+    """``t_s`` as a float array, every element checked: ``t_s >= 0`` s, finite."""
     t = np.asarray(t_s, dtype=float)
-    bad = t[~(np.isfinite(t) & (t >= 0))]
-    if bad.size:
-        raise ValueError(
-            f"t_s = {float(bad.flat[0])!r} s is invalid; valid range: t_s >= 0 (finite)"
-        )
+    for value in t[~(np.isfinite(t) & (t >= 0))].flat[:1]:  # the first bad one raises
+        check_number("t_s", float(value), "s", low=0.0)
     return t
 
 
+def _is_index(k: float) -> bool:
+    return k >= 0 and k == round(k)
+
+
 def _indices(n: ArrayLike) -> NDArray[np.float64]:
+    """``n`` as a float array, every element checked: an integer >= 0 (0 = the head)."""
     k = np.asarray(n, dtype=float)
-    bad = k[~(np.isfinite(k) & (k >= 0) & (k == np.round(k)))]
-    if bad.size:
-        raise ValueError(
-            f"n = {float(bad.flat[0])!r} is invalid; valid range: integer n >= 0 (0 = head)"
-        )
+    for value in k[~(np.isfinite(k) & (k >= 0) & (k == np.round(k)))].flat[:1]:
+        check_with("n", float(value), "integer n >= 0 (0 = head)", _is_index)
     return k
 
 
@@ -220,8 +222,7 @@ def paper_speeds(
     handle, at any time); ``radial="kinematic"`` uses ``v_r = b*dtheta/dt``, the true
     radial speed on ``r = b*theta``.  ``r`` in m, ``dtheta_dt`` in rad/s; returns m/s.
     """
-    if radial not in ("eq14", "kinematic"):
-        raise ValueError(f"radial = {radial!r} is invalid; valid values: 'eq14', 'kinematic'")
+    check_choice("radial", radial, ("eq14", "kinematic"))
     w = np.asarray(dtheta_dt, dtype=float)
     v_r = -v_head / (2 * np.pi) if radial == "eq14" else b * w
     return np.hypot(v_r, np.asarray(r, dtype=float) * w)

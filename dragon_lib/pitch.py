@@ -50,12 +50,21 @@ continuous function of the pitch, minimised over the positions near its valley) 
 ``brentq``, and then checks the whole path again at the root: feasible just above it,
 the critical pair overlapping just below.
 
+**What the chapter draws** is computed here too, and only drawn by
+:mod:`dragon_lib.viz.pitch`: the dragon with the head at given radii
+(:func:`motion_at_radius`), the direct separation on a grid of radii
+(:func:`clearance_curve`, :func:`clearance_curves`), the closest pair at one moment
+(:func:`closest_pair`), the boundary-only pitch's envelope from the outside
+(:func:`envelope_from_outside`) and the frames of the critical passage
+(:func:`critical_passage`).
+
 Explained in chapter "The smallest pitch" (``book/06_min_pitch.md``).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -63,6 +72,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .chain import spiral_chain
+from .coiling import Motion, coil_in
 from .collision import (
     CORNERS,
     Boxes,
@@ -74,18 +84,34 @@ from .collision import (
     contact_features,
     min_separation,
 )
-from .contest import START_TURN, TURN_RADIUS_M
+from .contest import HEAD_SPEED_M_S, START_TURN, TURN_RADIUS_M
 from .dragon import CONTEST_DRAGON, Dragon
 from .kinematics import spiral_path_rates, spiral_velocities
 from .paths import Spiral
-from .validation import MAX_TURNS, check_positive, check_start_turn
+from .validation import (
+    MAX_TURNS,
+    check_integer,
+    check_number,
+    check_positive,
+    check_start_turn,
+    check_with,
+    invalid,
+)
 
 __all__ = [
+    "ClearanceCurves",
+    "CriticalPassage",
     "MinPitch",
     "PathClearance",
     "boundary_pitch",
     "clearance_along_path",
+    "clearance_curve",
+    "clearance_curves",
+    "closest_pair",
+    "critical_passage",
+    "envelope_from_outside",
     "min_pitch",
+    "motion_at_radius",
     "path_clearance",
     "rate_bounds",
 ]
@@ -101,16 +127,30 @@ _TOL_M = 1e-4  # steps are not halved further once they cannot beat the best by 
 
 
 def _check_path(pitch, turn_radius, start_turn) -> tuple[float, float, float]:
+    """A pitch, a disc radius and a start turn with the head starting outside the disc."""
     pitch = check_positive("pitch", pitch, "m")
     turn_radius = check_positive("turn_radius", turn_radius, "m")
     start_turn = check_start_turn(start_turn)
-    if turn_radius >= start_turn * pitch:
-        raise ValueError(
-            f"turn_radius = {turn_radius!r} m is invalid for pitch {pitch!r} m and start_turn "
-            f"{start_turn!r}; valid range: 0 < turn_radius < start_turn * pitch = "
-            f"{start_turn * pitch:.6g} m (the head must start outside the U-turn disc)"
-        )
+    start_m = start_turn * pitch
+    check_with(
+        "turn_radius",
+        turn_radius,
+        f"0 < turn_radius < start_turn * pitch = {start_m:.6g} m (pitch {pitch!r} m, "
+        f"start_turn {start_turn!r}: the head must start outside the U-turn disc)",
+        lambda r: r < start_m,
+        "m",
+    )
     return pitch, turn_radius, start_turn
+
+
+def _check_radii(head_radius_m) -> np.ndarray:
+    """``head_radius_m`` as a 1-d float array of finite radii > 0, m; else a ValueError."""
+    r = np.atleast_1d(np.asarray(head_radius_m, dtype=float))
+    if r.ndim != 1:
+        raise invalid("head_radius_m", head_radius_m, "a radius or a 1-d array of radii", "m")
+    for one in r:
+        check_positive("head_radius_m", one, "m")
+    return r
 
 
 # --------------------------------------------------------------- the chain behind a handle
@@ -536,16 +576,33 @@ def _path_result(spiral, turn_radius, dragon, theta_head, pair, value, lower, ev
 def rate_bounds(
     pitch: float, head_radius_m: float, bench: int, *, dragon: Dragon = CONTEST_DRAGON
 ) -> tuple[float, float]:
-    """The two bounds on how fast the clearance of the head bench and ``bench`` can change,
-    per metre of the head's path, with the head at ``head_radius_m``: the one the scans use
-    (the relative velocity field at the corners) and the cruder sum of the two benches'
-    fastest corner speeds. For chapter "The smallest pitch"."""
+    """The two bounds on how fast the clearance of the head bench and ``bench`` can change.
+
+    Parameters
+    ----------
+    pitch : float
+        Spiral pitch, m.
+    head_radius_m : float
+        The head's front handle's distance from the centre, m.
+    bench : int
+        The other bench (2 <= bench < ``dragon.n_benches``: not the head's neighbour).
+    dragon : Dragon
+        The dragon.
+
+    Returns
+    -------
+    tight, crude : float
+        Per metre of the head's path, m/m: the bound the scans use (the relative velocity
+        field at the corners, the chapter's equation eq-q3-rate) and the cruder sum of the
+        two benches' fastest corner speeds.
+
+    Notes
+    -----
+    Quoted in chapter "The smallest pitch" (``book/06_min_pitch.md``).
+    """
     spiral = Spiral(check_positive("pitch", pitch, "m"))
     r = check_positive("head_radius_m", head_radius_m, "m")
-    if not (isinstance(bench, (int, np.integer)) and 2 <= bench < dragon.n_benches):
-        raise ValueError(
-            f"bench = {bench!r} is invalid; valid range: 2 <= bench < {dragon.n_benches}"
-        )
+    bench = check_integer("bench", bench, low=2, high=dragon.n_benches - 1)
     st = _benches(spiral, None, dragon.spacings_m[: bench + 1], dragon, theta=[r / spiral.b])
     k, m = np.array([0]), np.array([bench])
     tight = float(_pair_values(st, k, m)[1][0])
@@ -563,16 +620,285 @@ def clearance_along_path(
     """Smallest separation over all non-adjacent pairs with the head at each radius.
 
     A direct evaluation (every bench, a broad phase of ``margin_m``), for figures and
-    checks. Returns ``(value, i, j)`` as :func:`dragon_lib.collision.min_separation`.
+    checks.
+
+    Parameters
+    ----------
+    pitch : float
+        Spiral pitch, m.
+    head_radius_m : float or numpy.ndarray, shape (n,)
+        The head's front handle's distances from the centre, m (finite, > 0).
+    dragon : Dragon
+        The dragon.
+    margin_m : float
+        Broad phase: pairs provably further apart than this are not examined, m.
+
+    Returns
+    -------
+    value, i, j : numpy.ndarray, shape (n,)
+        As :func:`dragon_lib.collision.min_separation`: the smallest separation, capped at
+        ``margin_m``, m, and the pair attaining it (``-1`` where none comes that close).
+
+    Notes
+    -----
+    The curves of chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
     spiral = Spiral(check_positive("pitch", pitch, "m"))
-    r = np.atleast_1d(np.asarray(head_radius_m, dtype=float))
-    if r.ndim != 1 or not np.all(np.isfinite(r) & (r > 0)):
-        raise ValueError(
-            f"head_radius_m = {head_radius_m!r} is invalid; valid: finite radii > 0, m"
-        )
+    r = _check_radii(head_radius_m)
     _, xy = spiral_chain(r / spiral.b, spiral.b, dragon.spacings_m)
     return min_separation(bench_boxes(xy, dragon), margin_m)
+
+
+def closest_pair(
+    pitch: float,
+    head_radius_m: float,
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    margin_m: float = 0.3,
+) -> tuple[float, tuple[int, int] | tuple[()]]:
+    """The closest non-adjacent pair of benches with the head at one radius, and its separation.
+
+    Parameters
+    ----------
+    pitch : float
+        Spiral pitch, m.
+    head_radius_m : float
+        The head's front handle's distance from the centre, m.
+    dragon : Dragon
+        The dragon.
+    margin_m : float
+        Pairs further apart than this are not examined, m.
+
+    Returns
+    -------
+    value_m : float
+        The smallest separation (:func:`clearance_along_path`), capped at ``margin_m``, m.
+    benches : (int, int) or ()
+        The pair attaining it (0 is the head bench); ``()`` when no pair comes within
+        ``margin_m``.
+
+    Notes
+    -----
+    The state behind the sliders of chapter "The smallest pitch" (``book/06_min_pitch.md``).
+    """
+    head_radius_m = check_positive("head_radius_m", head_radius_m, "m")
+    margin_m = check_positive("margin_m", margin_m, "m")
+    value, i, j = clearance_along_path(pitch, [head_radius_m], dragon=dragon, margin_m=margin_m)
+    return float(value[0]), ((int(i[0]), int(j[0])) if i[0] >= 0 else ())
+
+
+def clearance_curve(
+    pitch: float,
+    inner_m: float,
+    outer_m: float,
+    *,
+    n: int = 150,
+    dragon: Dragon = CONTEST_DRAGON,
+    margin_m: float = 0.2,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`clearance_along_path` on ``n`` evenly spaced radii, ``inner_m`` to ``outer_m``.
+
+    Parameters
+    ----------
+    pitch : float
+        Spiral pitch, m.
+    inner_m, outer_m : float
+        The first and last head radius, m (``0 < inner_m < outer_m``).
+    n : int
+        Number of radii (>= 2).
+    dragon : Dragon
+        The dragon.
+    margin_m : float
+        Separations are capped at this, m.
+
+    Returns
+    -------
+    radius_m, value_m : numpy.ndarray, shape (n,)
+        The head radii, m, and the smallest separation of any two non-adjacent benches
+        with the head at each, m.
+
+    Notes
+    -----
+    The curves of chapter "The smallest pitch" (``book/06_min_pitch.md``): about 2.5 ms per
+    radius.
+    """
+    inner_m = check_positive("inner_m", inner_m, "m")
+    outer_m = check_number("outer_m", outer_m, "m", low=inner_m, low_open=True)
+    n = check_integer("n", n, low=2)
+    margin_m = check_positive("margin_m", margin_m, "m")
+    r = np.linspace(inner_m, outer_m, n)
+    return r, clearance_along_path(pitch, r, dragon=dragon, margin_m=margin_m)[0]
+
+
+def motion_at_radius(
+    pitch: float,
+    head_radius_m: float | Sequence[float],
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    start_turn: float = START_TURN,
+) -> Motion:
+    """The coil-in motion at the moments the head's front handle is at given radii.
+
+    Parameters
+    ----------
+    pitch : float
+        Spiral pitch, m.
+    head_radius_m : float or sequence of float
+        Distances of the head's front handle from the centre, m (at most
+        ``start_turn * pitch``, where the head starts).
+    dragon : Dragon
+        The dragon.
+    start_turn : float
+        The head starts on this turn, at 1 m/s (as in :func:`dragon_lib.coil_in`).
+
+    Returns
+    -------
+    Motion
+        :func:`dragon_lib.coil_in` at the times ``t = s(2 pi start_turn) - s(r / b)``,
+        s: the arc length from the start to each radius, covered at 1 m/s.
+
+    Notes
+    -----
+    The states drawn in chapter "The smallest pitch" (``book/06_min_pitch.md``).
+    """
+    spiral = Spiral(check_positive("pitch", pitch, "m"))
+    start_turn = check_start_turn(start_turn)
+    r = _check_radii(head_radius_m)
+    start = spiral.arc_length(2 * np.pi * start_turn)
+    t = start - spiral.arc_length(r / spiral.b)
+    return coil_in(t, pitch, dragon=dragon, head_speed=HEAD_SPEED_M_S, start_turn=start_turn)
+
+
+class ClearanceCurves(NamedTuple):
+    """The smallest separation against the head's radius, for several pitches.
+
+    ``path_r_m[k]``, ``path_value_m[k]``: the whole inward path of ``pitches[k]``, from
+    the start to the disc, m; ``zoom_r_m`` (shared) and ``zoom_value_m[k]``: a finer
+    grid on the last ``zoom_m`` metres of radius, m. Values are capped at ``margin_m``.
+    """
+
+    pitches: np.ndarray
+    turn_radius_m: float
+    margin_m: float
+    path_r_m: list[np.ndarray]
+    path_value_m: list[np.ndarray]
+    zoom_r_m: np.ndarray
+    zoom_value_m: np.ndarray  # (n_pitches, n_zoom)
+
+    def zoom_lowest(self, k: int) -> tuple[float, float]:
+        """The head radius, m, and the value, m, of the lowest zoom sample of ``pitches[k]``."""
+        v = self.zoom_value_m[k]
+        lowest = int(np.argmin(v))
+        return float(self.zoom_r_m[lowest]), float(v[lowest])
+
+
+def clearance_curves(
+    pitches: Sequence[float],
+    *,
+    turn_radius: float = TURN_RADIUS_M,
+    start_turn: float = START_TURN,
+    n_path: int = 150,
+    zoom_m: float = 1.0,
+    n_zoom: int = 200,
+    margin_m: float = 0.2,
+    dragon: Dragon = CONTEST_DRAGON,
+) -> ClearanceCurves:
+    """:func:`clearance_along_path` for each pitch, whole path and zoom.
+
+    Parameters
+    ----------
+    pitches : sequence of float
+        Spiral pitches, m.
+    turn_radius : float
+        Radius of the U-turn disc, m: every curve ends there.
+    start_turn : float
+        The head starts at radius ``start_turn * pitch``, m (outside the disc).
+    n_path, n_zoom : int
+        Radii on the whole path and on the zoom (>= 2 each).
+    zoom_m : float
+        The zoom covers head radii from ``turn_radius`` to ``turn_radius + zoom_m``, m.
+    margin_m : float
+        Separations are capped at this, m.
+    dragon : Dragon
+        The dragon.
+
+    Returns
+    -------
+    ClearanceCurves
+        About 2.5 ms per radius and pitch.
+
+    Notes
+    -----
+    The curves of the first figure of chapter "The smallest pitch" (``book/06_min_pitch.md``).
+    """
+    turn_radius = check_positive("turn_radius", turn_radius, "m")
+    start_turn = check_start_turn(start_turn)
+    pitches = np.atleast_1d(np.asarray(pitches, dtype=float))
+    for p in pitches:
+        _check_path(p, turn_radius, start_turn)
+    n_path = check_integer("n_path", n_path, low=2)
+    n_zoom = check_integer("n_zoom", n_zoom, low=2)
+    zoom_m = check_positive("zoom_m", zoom_m, "m")
+    margin_m = check_positive("margin_m", margin_m, "m")
+    zoom_r = np.linspace(turn_radius, turn_radius + zoom_m, n_zoom)
+    path_r, path_v, zoom_v = [], [], []
+    for p in pitches:
+        r = np.linspace(turn_radius, start_turn * p, n_path)
+        path_r.append(r)
+        path_v.append(clearance_along_path(p, r, dragon=dragon, margin_m=margin_m)[0])
+        zoom_v.append(clearance_along_path(p, zoom_r, dragon=dragon, margin_m=margin_m)[0])
+    return ClearanceCurves(
+        pitches, float(turn_radius), float(margin_m), path_r, path_v, zoom_r, np.array(zoom_v)
+    )
+
+
+def envelope_from_outside(
+    diameters_m: Sequence[float], boundary_pitches_m: Sequence[float]
+) -> tuple[np.ndarray, np.ndarray]:
+    """The running maximum of the boundary-only pitch, taken from the outside in.
+
+    If the separation with the head at radius ``r`` grows with the pitch (it does for the
+    contest's dragon), a pitch is feasible for the disc of radius ``R`` exactly when it
+    exceeds ``q(r)`` (:func:`boundary_pitch` at ``r``) for every radius ``r >= R`` the
+    head passes; so the smallest pitch is ``max_{r >= R} q(r)``.
+
+    Parameters
+    ----------
+    diameters_m : sequence of float
+        Increasing diameters ``2 r``, m.
+    boundary_pitches_m : sequence of float
+        ``q`` at each, m.
+
+    Returns
+    -------
+    envelope_m, where_m : numpy.ndarray
+        ``max`` of ``q`` over this and every larger diameter, m, and the diameter
+        attaining it, m (on the grid: a lower bound of the smallest pitch).
+
+    Notes
+    -----
+    The staircase of chapter "The smallest pitch" (``book/06_min_pitch.md``), section "How
+    the answer depends on the disc".
+    """
+    d = np.asarray(diameters_m, float)
+    q = np.asarray(boundary_pitches_m, float)
+    if d.ndim != 1 or np.any(np.diff(d) <= 0):
+        raise invalid("diameters_m", diameters_m, "a 1-d sequence of diameters that increase", "m")
+    if q.shape != d.shape:
+        raise invalid(
+            "boundary_pitches_m",
+            boundary_pitches_m,
+            f"one pitch per diameter ({d.size} values, as many as diameters_m)",
+            "m",
+        )
+    envelope = np.maximum.accumulate(q[::-1])[::-1]
+    where = np.empty_like(d)
+    best = len(d) - 1
+    for k in range(len(d) - 1, -1, -1):
+        if q[k] >= q[best]:
+            best = k
+        where[k] = d[best]
+    return envelope, where
 
 
 # ------------------------------------------------------------------------ the smallest pitch
@@ -629,21 +955,23 @@ def _bench_namer(c: PathClearance):
 
 
 def _bracket(
-    f, lo: float, step: float, hi_max: float, what: str, feasible_at_lo: str | None = None
+    f, lo: float, step: float, hi_max: float, what: str, feasible_at_lo: ValueError | None = None
 ):
     """First pair of grid pitches ``lo, lo + step, ...`` with ``f`` <= 0 then > 0.
 
-    ``feasible_at_lo``: the error message if ``f(lo) > 0`` (default: about ``pitch_range``).
+    ``feasible_at_lo``: the error raised if ``f(lo) > 0`` (default: about ``pitch_range``).
     """
     scanned = []
     p = lo
     v = f(p)
     scanned.append((p, v))
     if v > 0:
-        raise ValueError(
-            feasible_at_lo
-            or f"pitch_range starts at {lo!r} m, where {what} is already feasible; valid: a "
-            "range whose lower end is infeasible (pass a smaller pitch_range[0])"
+        raise feasible_at_lo or invalid(
+            "pitch_range",
+            (lo, hi_max),
+            f"a range whose lower end is infeasible (at {lo!r} m {what} is already feasible: "
+            "pass a smaller pitch_range[0])",
+            "m",
         )
     while True:
         q = min(p + step, hi_max)
@@ -652,9 +980,12 @@ def _bracket(
         if w > 0:
             return p, q, v, w, scanned
         if q >= hi_max:
-            raise ValueError(
-                f"pitch_range ends at {hi_max!r} m, where {what} is still infeasible; valid: "
-                "a range whose upper end is feasible (pass a larger pitch_range[1])"
+            raise invalid(
+                "pitch_range",
+                (lo, hi_max),
+                f"a range whose upper end is feasible (at {hi_max!r} m {what} is still "
+                "infeasible: pass a larger pitch_range[1])",
+                "m",
             )
         p, v = q, w
 
@@ -663,11 +994,10 @@ def _pitch_range(pitch_range, dragon, turn_radius, start_turn):
     if pitch_range is None:
         lo = max(dragon.width_m, 1.001 * turn_radius / start_turn)
         return lo, max(4 * lo, 2.0)
-    lo, hi = (float(x) for x in pitch_range)
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise ValueError(
-            f"pitch_range = {pitch_range!r} is invalid; valid: (lo, hi) with 0 < lo < hi, m"
-        )
+    if np.ndim(pitch_range) != 1 or len(pitch_range) != 2:
+        raise invalid("pitch_range", pitch_range, "(lo, hi) with 0 < lo < hi (finite)", "m")
+    lo = check_positive("pitch_range[0]", pitch_range[0], "m")
+    hi = check_number("pitch_range[1]", pitch_range[1], "m", low=lo, low_open=True)
     return lo, hi
 
 
@@ -726,12 +1056,14 @@ def min_pitch(
 
     no_collision = None
     if pitch_range is None:  # lo is the smallest pitch whose start turn lies outside the disc
-        no_collision = (
-            f"turn_radius = {turn_radius!r} m is invalid with start_turn = {start_turn!r}: "
-            f"already at {lo:.6g} m, the smallest pitch whose start lies outside the disc "
-            "(or the bench width), no benches collide on the way in, so no collision limits "
-            "the pitch; valid: a turn_radius small enough that the tightest admissible "
-            "spiral collides, or a larger start_turn"
+        no_collision = invalid(
+            "turn_radius",
+            turn_radius,
+            "a turn_radius small enough that the tightest admissible spiral collides, or a "
+            f"larger start_turn (with start_turn = {start_turn!r}, already at {lo:.6g} m, the "
+            "smallest pitch whose start lies outside the disc (or the bench width), no "
+            "benches collide on the way in, so no collision limits the pitch)",
+            "m",
         )
     a, b, _, _, scanned = _bracket(sign_value, lo, scan_step_m, hi, "the path", no_collision)
     # Root: on the critical valley at b alone (cheap), then the whole path is checked at
@@ -808,3 +1140,108 @@ def boundary_pitch(
     a, b, *_ = _bracket(value, lo, scan_step_m, hi, "the moment at the boundary")
     p = brentq(value, a, b, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=200)
     return float(p if value(p) > 0 else np.nextafter(p, np.inf))
+
+
+# ----------------------------------------------------- the critical passage, frame by frame
+
+
+class CriticalPassage(NamedTuple):
+    """The head coiling in past the critical contact at the smallest pitch, frame by frame.
+
+    Attributes
+    ----------
+    pitch_m, turn_radius_m : float
+        The smallest pitch and the U-turn disc's radius, m.
+    from_radius_m : float
+        The head's radius in the first frame, m.
+    radii_m : numpy.ndarray, shape (n,)
+        The head's radius in each frame, decreasing to ``turn_radius_m``, m; one frame is
+        the critical moment.
+    value_m : numpy.ndarray, shape (n,)
+        The smallest separation of any two non-adjacent benches in each frame, capped at
+        0.3 m, m.
+    benches : numpy.ndarray of int, shape (n, 2)
+        The pair attaining it (``(-1, -1)`` where no pair comes within 0.3 m).
+    critical_frame : int
+        The frame of the critical contact.
+    contact_point : numpy.ndarray, shape (2,)
+        The contact corner at the critical moment, m.
+    motion : Motion
+        The dragon in each frame (:func:`motion_at_radius`).
+    curve_r_m, curve_value_m : numpy.ndarray
+        The clearance curve from the disc out to ``from_radius_m`` (:func:`clearance_curve`),
+        m.
+    """
+
+    pitch_m: float
+    turn_radius_m: float
+    from_radius_m: float
+    radii_m: np.ndarray
+    value_m: np.ndarray
+    benches: np.ndarray
+    critical_frame: int
+    contact_point: np.ndarray
+    motion: Motion
+    curve_r_m: np.ndarray
+    curve_value_m: np.ndarray
+
+
+def critical_passage(
+    answer: MinPitch,
+    *,
+    from_radius_m: float | None = None,
+    frames: int = 20,
+    n_curve: int = 200,
+    dragon: Dragon = CONTEST_DRAGON,
+    start_turn: float = START_TURN,
+) -> CriticalPassage:
+    """The frames of the head's passage past the critical contact, at the smallest pitch.
+
+    Parameters
+    ----------
+    answer : MinPitch
+        From :func:`min_pitch`.
+    from_radius_m : float, optional
+        The head's radius in the first frame, m (default: 0.7 m outside the disc; more
+        than ``answer.turn_radius_m``). The last frame has the head at the disc's boundary.
+    frames : int
+        Number of frames (>= 2): ``frames - 1`` evenly spaced radii, and the critical one.
+    n_curve : int
+        Radii of the clearance curve (>= 2).
+    dragon, start_turn
+        As passed to :func:`min_pitch`.
+
+    Returns
+    -------
+    CriticalPassage
+        The frames' radii, separations, closest pairs and states, and the curve.
+
+    Notes
+    -----
+    The animation of chapter "The smallest pitch" (``book/06_min_pitch.md``).
+    """
+    p, big_r = answer.pitch_m, answer.turn_radius_m
+    r0 = (
+        big_r + 0.7
+        if from_radius_m is None
+        else check_number("from_radius_m", from_radius_m, "m", low=big_r, low_open=True)
+    )
+    frames = check_integer("frames", frames, low=2)
+    r_crit = answer.critical.head_radius_m
+    radii = np.sort(np.r_[np.linspace(r0, big_r, frames - 1), r_crit])[::-1]
+    value, i, j = clearance_along_path(p, radii, dragon=dragon, margin_m=0.3)
+    motion = motion_at_radius(p, radii, dragon=dragon, start_turn=start_turn)
+    curve_r, curve_value = clearance_curve(p, big_r, r0, n=n_curve, dragon=dragon)
+    return CriticalPassage(
+        pitch_m=p,
+        turn_radius_m=big_r,
+        from_radius_m=float(r0),
+        radii_m=radii,
+        value_m=value,
+        benches=np.stack([i, j], axis=1),
+        critical_frame=int(np.argmin(np.abs(radii - r_crit))),
+        contact_point=answer.critical.contact_point,
+        motion=motion,
+        curve_r_m=curve_r,
+        curve_value_m=curve_value,
+    )

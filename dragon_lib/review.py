@@ -12,15 +12,20 @@ Explained in chapter "Coiling in" (``book/04_coiling_in.md``).
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from . import paper
-from .coiling import coil_in
+from .coiling import Motion, coil_in
 from .stopping import collision_stop
 from .tables import Table
+from .validation import check_choice
 
 __all__ = [
     "PAPER_HANDLES",
+    "PaperPoints",
+    "paper_points",
     "paper_readings_table",
     "paper_table1",
     "paper_table2",
@@ -30,6 +35,76 @@ __all__ = [
 
 PAPER_HANDLES = {"head": 0, "body 1": 1, "body 101": 101, "body 201": 201, "tail": 223}
 """Handle index of each row the paper prints (its "tail": the tail's rear handle)."""
+
+
+class PaperPoints(NamedTuple):
+    """The paper's printed positions at one moment beside the reading and the computed ones.
+
+    Attributes
+    ----------
+    t_s : float
+        The moment, s (one of ``paper.PAPER_TIMES_S``).
+    names : tuple of str
+        The rows of the paper's "Table 2": head, body 101, body 201, tail.
+    printed : numpy.ndarray, shape (len(names), 2)
+        The positions the paper prints, m.
+    reconstructed : numpy.ndarray, shape (len(names), 2)
+        Where the reading that fits the printed tables puts them, m
+        (:func:`dragon_lib.paper.reconstructed_positions`, the paper's "tail" as body 221).
+    computed : numpy.ndarray, shape (len(names), 2)
+        Where ``dragon_lib.coil_in`` puts the same handles, m (the paper's "tail": the
+        tail's rear handle, see :data:`PAPER_HANDLES`).
+    motion : Motion
+        The computed dragon at ``t_s`` (one moment).
+    start_radius_m : float
+        Radius of the circle the head starts on, m (``paper.R0_M``, 8.8 m).
+    """
+
+    t_s: float
+    names: tuple[str, ...]
+    printed: np.ndarray
+    reconstructed: np.ndarray
+    computed: np.ndarray
+    motion: Motion
+    start_radius_m: float
+
+
+def paper_points(t_s: float = 300.0) -> PaperPoints:
+    """The paper's printed positions at ``t_s``, the reading's and the computed ones, m.
+
+    Parameters
+    ----------
+    t_s : float
+        One of the moments the paper prints, s: 0, 120, 240 or 300.
+
+    Returns
+    -------
+    PaperPoints
+        ``names``, ``printed``, ``reconstructed`` and ``computed`` positions (m) of the
+        rows of the paper's "Table 2", the computed ``motion`` and the start radius.
+
+    Raises
+    ------
+    ValueError
+        If ``t_s`` is not one of ``paper.PAPER_TIMES_S``.
+
+    Notes
+    -----
+    Drawn in chapter "Coiling in" (``book/04_coiling_in.md``), figure ``fig-q1-paper-300``.
+    """
+    times = list(paper.PAPER_TIMES_S)
+    t_s = check_choice("t_s", t_s, times)
+    k = times.index(t_s)
+    names = tuple(paper.PAPER_TABLE2_POSITIONS)
+    motion = coil_in([t_s])
+    printed = np.array([paper.PAPER_TABLE2_POSITIONS[n][k] for n in names])
+    reconstructed = np.array(
+        [paper.reconstructed_positions(t_s, paper.PAPER_ROW_INDEX[n]) for n in names]
+    )
+    computed = motion.xy[0, [PAPER_HANDLES[n] for n in names]]
+    return PaperPoints(
+        float(t_s), names, printed, reconstructed, computed, motion, float(paper.R0_M)
+    )
 
 
 def _columns(times) -> tuple[str, ...]:
@@ -136,6 +211,8 @@ def paper_readings_table(t_s: float = 300.0, name: str = "head") -> Table:
     no real solution (eq (4) once ``s > b theta0^2 / 4``) shows empty cells.
     """
     times = list(paper.PAPER_TIMES_S)
+    t_s = check_choice("t_s", t_s, times)
+    name = check_choice("name", name, tuple(paper.PAPER_TABLE2_POSITIONS))
     printed = np.array(paper.PAPER_TABLE2_POSITIONS[name][times.index(t_s)])
     rows = _readings(t_s, name)
     rows = {

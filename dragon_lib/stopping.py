@@ -15,13 +15,20 @@ benches are apart and zero at the first contact, so the answer is the first root
    that can be involved are recomputed (the chain up to the last of them), so each
    evaluation is cheap.
 
+Around the answer: :func:`stops_by_pitch` runs it for many pitches (and
+:func:`stop_summary` sorts the results into their three kinds), :func:`motion_near` replays
+the coil-in of a stop at other moments, and :func:`pair_clearance` follows the clearance of
+the two benches that touch.
+
 Explained in chapter "When coiling in must stop" (``book/05_collision.md``).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import brentq
@@ -41,8 +48,21 @@ from .collision import (
 )
 from .contest import HEAD_SPEED_M_S, PITCH_M, START_TURN
 from .dragon import CONTEST_DRAGON, Dragon
+from .validation import check_number, check_positive, check_with, invalid
 
-__all__ = ["CollisionStop", "collision_stop", "separation_curve"]
+__all__ = [
+    "CollisionStop",
+    "StopSummary",
+    "check_contact",
+    "collision_stop",
+    "contact_offsets",
+    "motion_near",
+    "pair_clearance",
+    "pair_clearance_text",
+    "separation_curve",
+    "stop_summary",
+    "stops_by_pitch",
+]
 
 _MARGIN_M = 0.05  # broad phase of the scan (must exceed _DIP_M): farther pairs are left out
 _CHUNK = 64  # moments per chunk of the coarse scan
@@ -164,18 +184,15 @@ def collision_stop(
         For invalid parameters (see :func:`dragon_lib.coil_in`), a non-positive or
         non-finite ``scan_step_s``, or benches already overlapping at ``t_start``.
     """
-    if not (
-        isinstance(scan_step_s, (int, float)) and math.isfinite(scan_step_s) and scan_step_s > 0
-    ):
-        raise ValueError(
-            f"scan_step_s = {scan_step_s!r} s is invalid; valid range: scan_step_s > 0 (finite)"
-        )
+    scan_step_s = check_positive("scan_step_s", scan_step_s, "s")
     t_end = centre_time(pitch, head_speed, start_turn)
-    if not (math.isfinite(t_start) and t_start < t_end):
-        raise ValueError(
-            f"t_start = {t_start!r} s is invalid; valid range: t_start < {t_end:.6g} s "
-            "(finite), before the head reaches the spiral's centre"
-        )
+    check_with(  # t_start itself is kept, as passed, for the message below
+        "t_start",
+        t_start,
+        f"t_start < {t_end:.6g} s (finite), before the head reaches the spiral's centre",
+        lambda t: t < t_end,
+        "s",
+    )
     args = (pitch, dragon, head_speed, start_turn)
     grid = np.append(np.arange(t_start, t_end, scan_step_s), t_end)
     previous = None
@@ -184,9 +201,11 @@ def collision_stop(
         boxes = bench_boxes(_motion(times, *args).xy, dragon)
         g, _, _ = min_separation(boxes, _MARGIN_M)
         if g[0] <= 0 and previous is None:
-            raise ValueError(
-                f"t_start = {t_start!r} s is invalid: benches already overlap then "
-                f"(separation {g[0]:.3g} m); valid: a moment with every bench clear"
+            raise invalid(
+                "t_start",
+                t_start,
+                f"a moment with every bench clear (benches overlap then: separation {g[0]:.3g} m)",
+                "s",
             )
         previous = True
         hit = np.flatnonzero(g <= 0)
@@ -337,3 +356,225 @@ def _result(t: float, args, collides: bool, pairs=None) -> CollisionStop:
         float(clearance(corners[i], corners[j])),
         motion,
     )
+
+
+# --- around the answer ----------------------------------------------------------------------
+
+
+def check_contact(stop: CollisionStop) -> CollisionStop:
+    """``stop`` if it is a contact (``stop.collides``); else a ValueError in the one form.
+
+    Figures of the moments before a contact need one (``dragon_lib.viz.stopping``).
+    """
+    if not stop.collides:
+        raise invalid(
+            "stop.collides", stop.collides, "stop.collides True (a CollisionStop with a contact)"
+        )
+    return stop
+
+
+def motion_near(
+    stop: CollisionStop,
+    times_s,
+    *,
+    head_speed: float = HEAD_SPEED_M_S,
+    start_turn: float = START_TURN,
+) -> Motion:
+    """The coil-in of ``stop``'s spiral and dragon at other moments.
+
+    Parameters
+    ----------
+    stop : CollisionStop
+        Supplies the pitch (``stop.motion.spiral.pitch_m``) and the dragon.
+    times_s : array_like, shape (n,)
+        Moments, s.
+    head_speed, start_turn
+        As passed to :func:`collision_stop` (a ``CollisionStop`` does not keep them).
+
+    Returns
+    -------
+    Motion
+        :func:`dragon_lib.coil_in` at ``times_s``. Used for the animation and the slider of
+        chapter "When coiling in must stop" (``book/05_collision.md``).
+    """
+    return _motion(
+        np.asarray(times_s, float),
+        stop.motion.spiral.pitch_m,
+        stop.motion.dragon,
+        head_speed,
+        start_turn,
+    )
+
+
+def contact_offsets(before_s: float, after_s: float, step_s: float) -> np.ndarray:
+    """Moments relative to a contact, s: ``-before_s`` to ``after_s`` by ``step_s``, 0 among them.
+
+    Parameters
+    ----------
+    before_s, after_s : float
+        How far before and after the contact, s (>= 0; rounded to whole steps).
+    step_s : float
+        The step, s (> 0).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        ``step_s * k`` for ``k`` from ``-round(before_s / step_s)`` to
+        ``round(after_s / step_s)``, the one for ``k = 0`` exactly 0. The moments of the
+        contact slider in chapter "When coiling in must stop" (``book/05_collision.md``).
+    """
+    before_s = check_number("before_s", before_s, "s", low=0.0)
+    after_s = check_number("after_s", after_s, "s", low=0.0)
+    step_s = check_positive("step_s", step_s, "s")
+    n_before, n_after = round(before_s / step_s), round(after_s / step_s)
+    offsets = step_s * np.arange(-n_before, n_after + 1)
+    offsets[n_before] = 0.0
+    return offsets
+
+
+def pair_clearance(xy: np.ndarray, stop: CollisionStop) -> float:
+    """Signed clearance of the two benches of ``stop.benches`` for handle positions ``xy``, m.
+
+    Parameters
+    ----------
+    xy : numpy.ndarray, shape (n_handles, 2)
+        Handle positions, m (of ``stop.motion.dragon``).
+    stop : CollisionStop
+        Supplies the pair and the dragon.
+
+    Returns
+    -------
+    float
+        :func:`dragon_lib.collision.clearance` of the pair: positive apart, zero touching,
+        negative overlapping. Followed through the contact in chapter "When coiling in
+        must stop" (``book/05_collision.md``).
+    """
+    i, j = check_contact(stop).benches
+    corners = bench_outlines(xy, stop.motion.dragon)
+    return float(clearance(corners[i], corners[j]))
+
+
+def pair_clearance_text(xy: np.ndarray, stop: CollisionStop, t_s: float) -> str:
+    """One line: the clearance of ``stop.benches`` for handle positions ``xy`` at ``t_s``.
+
+    Parameters
+    ----------
+    xy : numpy.ndarray, shape (n_handles, 2)
+        Handle positions, m.
+    stop : CollisionStop
+        Supplies the pair and the dragon.
+    t_s : float
+        The moment, s (printed, with its offset from ``stop.t``).
+
+    Returns
+    -------
+    str
+        The moment, the pair and :func:`pair_clearance` in m, with "apart", "touching"
+        (within 1e-9 m) or "OVERLAPPING". Printed under the contact slider of chapter
+        "When coiling in must stop" (``book/05_collision.md``).
+    """
+    i, j = stop.benches
+    c = pair_clearance(xy, stop)
+    name = stop.motion.dragon.bench_name
+    state = "apart" if c > 1e-9 else ("touching" if c > -1e-9 else "OVERLAPPING")
+    return (
+        f"t = {t_s:.6f} s (t - t* = {t_s - stop.t:+.3f} s): clearance of {name(i)} and "
+        f"{name(j)} = {c:+.6f} m ({state})"
+    )
+
+
+def stops_by_pitch(
+    pitches: Sequence[float],
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    head_speed: float = HEAD_SPEED_M_S,
+    start_turn: float = START_TURN,
+    scan_step_s: float = 0.25,
+) -> list[CollisionStop | None]:
+    """:func:`collision_stop` for each pitch, ``None`` where the benches overlap at 0 s.
+
+    Parameters
+    ----------
+    pitches : sequence of float
+        Spiral pitches, m.
+    dragon, head_speed, start_turn
+        As in :func:`collision_stop`.
+    scan_step_s : float
+        Step of the coarse scan, s. A contact that begins and ends within one step can
+        be missed: at some pitches between 0.40 and 0.65 m a first contact lasts under
+        a second (0.425 m: about 0.4 s), so 1 s and 2 s steps report a later one. With
+        0.25 s, the stops of 0.40 to 0.75 m agree with those of a 0.1 s scan.
+
+    Returns
+    -------
+    list of CollisionStop or None
+        ``None`` where benches already overlap at 0 s (the dragon cannot even be laid
+        out on that spiral from the ``start_turn``-th turn outwards); otherwise the
+        stop, whose ``.collides`` is False when the head reaches the centre with no
+        contact.
+
+    Notes
+    -----
+    Explained in chapter "When coiling in must stop" (``book/05_collision.md``, section
+    "How the answer moves with the pitch").
+    """
+    scan_step_s = check_positive("scan_step_s", scan_step_s, "s")
+    out: list[CollisionStop | None] = []
+    for pitch in pitches:
+        p = float(pitch)
+        g0, _, _ = separation_curve(
+            [0.0], p, dragon=dragon, head_speed=head_speed, start_turn=start_turn
+        )
+        out.append(
+            None
+            if g0[0] <= 0
+            else collision_stop(
+                p,
+                dragon=dragon,
+                head_speed=head_speed,
+                start_turn=start_turn,
+                scan_step_s=scan_step_s,
+            )
+        )
+    return out
+
+
+class StopSummary(NamedTuple):
+    """The results of :func:`stops_by_pitch` as arrays, one entry per pitch.
+
+    Attributes
+    ----------
+    kind : numpy.ndarray of str
+        ``"start"`` (benches overlap at 0 s), ``"contact"`` (two benches touch) or
+        ``"free"`` (the head reaches the centre with no contact).
+    t_s : numpy.ndarray of float
+        The stop time, s (0 for ``"start"``).
+    head_radius_m : numpy.ndarray of float
+        The head's distance from the centre at the stop, m (NaN for ``"start"``).
+    """
+
+    kind: np.ndarray
+    t_s: np.ndarray
+    head_radius_m: np.ndarray
+
+
+def stop_summary(stops: Sequence[CollisionStop | None]) -> StopSummary:
+    """Kind, stop time and the head's distance from the centre of each stop.
+
+    Parameters
+    ----------
+    stops : sequence of CollisionStop or None
+        As from :func:`stops_by_pitch`.
+
+    Returns
+    -------
+    StopSummary
+        Three arrays of ``len(stops)``. Shown against the pitch in chapter "When coiling
+        in must stop" (``book/05_collision.md``).
+    """
+    kind = np.array(
+        ["start" if s is None else ("contact" if s.collides else "free") for s in stops]
+    )
+    t = np.array([0.0 if s is None else s.t for s in stops])
+    r = np.array([np.nan if s is None else float(np.hypot(*s.xy[0])) for s in stops])
+    return StopSummary(kind, t, r)

@@ -20,17 +20,33 @@ coil-in spiral turned half a turn about the centre) at :math:`B = -A`.
 
 The chapter "Deriving the formulas" (``book/03_formulas.md``) displays these very
 expressions; the numeric code (``dragon_lib.chain``, ``dragon_lib.kinematics``) calls
-the lambdified functions below, so book and code cannot drift apart.
+the lambdified functions below, so book and code cannot drift apart. Two computations of
+that chapter live here beside the formulas they examine: :func:`arc_length_newton` (the
+Newton iterates inverting :math:`s(\theta)`) and :func:`cancellation_errors` (the rounding
+error of the textbook and the stable form of the chord, against mpmath).
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from functools import cache
 from types import SimpleNamespace
 
+import mpmath
+import numpy as np
 import sympy as sp
 
-__all__ = ["s_curve_expressions", "s_curve_functions", "spiral_expressions", "spiral_functions"]
+from .validation import check_integer, check_number, check_positive
+
+__all__ = [
+    "arc_length_newton",
+    "cancellation_errors",
+    "s_curve_expressions",
+    "s_curve_functions",
+    "spiral_expressions",
+    "spiral_functions",
+]
 
 
 @cache
@@ -219,3 +235,96 @@ def s_curve_functions() -> SimpleNamespace:
         return sp.lambdify(args, expr, modules="numpy", cse=True)
 
     return SimpleNamespace(r1=fn(e.r1), r2=fn(e.r2), phi=fn(e.phi), length=fn(e.length))
+
+
+def arc_length_newton(s_target_m: float, b: float, n_steps: int = 4) -> np.ndarray:
+    """Newton's iterates for ``s(theta) = s_target`` started from ``sqrt(2 s_target / b)``.
+
+    The start lies right of the root (``s(theta) >= b theta^2 / 2``) and ``s`` is
+    increasing and convex, so the iterates decrease monotonically to the root.
+
+    Parameters
+    ----------
+    s_target_m : float
+        Arc length from the centre, m (> 0).
+    b : float
+        Spiral coefficient ``pitch / (2 pi)``, m/rad (> 0).
+    n_steps : int
+        Newton steps (>= 0).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_steps + 1,)
+        The start and each iterate, rad.
+
+    Notes
+    -----
+    Chapter "Deriving the formulas" (``book/03_formulas.md``), section "Where the head is
+    at time t"; the library's solver is ``Spiral.theta_at``.
+    """
+    s_target_m = check_positive("s_target", s_target_m, "m")
+    b = check_positive("b", b, "m/rad")
+    n_steps = check_integer("n_steps", n_steps, low=0)
+    f = spiral_functions()
+    iterates = [math.sqrt(2.0 * s_target_m / b)]
+    for _ in range(n_steps):
+        th = iterates[-1]
+        iterates.append(th - (float(f.s(th, b)) - s_target_m) / float(f.ds_dtheta(th, b)))
+    return np.array(iterates)
+
+
+def cancellation_errors(
+    theta1: float, b: float, deltas: Sequence[float] | np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Relative errors, in float64, of the squared chord in its naive and stable forms.
+
+    Naive: ``b^2 (theta1^2 + theta2^2 - 2 theta1 theta2 cos(delta))``, ``theta2 =
+    theta1 + delta``; stable: ``b^2 (delta^2 + 4 theta1 theta2 sin^2(delta / 2))``, the
+    form :func:`spiral_expressions` derives (``F`` with ``d = 0``). The reference is the
+    stable form evaluated by mpmath at 50 digits with the same (float64) inputs, so only
+    the formula's own rounding is measured.
+
+    Parameters
+    ----------
+    theta1 : float
+        Polar angle of the handle ahead, rad (>= 0).
+    b : float
+        Spiral coefficient ``pitch / (2 pi)``, m/rad (> 0).
+    deltas : sequence of float
+        Angle steps, rad (each > 0).
+
+    Returns
+    -------
+    naive, stable : numpy.ndarray
+        Relative errors ``|value - exact| / exact`` of the two forms, one per ``delta``.
+
+    Notes
+    -----
+    Chapter "Deriving the formulas" (``book/03_formulas.md``), section "Why rewrite it:
+    cancellation".
+    """
+    theta1 = check_number("theta1", theta1, "rad", low=0.0)
+    b = check_positive("b", b, "m/rad")
+    deltas = np.asarray(deltas, dtype=float)
+    for delta in deltas.flat:
+        check_positive("delta", delta, "rad")
+    theta2 = theta1 + deltas
+    naive = b * b * (theta1**2 + theta2**2 - 2.0 * theta1 * theta2 * np.cos(deltas))
+    stable = spiral_functions().F(theta1, deltas, b, 0.0)
+    with mpmath.workdps(50):
+        exact = np.array(
+            [
+                float(
+                    mpmath.mpf(b) ** 2
+                    * (
+                        mpmath.mpf(dl) ** 2
+                        + 4
+                        * mpmath.mpf(theta1)
+                        * (mpmath.mpf(theta1) + mpmath.mpf(dl))
+                        * mpmath.sin(mpmath.mpf(dl) / 2) ** 2
+                    )
+                )
+                for dl in deltas
+            ]
+        )
+    return np.abs(naive - exact) / exact, np.abs(stable - exact) / exact

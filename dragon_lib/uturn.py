@@ -14,6 +14,12 @@ at or below a limit is the limit over the largest ratio, taken over the whole mo
 :func:`max_head_speed` finds it by a dense scan of the head's position and a local
 maximisation around the best samples.
 
+Entering the S-curve deeper than the contest's 4.5 m (a smaller entry radius :math:`R`)
+shortens it but tightens the arcs. :func:`sampled_separation`, :func:`head_peak_ratios`
+and :func:`handle_track` measure what that costs; :func:`chain_breaks` (exact),
+:func:`chain_jump` (on a grid) and :func:`chain_break_radius` (the root :math:`R^*`) say
+where the chain stops having a continuous motion at all.
+
 Explained in chapters "The U-turn" (``book/08_u_turn.md``) and "How fast can the head go"
 (``book/09_head_speed.md``).
 """
@@ -21,22 +27,34 @@ Explained in chapters "The U-turn" (``book/08_u_turn.md``) and "How fast can the
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import brentq
 
 from .chain import path_chain
 from .coiling import Motion
+from .collision import bench_boxes, min_separation
 from .contest import HEAD_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
 from .dragon import CONTEST_DRAGON, Dragon
 from .kinematics import path_rates
 from .paths import UTurnPath
-from .validation import MAX_TURNS, check_positive
+from .validation import MAX_TURNS, check_integer, check_number, check_positive, invalid
 
 __all__ = [
+    "HEAD_BENCH",
+    "ChainJump",
+    "SampledSeparation",
     "UTurnClearance",
+    "chain_break_radius",
+    "chain_breaks",
+    "chain_jump",
     "chain_leaps",
+    "handle_track",
+    "head_peak_ratios",
+    "sampled_separation",
     "tail_exit_arc_m",
     "u_turn",
     "u_turn_clearance",
@@ -114,15 +132,28 @@ def chain_leaps(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON) -> bool:
     return any(_touch_offset(path, float(d)) > 0 for d in np.unique(dragon.spacings_m))
 
 
+_REACHABLE = (
+    "an S-curve the chain can follow continuously: a larger turn_radius or a ratio closer to 1"
+)
+
+
+def _unreachable(path: UTurnPath, why: str) -> ValueError:
+    """The error for an S-curve too tight for the dragon: both parameters named, then why."""
+    return invalid(
+        "(turn_radius, ratio)",
+        (float(path.turn_radius_m), float(path.ratio)),
+        f"{_REACHABLE} (here the chain cannot follow the S-curve continuously: {why})",
+    )
+
+
 def _check_reachable(path: UTurnPath, dragon: Dragon) -> None:
+    """Raise the one-form ValueError if some handle must leap on ``path`` (:func:`chain_leaps`)."""
     if chain_leaps(path, dragon):
-        r1, r2 = path.radii
-        raise ValueError(
-            f"turn_radius = {path.turn_radius_m!r} m and ratio = {path.ratio!r} are invalid "
-            f"for this dragon: the chain cannot follow the S-curve continuously (arc 2, "
-            f"radius {r2:.4g} m, is too tight for a bench of handle spacing "
-            f"{dragon.spacings_m.max():.4g} m: a handle would leap); valid: a larger "
-            "turn_radius or a ratio closer to 1"
+        r2 = path.radii[1]
+        raise _unreachable(
+            path,
+            f"arc 2, radius {r2:.4g} m, is too tight for a bench of handle spacing "
+            f"{dragon.spacings_m.max():.4g} m, a handle would leap",
         )
 
 
@@ -151,13 +182,11 @@ class _Continuity:
         if bad.size:
             k, h = (int(v) for v in bad[0])
             r1, r2 = self.path.radii
-            raise ValueError(
-                f"turn_radius = {self.path.turn_radius_m!r} m and ratio = {self.path.ratio!r} "
-                f"are invalid for this dragon: the chain cannot follow the S-curve "
-                f"continuously. Handle {h} leaps {move[k, h]:.3g} m along the path while the "
-                f"head moves {self.step:g} m (head at {s_head[k]:.6g} m). The arcs "
-                f"(radii {r1:.4g} m, {r2:.4g} m) are too tight for the benches; valid: a "
-                "larger turn_radius or a ratio closer to 1"
+            raise _unreachable(
+                self.path,
+                f"handle {h} leaps {move[k, h]:.3g} m along the path while the head moves "
+                f"{self.step:g} m, head at {s_head[k]:.6g} m; the arcs, radii {r1:.4g} m and "
+                f"{r2:.4g} m, are too tight for the benches",
             )
 
 
@@ -245,14 +274,16 @@ def u_turn(
     head_speed = check_positive("head_speed", head_speed, "m/s")
     t = np.atleast_1d(np.asarray(times, dtype=float))
     if t.ndim != 1:
-        raise ValueError(f"times has shape {t.shape}; valid: a scalar or a 1-d array")
+        raise invalid("times.shape", t.shape, "() or (n,): a scalar or a 1-d array")
     first, last = _arc_range(path, dragon)
     bad = ~np.isfinite(t) | (head_speed * t < first) | (head_speed * t > last)
     if bad.any():
-        raise ValueError(
-            f"times = {float(t[bad][0])!r} s is invalid; valid range: "
+        raise invalid(
+            "times",
+            float(t[bad][0]),
             f"{first / head_speed:.6g} s <= t <= {last / head_speed:.6g} s (finite): beyond, "
-            f"the dragon would reach past turn {MAX_TURNS} of a spiral"
+            f"the dragon would reach past turn {MAX_TURNS} of a spiral",
+            "s",
         )
     q, xy, rates = _state(path, head_speed * t, dragon, head_speed)
     return Motion(t=t, xy=xy, speed=np.abs(rates), ds_dt=rates, theta=q, spiral=path, dragon=dragon)
@@ -331,8 +362,6 @@ def u_turn_clearance(
         For an S-curve too tight for the dragon (a handle leaps along the path between
         two samples: no continuous motion exists), or a non-positive step.
     """
-    from .collision import bench_boxes, min_separation
-
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     path = _path(pitch, ratio, turn_radius)
     _check_reachable(path, dragon)
@@ -356,3 +385,339 @@ def u_turn_clearance(
             lower = min(lower, float(np.min(0.5 * (g[1:] + g[:-1] - rate * scan_step_m))))
         previous = (g[-1], fastest[-1])
     return UTurnClearance(found[0], found[1], found[2], lower, (float(start_arc_m), float(s[-1])))
+
+
+# --- entering deeper: what a smaller entry radius buys and costs -----------------------------
+
+HEAD_BENCH = Dragon(n_benches=2)
+"""The front of the contest's dragon: the head bench and body bench 1 (handles 0, 1, 2 are
+the contest dragon's handles 0, 1, 2, since each handle only depends on the ones ahead)."""
+
+
+class SampledSeparation(NamedTuple):
+    """The smallest separation of non-adjacent benches on a grid of the head's positions.
+
+    Attributes
+    ----------
+    value_m : float
+        The smallest sampled separating-axis value, m (negative: two benches overlap).
+    head_arc_m : float
+        Where the head is then, m of path from the S-curve's start.
+    benches : (int, int)
+        The pair.
+    window_m : (float, float)
+        The head's arc lengths sampled, m.
+    step_m : float
+        The grid's step, m.
+    """
+
+    value_m: float
+    head_arc_m: float
+    benches: tuple[int, int]
+    window_m: tuple[float, float]
+    step_m: float
+
+
+def sampled_separation(
+    turn_radius: float = TURN_RADIUS_M,
+    *,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    dragon: Dragon = CONTEST_DRAGON,
+    before_m: float = 10.0,
+    after_m: float = 30.0,
+    step_m: float = 0.25,
+) -> SampledSeparation:
+    """The smallest separation of any two non-adjacent benches, sampled (not certified).
+
+    Parameters
+    ----------
+    turn_radius, pitch, ratio, dragon
+        The path and the dragon, as in :func:`u_turn`.
+    before_m, after_m : float
+        The head is sampled from ``before_m`` before the S-curve's start to ``after_m``
+        after its end, m (>= 0): the stretch where the head bench, leaving the S-curve,
+        passes the benches still coiling in.
+    step_m : float
+        Step of the head's positions, m (> 0).
+
+    Returns
+    -------
+    SampledSeparation
+        The smallest value on the grid (:func:`dragon_lib.collision.min_separation`,
+        margin 0.5 m), where and which pair. Between samples and outside the window
+        nothing is proved: :func:`u_turn_clearance` certifies a whole motion.
+
+    Notes
+    -----
+    Explained in chapter "The U-turn" (``book/08_u_turn.md``), section "Beyond the
+    contest: entering deeper".
+    """
+    path = _path(pitch, ratio, turn_radius)
+    before_m = check_number("before_m", before_m, "m", low=0.0)
+    after_m = check_number("after_m", after_m, "m", low=0.0)
+    step_m = check_positive("step_m", step_m, "m")
+    s = np.arange(-before_m, path.length + after_m + 0.5 * step_m, step_m)
+    motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
+    g, i, j = min_separation(bench_boxes(motion.xy, dragon), 0.5)
+    k = int(np.argmin(g))
+    return SampledSeparation(
+        float(g[k]), float(s[k]), (int(i[k]), int(j[k])), (float(s[0]), float(s[-1])), step_m
+    )
+
+
+class ChainJump(NamedTuple):
+    """A handle leaping along the path between two nearby positions of the head.
+
+    Attributes
+    ----------
+    head_arc_m : (float, float)
+        The head's arc lengths just before and just after, m (one step apart).
+    handle : int
+        The first handle that jumps.
+    handle_arc_m : (float, float)
+        That handle's arc length along the path before and after, m.
+    """
+
+    head_arc_m: tuple[float, float]
+    handle: int
+    handle_arc_m: tuple[float, float]
+
+
+def chain_jump(
+    turn_radius: float,
+    *,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    dragon: Dragon = HEAD_BENCH,
+    step_m: float = 0.002,
+) -> ChainJump | None:
+    """The first discontinuity of the chain while the front of the dragon crosses the S-curve.
+
+    Each handle sits at the nearest point of the path that lies one spacing behind the
+    handle ahead. When a circle of that radius about a handle becomes tangent to the
+    path behind it, a nearer point appears, and the handle behind leaps to it: no
+    continuous motion follows the head.
+
+    Parameters
+    ----------
+    turn_radius, pitch, ratio
+        The path, as in :func:`u_turn` (m, m, dimensionless).
+    dragon : Dragon
+        The benches checked (default :data:`HEAD_BENCH`: the contest's first two).
+    step_m : float
+        Step of the head's positions, m (> 0); the head is sampled from the dragon's
+        length before the S-curve to twice its length after it.
+
+    Returns
+    -------
+    ChainJump or None
+        The first step in which a handle's arc length changes by more than 1.5 times the
+        step times its smaller rate at the two ends and, bisected down to 1e-9 m of the
+        head's travel, still changes by more than 0.1 mm (a leap; a steep but continuous
+        motion shrinks with the step), or ``None`` if there is none.
+
+    Notes
+    -----
+    A scan on a grid, so a leap shorter than a few steps can be missed:
+    :func:`chain_breaks` is the exact test. Explained in chapter "The U-turn"
+    (``book/08_u_turn.md``), section "Beyond the contest: entering deeper".
+    """
+    path = _path(pitch, ratio, turn_radius)
+    step_m = check_positive("step_m", step_m, "m")
+    span = float(dragon.spacings_m.sum())
+    s = np.arange(-span, path.length + 2 * span, step_m)
+    motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
+    arc = path.arc_length(motion.theta)
+    rate = np.minimum(np.abs(motion.ds_dt[1:]), np.abs(motion.ds_dt[:-1]))
+    suspects = np.argwhere(np.abs(np.diff(arc, axis=0)) > 1.5 * step_m * rate + 1e-9)
+    kw = {"pitch": pitch, "ratio": ratio, "turn_radius": turn_radius, "dragon": dragon}
+    for k, h in suspects[:200]:  # confirmed by bisection: a leap stays, a steep motion shrinks
+        a, b = float(s[k]), float(s[k + 1])
+        arc_a, arc_b = float(arc[k, h]), float(arc[k + 1, h])
+        while b - a > 1e-9:
+            mid = 0.5 * (a + b)
+            arc_m = float(path.arc_length(u_turn([mid], **kw).theta[0, h]))
+            if abs(arc_m - arc_a) >= abs(arc_b - arc_m):
+                b, arc_b = mid, arc_m
+            else:
+                a, arc_a = mid, arc_m
+        if abs(arc_b - arc_a) > 1e-4:
+            return ChainJump(
+                (float(s[k]), float(s[k + 1])), int(h), (float(arc[k, h]), float(arc[k + 1, h]))
+            )
+    return None
+
+
+def handle_track(
+    turn_radius: float,
+    handle: int,
+    *,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    dragon: Dragon = HEAD_BENCH,
+    step_m: float = 0.01,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Where one handle is along the path while the head crosses the S-curve, on a grid.
+
+    Parameters
+    ----------
+    turn_radius, pitch, ratio
+        The path, as in :func:`u_turn` (m, m, dimensionless).
+    handle : int
+        Which handle (0 the head's front handle, 1 its rear one, ...).
+    dragon : Dragon
+        The benches (default :data:`HEAD_BENCH`).
+    step_m : float
+        Step of the head's positions, m (> 0).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        The head's arc lengths, m, every ``step_m`` from the S-curve's start ``A`` to one
+        dragon length past its end, and the handle's arc length at each, m (0 at ``A``;
+        a jump in it is a leap, :func:`chain_jump`).
+
+    Notes
+    -----
+    Drawn in chapter "The U-turn" (``book/08_u_turn.md``), figure "Why the chain breaks".
+    """
+    path = _path(pitch, ratio, turn_radius)
+    handle = check_integer("handle", handle, low=0, high=dragon.n_handles - 1)
+    step_m = check_positive("step_m", step_m, "m")
+    s = np.arange(0.0, path.length + float(dragon.spacings_m.sum()), step_m)
+    motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
+    return s, path.arc_length(motion.theta[:, handle])
+
+
+def chain_breaks(
+    turn_radius: float,
+    *,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    dragon: Dragon = CONTEST_DRAGON,
+) -> bool:
+    """Whether the chain has no continuous motion on this S-curve (exact condition).
+
+    A handle leaps when the circle of one spacing :math:`d` about the handle ahead, moving
+    on along the coil-out spiral, first touches arc 2 at a point of arc 2 (past the
+    junction T): a new, nearer point one spacing behind appears there at once. This can
+    only happen when :math:`2r_2 < d`. Checked for every distinct spacing of ``dragon``
+    (:func:`chain_leaps` on the path of entry radius ``turn_radius``, m, pitch ``pitch``,
+    m, and ratio ``ratio``).
+
+    Notes
+    -----
+    Explained in chapter "The U-turn" (``book/08_u_turn.md``).
+    """
+    return chain_leaps(_path(pitch, ratio, turn_radius), dragon)
+
+
+def chain_break_radius(
+    lo: float = 4.0,
+    hi: float = 4.5,
+    *,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    dragon: Dragon = HEAD_BENCH,
+) -> float:
+    r"""The smallest entry radius at which the chain still moves continuously, R*.
+
+    The root of the exact condition of :func:`chain_breaks` for the head bench's spacing
+    :math:`d`: the circle of radius :math:`d` about the head's front handle first touches
+    arc 2 exactly at the junction T, that is, the point :math:`T + d\,(C_2 - T)/r_2` lies
+    on the coil-out spiral (:func:`scipy.optimize.brentq`, to 1e-12 m).
+
+    Parameters
+    ----------
+    lo, hi : float
+        A bracket, m (0 < lo < hi): the chain must break at ``lo`` and not at ``hi``.
+    pitch, ratio, dragon
+        As in :func:`chain_jump`; ``dragon``'s first spacing is used.
+
+    Returns
+    -------
+    float
+        R*, m: below it a handle leaps (:func:`chain_jump` finds the leap on a fine grid
+        once it is larger than about three steps times the handle's rate).
+
+    Raises
+    ------
+    ValueError
+        If ``lo``, ``hi`` do not bracket the change.
+
+    Notes
+    -----
+    Explained in chapter "The U-turn" (``book/08_u_turn.md``), section "Beyond the
+    contest: entering deeper".
+    """
+    lo = _path(pitch, ratio, lo).turn_radius_m  # pitch, ratio and lo checked
+    hi = check_number("hi", hi, "m", low=lo, low_open=True)
+    d = float(dragon.spacings_m[0])
+
+    def outside(r: float) -> float:  # > 0: that point lies outside the coil-out spiral
+        path = UTurnPath(pitch, r, ratio)
+        pts, b = path.points, path.pitch_m / (2 * math.pi)
+        x = pts["T"] + d * (pts["C2"] - pts["T"]) / path.radii[1]
+        # the coil-out spiral is -b theta (cos theta, sin theta); its turn through B
+        theta = path.theta_a + (math.atan2(x[1], x[0]) - path.theta_a) % (2 * math.pi) - math.pi
+        return float(np.hypot(*x)) - b * theta
+
+    if not (outside(lo) > 0 > outside(hi)):
+        raise invalid(
+            "(lo, hi)", (lo, hi), "a bracket of R*: the chain breaks at lo and not at hi", "m"
+        )
+    return float(brentq(outside, lo, hi, xtol=1e-12))
+
+
+def head_peak_ratios(
+    radii: Sequence[float],
+    *,
+    pitch: float = U_TURN_PITCH_M,
+    ratio: float = RATIO,
+    dragon: Dragon = HEAD_BENCH,
+    scan_step_m: float = 0.01,
+) -> np.ndarray:
+    """The largest handle speed over the head's, for the front of the dragon, per radius.
+
+    Parameters
+    ----------
+    radii : sequence of float
+        Entry radii, m (each checked by :func:`dragon_lib.head_speed.max_head_speed`).
+    pitch, ratio
+        The path, as in :func:`u_turn`.
+    dragon : Dragon
+        The benches (default :data:`HEAD_BENCH`, about 0.05 s a radius).
+    scan_step_m : float
+        Step of the head's positions, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        :func:`dragon_lib.head_speed.max_head_speed`'s ``peak_ratio`` (dimensionless) at
+        each radius, the head starting one dragon length before ``A``: a lower bound of the
+        whole dragon's peak ratio, since the first handles move as they do in the whole
+        dragon. Meaningful only where the chain moves continuously (:func:`chain_jump` is
+        ``None``; elsewhere it raises).
+
+    Notes
+    -----
+    Explained in chapter "The U-turn" (``book/08_u_turn.md``), section "Beyond the
+    contest: entering deeper".
+    """
+    from .head_speed import max_head_speed  # head_speed builds on this module
+
+    return np.array(
+        [
+            max_head_speed(
+                1.0,
+                pitch,
+                ratio=ratio,
+                turn_radius=float(r),
+                dragon=dragon,
+                start_arc_m=-float(dragon.spacings_m.sum()),
+                scan_step_m=scan_step_m,
+            ).peak_ratio
+            for r in radii
+        ]
+    )

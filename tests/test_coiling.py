@@ -169,3 +169,74 @@ def test_bad_input_is_a_clear_value_error(kwargs, message):
     kwargs = {"times": [0.0], **kwargs}
     with pytest.raises(ValueError, match="^" + re.escape(message)):
         coil_in(**kwargs)
+
+
+# --- what the figures and the explorer show, computed here ------------------------------
+
+
+def test_key_handle_table_rounds_the_contest_way():
+    from dragon_lib.coiling import key_handle_table
+
+    table = key_handle_table(coil_in([0]), 0)
+    assert "-0.000000" not in table and "head" in table and "tail (rear)" in table
+    assert len(table.splitlines()) == 2 + 7
+    lines = table.splitlines()
+    assert lines[0] == "t = 0 s"
+    assert lines[2] == f"{'head':<13}{8.8:>12.6f}{0.0:>12.6f}{1.0:>11.6f}"
+
+
+def test_key_handle_table_rows_are_the_motion(q1):
+    from dragon_lib.coiling import key_handle_table
+    from dragon_lib.contest import KEY_HANDLES
+
+    lines = key_handle_table(q1, 120).splitlines()
+    assert lines[0] == "t = 120 s"
+    for line, k in zip(lines[2:], KEY_HANDLES, strict=True):
+        x, y, v = (float(w) for w in line[13:].split())
+        assert abs(x - q1.xy[120, k, 0]) <= 5e-7 and abs(y - q1.xy[120, k, 1]) <= 5e-7
+        assert abs(v - q1.speed[120, k]) <= 5e-7
+    # handles the dragon does not have are skipped; a moment it does not have is refused
+    short = coil_in([0.0], dragon=Dragon(n_benches=40))
+    assert len(key_handle_table(short, 0).splitlines()) == 2 + 2  # head, body 1
+    with pytest.raises(ValueError, match=r"^index = 1 is invalid; valid range: integer -1 <= "):
+        key_handle_table(short, 1)
+
+
+def test_path_points_cover_the_spiral_under_the_dragon(q1):
+    from dragon_lib.coiling import path_points
+
+    xy = path_points(q1)
+    theta_max = q1.theta.max() + math.pi
+    assert len(xy) == max(2000, int(40 * theta_max))
+    np.testing.assert_allclose(xy[0], [0.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(xy[-1], q1.spiral.position(theta_max), rtol=1e-15)
+    r = np.hypot(*xy.T)
+    assert r.max() > np.hypot(*q1.xy.reshape(-1, 2).T).max()  # beyond every handle
+
+
+def test_path_points_of_the_u_turn_run_under_every_handle():
+    """For a U-turn the points follow the composite path from behind the tail to past the head."""
+    from dragon_lib import u_turn
+    from dragon_lib.coiling import path_points
+
+    motion = u_turn([50.0])
+    xy = path_points(motion)
+    a, b = xy[:-1], xy[1:]
+    p = motion.xy[0][:, None, :]
+    t = np.clip(np.sum((p - a) * (b - a), -1) / np.sum((b - a) ** 2, -1), 0, 1)
+    gaps = np.linalg.norm(p - (a + t[..., None] * (b - a)), axis=-1).min(axis=1)
+    assert gaps.max() < 0.01  # the chord sag of the sampling
+
+
+def test_head_trail_runs_from_one_head_position_to_another(q1):
+    from dragon_lib.coiling import head_trail
+
+    trail = head_trail(q1, 0, 60)
+    assert trail.shape == (400, 2)
+    np.testing.assert_allclose(trail[[0, -1]], q1.xy[[0, 60], 0], rtol=0, atol=1e-12)
+    step = np.linalg.norm(np.diff(trail, axis=0), axis=-1).sum()
+    assert step == pytest.approx(60.0, rel=1e-4)  # 60 s at 1 m/s along the spiral
+    with pytest.raises(ValueError, match=r"^samples = 1 is invalid"):
+        head_trail(q1, 0, 1, samples=1)
+    with pytest.raises(ValueError, match=r"^last = 301 is invalid"):
+        head_trail(q1, 0, 301)

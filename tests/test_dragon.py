@@ -68,3 +68,46 @@ def test_prefix_is_the_front_of_the_dragon():
     assert front.n_benches == 4 and front.head_length_m == 3.0
     np.testing.assert_array_equal(front.spacings_m, dragon.spacings_m[:4])
     assert dragon.prefix(1).n_benches == 2 and dragon.prefix(50) == dragon
+
+
+def test_handle_names():
+    from dragon_lib.dragon import handle_name
+
+    names = [handle_name(k) for k in (0, 1, 51, 221, 222, 223)]
+    assert names == ["head", "body 1", "body 51", "body 221", "tail", "tail (rear)"]
+    small = Dragon(n_benches=4)
+    assert [handle_name(k, small) for k in range(5)] == [
+        "head",
+        "body 1",
+        "body 2",
+        "tail",
+        "tail (rear)",
+    ]
+
+
+@pytest.mark.parametrize(
+    "k, message",
+    [
+        (224, "k = 224 is invalid; valid range: integer 0 <= k <= 223"),
+        (-1, "k = -1 is invalid; valid range: integer 0 <= k <= 223"),
+        (1.0, "k = 1.0 is invalid"),
+    ],
+)
+def test_handle_name_rejects_a_handle_the_dragon_does_not_have(k, message):
+    from dragon_lib.dragon import handle_name
+
+    with pytest.raises(ValueError, match="^" + re.escape(message)):
+        handle_name(k)
+
+
+def test_bench_names():
+    assert [CONTEST_DRAGON.bench_name(k) for k in (0, 1, 221, 222)] == [
+        "head bench",
+        "body bench 1",
+        "body bench 221",
+        "tail bench",
+    ]
+    with pytest.raises(
+        ValueError, match=r"^k = 223 is invalid; valid range: integer 0 <= k <= 222"
+    ):
+        CONTEST_DRAGON.bench_name(223)

@@ -1,5 +1,7 @@
 """The seed paper's limit-cycle model (eqs. 20-26): the ODE, the bisection as printed and
-corrected, and the sympy derivation that eq. (25) is not the derivative of eq. (22)."""
+corrected, the sympy derivation that eq. (25) is not the derivative of eq. (22), and what
+the chapter's figures show (the corrected pitch and its sweeps, the final radius against b,
+the bisection table, where a spiral ends)."""
 
 import math
 
@@ -8,7 +10,22 @@ import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
 
-from dragon_lib.limit_cycle import LimitCycle, bisect_b, implicit_derivative
+from dragon_lib.limit_cycle import (
+    ALPHA_CHECKED_MAX,
+    BOUNDARY_TOL_M,
+    LimitCycle,
+    bisect_b,
+    bisection_table,
+    corrected_pitch,
+    final_radius_curve,
+    implicit_derivative,
+    pitch_sweep,
+    plain_pitch,
+    trajectory_end,
+)
+
+MODEL = LimitCycle()
+INWARD = MODEL.with_(reading="inward")
 
 
 def test_trajectory_matches_an_independent_integrator():
@@ -91,8 +108,23 @@ def test_eq25_is_not_the_derivative_of_eq22():
     ],
 )
 def test_bad_parameters(kwargs, word):
-    with pytest.raises(ValueError, match=word):
+    with pytest.raises(ValueError, match=rf"^{word} = .* is invalid; valid"):
         LimitCycle(**kwargs)
+
+
+def test_messages_name_the_value_and_the_range():
+    with pytest.raises(ValueError, match=r"^lam = -1 m/rad is invalid; valid range: lam >= 0"):
+        LimitCycle(lam=-1)
+    with pytest.raises(ValueError, match=r"valid range: 0 < theta_max <= 2000 pi \(finite\)"):
+        LimitCycle(theta_max=4000 * math.pi)
+    with pytest.raises(ValueError, match="r0 = '10' m is invalid"):
+        LimitCycle(r0="10")  # a string is not a number
+    with pytest.raises(ValueError, match="n = 1 is invalid; valid range: integer n >= 2"):
+        MODEL.trajectory(0.05, n=1)
+    with pytest.raises(ValueError, match="b = inf m/rad is invalid"):
+        MODEL.trajectory(math.inf)
+    with pytest.raises(ValueError, match="max_iter = 0 is invalid"):
+        bisect_b(max_iter=0)
 
 
 def test_bad_bisection_input():
@@ -124,3 +156,89 @@ def test_sharp_control_terms_are_not_stepped_over():
     assert model.final_radius(b) == pytest.approx(expected, abs=1e-7)
     with_b = bisect_b(LimitCycle(lam=0.07, alpha=5.0, reading="inward"), rule="corrected")
     assert with_b.final_radius_m == pytest.approx(4.5, abs=1e-6)
+
+
+# --- what the chapter's figures and tables show ---------------------------------------------
+
+
+def test_corrected_pitch_is_the_inward_corrected_bisection():
+    direct = bisect_b(INWARD, rule="corrected")
+    via = corrected_pitch(MODEL)  # the published model: its reading is replaced
+    assert via.b == direct.b and via.pitch_m == pytest.approx(2 * math.pi * direct.b)
+    # without the control term: the plain spiral from 10 m to 4.5 m in 20 turns
+    assert corrected_pitch(MODEL, lam=0.0).pitch_m == pytest.approx(5.5 / 20, abs=1e-8)
+
+
+def test_pitch_sweep_follows_lambda_and_the_setup():
+    pitch = pitch_sweep(MODEL, "lam", [0.0, 0.05, 0.1], tol=1e-7)
+    assert pitch[0] == pytest.approx(0.275, abs=1e-6)
+    assert np.all(np.diff(pitch) > 0) and pitch[2] > 2 * math.pi * 0.1  # just past 2 pi lam
+    by_r0 = pitch_sweep(MODEL.with_(lam=0.0), "r0", [8.0, 12.0], tol=1e-9)
+    np.testing.assert_allclose(by_r0, 2 * math.pi * (np.array([8.0, 12.0]) - 4.5) / (40 * math.pi))
+
+
+def test_bisection_table_holds_the_history():
+    result = bisect_b(MODEL, rule="published")
+    table = bisection_table(result, rows=5)
+    assert table.rows == tuple(f"step {k}" for k in range(1, 6))
+    np.testing.assert_array_equal(table.values, np.array(result.history[:5]))
+    assert "0.125000" in str(table)  # b_mid of step 2 (bracket [0, 0.25])
+
+
+def test_pitch_sweep_names_a_parameter():
+    with pytest.raises(ValueError, match="name = 'pitch' is invalid"):
+        pitch_sweep(MODEL, "pitch", [0.5])
+
+
+def test_plain_pitch_is_the_bisection_without_control():
+    assert plain_pitch(MODEL) == pytest.approx(2 * math.pi * 5.5 / (40 * math.pi), rel=1e-15)
+    for changes in ({"r0": 8.0}, {"theta_max": 20 * math.pi}, {"rc": 3.0}):
+        expected = corrected_pitch(MODEL, lam=0.0, **changes).pitch_m
+        assert plain_pitch(MODEL, **changes) == pytest.approx(expected, abs=1e-7)
+    assert plain_pitch(INWARD.with_(lam=0.1)) == plain_pitch(MODEL)  # lam does not enter
+
+
+def test_final_radius_curve_is_the_inward_end_point_for_each_b():
+    bs = [0.02, 0.05, 0.08]
+    curve = final_radius_curve(MODEL.with_(alpha=1.0), bs)  # the published model: made inward
+    m = INWARD.with_(alpha=1.0)
+    np.testing.assert_array_equal(curve.b, bs)
+    np.testing.assert_array_equal(curve.final_radius_m, [m.final_radius(b) for b in bs])
+    assert curve.stall_radius_m[0] == m.stall_radius(0.02)  # b < lambda: it stalls
+    assert np.isnan(curve.stall_radius_m[2])  # b > lambda: it passes
+    np.testing.assert_allclose(curve.plain_radius_m, 10 - np.array(bs) * 40 * math.pi)
+
+
+def test_trajectory_end_reports_end_and_stall():
+    end = trajectory_end(INWARD, 0.03)
+    assert end.final_radius_m == INWARD.final_radius(0.03) and end.where == "outside"
+    assert end.stall_radius_m == INWARD.stall_radius(0.03)
+    assert end.pitch_m == pytest.approx(2 * math.pi * 0.03) and end.rc_m == 4.5
+    through = trajectory_end(INWARD, 0.08)
+    assert through.where == "inside" and math.isnan(through.stall_radius_m)
+    assert math.isnan(trajectory_end(MODEL, 0.03).stall_radius_m)  # as printed: no stall
+    b_star = corrected_pitch(MODEL).b
+    on = trajectory_end(INWARD, b_star)
+    assert on.where == "boundary" and abs(on.final_radius_m - 4.5) < BOUNDARY_TOL_M
+
+
+def test_alpha_checked_max_is_where_odeint_was_checked():
+    """At the largest alpha the chapter uses, odeint agrees with the separable quadrature."""
+    from scipy.integrate import quad
+    from scipy.optimize import brentq
+
+    m = INWARD.with_(alpha=ALPHA_CHECKED_MAX, lam=0.05)
+    b = 0.06  # b > lambda: it passes through the control band
+
+    def angle_to(r):
+        return quad(lambda x: 1.0 / abs(float(m.rate(x, b))), r, 10.0, limit=500, points=[m.rc])[0]
+
+    expected = brentq(lambda r: angle_to(r) - m.theta_max, 0.01, 9.99, xtol=1e-13)
+    assert m.final_radius(b) == pytest.approx(expected, abs=1e-6)
+
+
+def test_bisection_table_rows_must_be_a_positive_count():
+    result = bisect_b(MODEL, rule="published")
+    assert len(bisection_table(result).rows) == len(result.history)
+    with pytest.raises(ValueError, match="rows = 0 is invalid"):
+        bisection_table(result, rows=0)

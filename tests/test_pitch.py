@@ -10,8 +10,22 @@ from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
 import dragon_lib
+from dragon_lib import coil_in
 from dragon_lib.collision import bench_boxes, bench_outlines, box_separation, select_boxes
-from dragon_lib.pitch import boundary_pitch, clearance_along_path, min_pitch, path_clearance
+from dragon_lib.paths import Spiral
+from dragon_lib.pitch import (
+    boundary_pitch,
+    clearance_along_path,
+    clearance_curve,
+    clearance_curves,
+    closest_pair,
+    critical_passage,
+    envelope_from_outside,
+    min_pitch,
+    motion_at_radius,
+    path_clearance,
+    rate_bounds,
+)
 
 from reference import next_theta, point
 
@@ -188,6 +202,10 @@ def test_path_clearance_rejects_bad_input(kwargs, word):
 def test_min_pitch_rejects_bad_ranges():
     with pytest.raises(ValueError, match="pitch_range"):
         min_pitch(pitch_range=(0.5, 0.4))
+    with pytest.raises(ValueError, match=r"pitch_range\[1\] = 0.4 m is invalid; valid range"):
+        min_pitch(pitch_range=(0.5, 0.4))
+    with pytest.raises(ValueError, match=r"pitch_range = \(0.5,\) m is invalid"):
+        min_pitch(pitch_range=(0.5,))
     with pytest.raises(ValueError, match="already feasible"):
         min_pitch(pitch_range=(0.46, 0.6))
     with pytest.raises(ValueError, match="still infeasible"):
@@ -248,3 +266,114 @@ def test_rate_bound_holds_against_finite_differences(front):
 def test_answer_does_not_depend_on_where_the_head_starts(answer):
     for start_turn in (12, 24):
         assert min_pitch(start_turn=start_turn).pitch_m == pytest.approx(answer.pitch_m, abs=1e-12)
+
+
+# --- states and curves for the figures ------------------------------------------------------
+
+
+@pytest.mark.parametrize("pitch", [0.43, 0.55])
+def test_motion_at_radius_puts_the_head_there(pitch):
+    radii = np.array([16 * pitch, 6.0, 4.5])
+    m = motion_at_radius(pitch, radii)
+    np.testing.assert_allclose(np.hypot(*m.xy[:, 0].T), radii, atol=1e-9)
+    assert m.t[0] == pytest.approx(0.0, abs=1e-9) and np.all(np.diff(m.t) > 0)
+    # the same chain as coil_in at those times, and the arc covered equals the time (1 m/s)
+    spiral = Spiral(pitch)
+    arc = spiral.arc_length(m.theta[0, 0]) - spiral.arc_length(m.theta[:, 0])
+    np.testing.assert_allclose(arc, m.t, atol=1e-9)
+    np.testing.assert_allclose(coil_in(m.t, pitch).xy, m.xy)
+
+
+def test_motion_at_the_critical_radius_is_the_critical_state(answer):
+    c = answer.critical
+    m = motion_at_radius(answer.pitch_m, [c.head_radius_m])
+    np.testing.assert_allclose(m.xy[0], c.xy, atol=1e-9)
+
+
+def test_clearance_curves_are_clearance_along_path():
+    curves = clearance_curves([0.44, 0.47], n_path=20, n_zoom=15)
+    assert curves.zoom_value_m.shape == (2, 15)
+    assert curves.path_r_m[1][0] == 4.5 and curves.path_r_m[1][-1] == pytest.approx(16 * 0.47)
+    np.testing.assert_allclose(
+        curves.zoom_value_m[0], clearance_along_path(0.44, curves.zoom_r_m)[0]
+    )
+    np.testing.assert_allclose(
+        curves.path_value_m[1], clearance_along_path(0.47, curves.path_r_m[1])[0]
+    )
+    assert curves.zoom_r_m[-1] == pytest.approx(5.5)
+
+
+def test_envelope_from_outside():
+    d = np.array([6.0, 6.5, 7.0, 7.5, 8.0])
+    q = np.array([0.50, 0.47, 0.49, 0.44, 0.45])
+    envelope, where = envelope_from_outside(d, q)
+    np.testing.assert_array_equal(envelope, [0.50, 0.49, 0.49, 0.45, 0.45])
+    np.testing.assert_array_equal(where, [6.0, 7.0, 7.0, 8.0, 8.0])
+    with pytest.raises(ValueError, match="increase"):
+        envelope_from_outside(d[::-1], q)
+    with pytest.raises(ValueError, match=r"diameters_m = .* m is invalid; valid range: .*increase"):
+        envelope_from_outside(d[::-1], q)
+    with pytest.raises(ValueError, match=r"boundary_pitches_m = .* is invalid; valid range: one"):
+        envelope_from_outside(d, q[:-1])
+
+
+def test_clearance_curve_is_clearance_along_path_on_a_grid():
+    r, v = clearance_curve(0.44, 4.5, 5.0, n=40)
+    np.testing.assert_array_equal(r, np.linspace(4.5, 5.0, 40))
+    np.testing.assert_array_equal(v, clearance_along_path(0.44, r)[0])
+    with pytest.raises(ValueError, match=r"outer_m = 4.0 m is invalid; valid range: outer_m > 4.5"):
+        clearance_curve(0.44, 4.5, 4.0)
+    with pytest.raises(ValueError, match="n = 1 is invalid"):
+        clearance_curve(0.44, 4.5, 5.0, n=1)
+
+
+def test_closest_pair_is_the_direct_minimum():
+    value, i, j = clearance_along_path(0.44, [4.6], margin_m=0.3)
+    assert closest_pair(0.44, 4.6) == (float(value[0]), (int(i[0]), int(j[0])))
+    # far out on a wide spiral no pair comes within a centimetre
+    far, pair = closest_pair(0.55, 8.0, margin_m=0.01)
+    assert (far, pair) == (0.01, ())
+    with pytest.raises(ValueError, match="margin_m = 0 m is invalid"):
+        closest_pair(0.44, 4.6, margin_m=0)
+
+
+def test_critical_passage_frames(answer):
+    passage = critical_passage(answer, frames=5, from_radius_m=4.7)
+    r = passage.radii_m
+    assert r.size == 5 and r[0] == 4.7 and r[-1] == 4.5 and np.all(np.diff(r) < 0)
+    k = passage.critical_frame
+    assert r[k] == answer.critical.head_radius_m  # one frame is the critical moment
+    value, i, j = clearance_along_path(answer.pitch_m, r, margin_m=0.3)
+    np.testing.assert_array_equal(passage.value_m, value)
+    np.testing.assert_array_equal(passage.benches, np.stack([i, j], axis=1))
+    assert tuple(passage.benches[k]) == (0, 19) and abs(passage.value_m[k]) < 1e-9
+    np.testing.assert_allclose(np.hypot(*passage.motion.xy[:, 0].T), r, atol=1e-9)
+    np.testing.assert_array_equal(passage.curve_r_m, np.linspace(4.5, 4.7, 200))
+    np.testing.assert_array_equal(
+        passage.curve_value_m, clearance_along_path(answer.pitch_m, passage.curve_r_m)[0]
+    )
+    assert critical_passage(answer, frames=3).from_radius_m == pytest.approx(4.5 + 0.7)
+    with pytest.raises(ValueError, match="from_radius_m = 4.4 m is invalid"):
+        critical_passage(answer, from_radius_m=4.4)
+    with pytest.raises(ValueError, match="frames = 1 is invalid"):
+        critical_passage(answer, frames=1)
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: motion_at_radius(-0.4, 5.0), r"pitch = -0.4 m is invalid; valid range"),
+        (lambda: motion_at_radius(0.44, [5.0, -1.0]), r"head_radius_m = -1.0 m is invalid"),
+        (lambda: motion_at_radius(0.44, [[5.0]]), r"head_radius_m = .* is invalid; valid range"),
+        (lambda: clearance_along_path(0.44, [np.nan]), r"head_radius_m = nan m is invalid"),
+        (lambda: clearance_curves([0.2]), r"turn_radius = 4.5 m is invalid; valid range: 0 <"),
+        (lambda: clearance_curves([0.44], n_zoom=1), r"n_zoom = 1 is invalid"),
+        (lambda: clearance_curves([0.44], zoom_m=0), r"zoom_m = 0 m is invalid"),
+        (lambda: rate_bounds(0.45, 4.6, 1), r"bench = 1 is invalid; valid range: integer 2 <="),
+        (lambda: rate_bounds(0.45, 4.6, 2.0), r"bench = 2.0 is invalid"),
+        (lambda: path_clearance(0.2), r"turn_radius = 4.5 m is invalid; valid range: 0 < turn"),
+    ],
+)
+def test_checks_name_the_parameter_value_and_range(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from dragon_lib import cli
+import dragon_lib
+from dragon_lib.answers import answers
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 
@@ -32,7 +33,7 @@ def _same(printed: str, value: float) -> None:
 
 @pytest.mark.slow
 def test_readme_answers_table_matches_the_library():
-    a = cli.answers()
+    a = answers()
     (stop,) = _bold(_row("Q2"))
     _same(stop, a["stop_time_s"])
     contact = a["q2"]["contact"]
@@ -54,3 +55,19 @@ def test_readme_answers_table_matches_the_library():
     _same(speed, a["max_head_speed_m_s"])
     handles = a["q5"]["handles"]
     assert f"body benches {handles[0]} to {handles[-1]}" in _row("Q5")
+
+
+def test_readme_map_names_every_room():
+    """ "What is where" lists every module of the model and of viz, so the map stays true."""
+    section = README.read_text(encoding="utf-8").split("## What is where", 1)[1]
+    section = section.split("\n## ", 1)[0]
+    package = Path(dragon_lib.__file__).parent
+    for folder in (package, package / "viz"):
+        for path in folder.glob("*.py"):
+            if path.stem.startswith("_"):
+                continue
+            assert f"`{path.stem}`" in section, f"README's map does not name {path}"
+    # and the package docstring draws the same map
+    for path in package.glob("*.py"):
+        if not path.stem.startswith("_"):
+            assert f"``{path.stem}``" in dragon_lib.__doc__, f"dragon_lib's docstring: {path.stem}"

@@ -1,5 +1,8 @@
 """Question 2: when coiling in must stop, checked by brute force and an independent
-polygon library just before and just after the reported moment."""
+polygon library just before and just after the reported moment; the stop against the
+pitch, and the moments and clearances around a contact."""
+
+import re
 
 import numpy as np
 import pytest
@@ -7,7 +10,17 @@ from shapely.geometry import Polygon
 
 import dragon_lib
 from dragon_lib.collision import bench_outlines, bench_pairs, clearance
-from dragon_lib.stopping import collision_stop
+from dragon_lib.stopping import (
+    check_contact,
+    collision_stop,
+    contact_offsets,
+    motion_near,
+    pair_clearance,
+    pair_clearance_text,
+    separation_curve,
+    stop_summary,
+    stops_by_pitch,
+)
 
 
 @pytest.fixture(scope="module")
@@ -78,11 +91,16 @@ def test_other_pitches_against_brute_force(pitch):
         ({"scan_step_s": float("nan")}, "scan_step_s = nan s is invalid"),
         ({"t_start": 1e4}, "t_start = 10000.0 s is invalid; valid range: t_start < 442.59 s"),
         ({"pitch": -1.0}, "pitch = -1.0 m is invalid"),
-        ({"t_start": 413.0}, "t_start = 413.0 s is invalid: benches already overlap"),
+        (
+            {"t_start": 413.0},
+            "t_start = 413.0 s is invalid; valid range: a moment with every bench clear",
+        ),
+        ({"t_start": "0"}, "t_start = '0' s is invalid; valid range: t_start < 442.59"),
+        ({"scan_step_s": True}, "scan_step_s = True s is invalid"),
     ],
 )
 def test_bad_input(kwargs, message):
-    with pytest.raises(ValueError, match="^" + message.replace("(", r"\(").replace(".", r"\.")):
+    with pytest.raises(ValueError, match="^" + re.escape(message)):
         collision_stop(**kwargs)
 
 
@@ -113,3 +131,91 @@ def test_default_step_agrees_with_a_fine_scan(pitch):
     fine = collision_stop(pitch, scan_step_s=0.1)
     assert default.collides and fine.collides
     assert default.t == pytest.approx(fine.t, abs=1e-9)
+
+
+# --- the stop against the pitch -------------------------------------------------------------
+
+
+def test_stops_by_pitch_three_kinds():
+    pitches = [0.40, 0.55, 0.70]
+    stops = stops_by_pitch(pitches, scan_step_s=1.0)
+    assert stops[0] is None  # benches overlap at 0 s
+    assert stops[1].collides and not stops[2].collides
+    assert separation_curve([0.0], 0.40)[0][0] < 0
+    assert stops[1].t == pytest.approx(412.473838, abs=1e-6)
+    assert stops[2].t == pytest.approx(dragon_lib.centre_time(0.70))
+    summary = stop_summary(stops)
+    assert summary.kind.tolist() == ["start", "contact", "free"]
+    assert summary.t_s[0] == 0.0 and summary.t_s[1] == stops[1].t and summary.t_s[2] == stops[2].t
+    assert np.isnan(summary.head_radius_m[0])
+    np.testing.assert_array_equal(
+        summary.head_radius_m[1:], [np.hypot(*s.xy[0]) for s in stops[1:]]
+    )
+
+
+def test_stops_by_pitch_finds_a_brief_first_contact():
+    # at 0.425 m the first contact lasts ~0.4 s, between two samples of a 1 s grid: a plain
+    # sign-change scan steps over it; collision_stop looks into the shallow valley
+    (fine,) = stops_by_pitch([0.425], scan_step_s=0.25)
+    coarse = collision_stop(0.425, scan_step_s=1.0)
+    assert fine.t == pytest.approx(106.4229, abs=1e-4)
+    assert coarse.t == pytest.approx(fine.t, abs=1e-9)
+    t = np.arange(0.0, 200.0, 1.0)
+    g = separation_curve(t, 0.425)[0]
+    assert t[np.argmax(g <= 0)] > fine.t + 10
+
+
+def test_stops_by_pitch_bad_step():
+    with pytest.raises(ValueError, match=r"^scan_step_s = -1 s is invalid; valid range"):
+        stops_by_pitch([0.55], scan_step_s=-1)
+
+
+# --- around a contact -----------------------------------------------------------------------
+
+
+def test_pair_clearance_through_the_contact(stop):
+    assert pair_clearance(stop.xy, stop) == stop.clearance_m
+    near = dragon_lib.coil_in([stop.t - 0.5, stop.t + 0.5])
+    corners = bench_outlines(near.xy)
+    before, after = (pair_clearance(xy, stop) for xy in near.xy)
+    assert before == float(clearance(corners[0, 0], corners[0, 8])) and before > 0
+    assert after == float(clearance(corners[1, 0], corners[1, 8])) and after < 0
+    text = pair_clearance_text(stop.xy, stop, stop.t)
+    assert "touching" in text and "head bench and body bench 8" in text
+    assert text.startswith("t = 412.473838 s (t - t* = +0.000 s)")
+    later = dragon_lib.coil_in([stop.t + 0.5]).xy[0]
+    assert "OVERLAPPING" in pair_clearance_text(later, stop, stop.t + 0.5)
+    earlier = dragon_lib.coil_in([stop.t - 0.5]).xy[0]
+    assert f"= {before:+.6f} m (apart)" in pair_clearance_text(earlier, stop, stop.t - 0.5)
+
+
+def test_contact_offsets_hold_zero():
+    offsets = contact_offsets(2.0, 0.5, 0.5)
+    np.testing.assert_array_equal(offsets, [-2.0, -1.5, -1.0, -0.5, 0.0, 0.5])
+    fine = contact_offsets(20.0, 1.0, 0.1)
+    assert fine.size == 211 and fine[200] == 0.0 and np.count_nonzero(fine == 0.0) == 1
+    assert fine[0] == pytest.approx(-20.0) and fine[-1] == pytest.approx(1.0)
+    with pytest.raises(ValueError, match=r"^step_s = 0 s is invalid; valid range: step_s > 0"):
+        contact_offsets(1.0, 1.0, 0)
+    with pytest.raises(
+        ValueError, match=r"^before_s = -1 s is invalid; valid range: before_s >= 0"
+    ):
+        contact_offsets(-1, 1.0, 0.1)
+
+
+def test_motion_near_is_the_coil_in_of_the_stop(stop):
+    t = [stop.t - 3.0, stop.t]
+    m = motion_near(stop, t)
+    np.testing.assert_array_equal(m.xy, dragon_lib.coil_in(t).xy)
+    np.testing.assert_array_equal(m.xy[1], stop.xy)
+    narrow = collision_stop(dragon=dragon_lib.Dragon(n_benches=40))
+    assert motion_near(narrow, [1.0]).dragon == narrow.motion.dragon
+
+
+def test_check_contact():
+    stop = collision_stop(dragon=dragon_lib.Dragon(n_benches=3))
+    assert not stop.collides
+    with pytest.raises(ValueError, match=r"^stop\.collides = False is invalid; valid range"):
+        check_contact(stop)
+    with pytest.raises(ValueError, match="collides"):
+        pair_clearance(stop.xy, stop)

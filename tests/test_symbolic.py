@@ -1,4 +1,6 @@
-"""The sympy derivations against independent numerics (quadrature, vectors, mpmath)."""
+"""The sympy derivations against independent numerics (quadrature, vectors, mpmath), and the
+two computations of chapter "Deriving the formulas" that live beside them (the Newton
+iterates inverting the arc length, the cancellation errors of the chord)."""
 
 import math
 
@@ -10,7 +12,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from dragon_lib.symbolic import spiral_expressions, spiral_functions
+from dragon_lib import Spiral
+from dragon_lib.symbolic import (
+    arc_length_newton,
+    cancellation_errors,
+    spiral_expressions,
+    spiral_functions,
+)
 
 from reference import point, unit_tangent
 
@@ -31,10 +39,22 @@ def test_expressions_have_the_textbook_form():
 @given(thetas, pitches)
 def test_arc_length_matches_quadrature(theta, pitch):
     b = pitch / (2 * math.pi)
-    value, _ = quad(
-        lambda u: b * math.hypot(u, 1.0), 0.0, theta, epsabs=1e-13, epsrel=1e-13, limit=200
+    # quad over pieces of at most 1 rad: over [0, 290.8046875] in one go its adaptive
+    # extrapolation settles 1e-6 m off while reporting 7e-10 (hypothesis found it)
+    edges = np.linspace(0.0, theta, max(math.ceil(theta), 1) + 1)
+    value = math.fsum(
+        quad(lambda u: b * math.hypot(u, 1.0), lo, hi, epsabs=1e-13, epsrel=1e-13, limit=200)[0]
+        for lo, hi in zip(edges[:-1], edges[1:], strict=True)
     )
     assert F.s(theta, b) == pytest.approx(value, rel=1e-12, abs=1e-13)
+
+
+def test_arc_length_at_the_angle_one_quad_gets_wrong():
+    """The example above, against mpmath's own quadrature at 30 digits."""
+    theta, b = 290.8046875, 1.0 / (2 * math.pi)
+    with mpmath.workdps(30):
+        exact = float(mpmath.quad(lambda u: b * mpmath.sqrt(1 + u * u), [0, theta]))
+    assert F.s(theta, b) == pytest.approx(exact, rel=1e-14)
 
 
 @given(thetas, st.floats(1e-6, 2 * math.pi), pitches, st.floats(0.1, 5.0))
@@ -87,3 +107,46 @@ def test_lambdified_functions_evaluate_the_expressions():
         assert F.speed_ratio(th1, th1 + delta) == pytest.approx(
             float(E.speed_ratio.evalf(30, subs=subs)), rel=1e-11
         )
+
+
+THETA0 = 32 * math.pi
+B = Spiral(0.55).b
+
+
+def test_cancellation_errors_naive_loses_digits_stable_does_not():
+    deltas = np.logspace(-8, 0, 9)
+    naive, stable = cancellation_errors(THETA0, B, deltas)
+    eps = np.finfo(float).eps
+    assert np.all(stable <= 4 * eps)
+    assert naive[0] > 1e-3  # at delta = 1e-8 nearly every digit is gone
+    assert naive[4] > 1e3 * eps  # at delta = 1e-4 more than 3 digits are lost
+    assert naive[-1] <= 4 * eps
+
+
+def test_cancellation_errors_check_their_parameters():
+    with pytest.raises(ValueError, match="delta = 0.0 rad is invalid; valid range: delta > 0"):
+        cancellation_errors(THETA0, B, [1e-3, 0.0])
+    with pytest.raises(ValueError, match="b = -1 m/rad is invalid"):
+        cancellation_errors(THETA0, -1, [1e-3])
+    with pytest.raises(ValueError, match="theta1 = -1.0 rad is invalid"):
+        cancellation_errors(-1.0, B, [1e-3])
+
+
+@given(st.floats(1e-4, 500.0), pitches)
+def test_arc_length_newton_decreases_to_the_root(s_target, pitch):
+    b = pitch / (2 * math.pi)
+    iterates = arc_length_newton(s_target, b, n_steps=8)
+    assert iterates.shape == (9,)
+    assert iterates[0] == math.sqrt(2 * s_target / b)
+    assert np.all(np.diff(iterates) <= 1e-15 * iterates[:-1])  # monotone from the right
+    root = float(Spiral(pitch).theta_at(s_target))
+    assert np.all(iterates >= root * (1 - 1e-14))
+    assert iterates[-1] == pytest.approx(root, rel=1e-13, abs=1e-13)
+
+
+def test_arc_length_newton_checks_its_parameters():
+    assert arc_length_newton(0.05, B, 0).shape == (1,)
+    with pytest.raises(ValueError, match="s_target = 0 m is invalid; valid range: s_target > 0"):
+        arc_length_newton(0, B)
+    with pytest.raises(ValueError, match="n_steps = 1.5 is invalid"):
+        arc_length_newton(0.05, B, 1.5)

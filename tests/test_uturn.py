@@ -1,5 +1,6 @@
-"""Questions 4 and 5: the S-curve, the chain through the U-turn, the speeds and the peak,
-against an independent construction and a brute-force chain written here."""
+"""Question 4: the S-curve, the chain through the U-turn, the speeds, and what entering
+deeper costs (where the chain breaks), against an independent construction and a
+brute-force chain written here."""
 
 import math
 
@@ -9,10 +10,21 @@ import sympy as sp
 from scipy.optimize import brentq, fsolve
 
 import dragon_lib
+from dragon_lib.collision import bench_boxes, min_separation
 from dragon_lib.head_speed import max_head_speed
 from dragon_lib.paths import UTurnPath
 from dragon_lib.symbolic import s_curve_expressions
-from dragon_lib.uturn import u_turn, u_turn_clearance
+from dragon_lib.uturn import (
+    HEAD_BENCH,
+    chain_break_radius,
+    chain_breaks,
+    chain_jump,
+    handle_track,
+    head_peak_ratios,
+    sampled_separation,
+    u_turn,
+    u_turn_clearance,
+)
 
 from reference import arc_between
 
@@ -197,6 +209,19 @@ def test_no_benches_overlap_during_the_u_turn():
         (lambda: max_head_speed(turn_radius=3.0), "cannot follow the S-curve"),
         (lambda: max_head_speed(ratio=3.0, start_arc_m=0.0), "cannot follow the S-curve"),
         (lambda: u_turn_clearance(ratio=2.4, start_arc_m=0.0), "cannot follow the S-curve"),
+        (lambda: u_turn(np.zeros((2, 2))), r"times.shape = \(2, 2\) is invalid; valid range"),
+        (lambda: u_turn([0.0], turn_radius=0), "turn_radius = 0 m is invalid"),
+        (lambda: sampled_separation(step_m=0), "step_m = 0 m is invalid; valid range: step_m > 0"),
+        (lambda: sampled_separation(before_m=-1.0), "before_m = -1.0 m is invalid"),
+        (lambda: sampled_separation(after_m=float("nan")), "after_m = nan m is invalid"),
+        (lambda: chain_jump(4.5, step_m=-1e-3), "step_m = -0.001 m is invalid"),
+        (lambda: chain_jump(-4.5), "turn_radius = -4.5 m is invalid"),
+        (lambda: handle_track(4.5, 3), "handle = 3 is invalid; valid range: integer 0 <= handle"),
+        (lambda: handle_track(4.5, 1, step_m=0), "step_m = 0 m is invalid"),
+        (lambda: chain_breaks(4.5, ratio=0), "ratio = 0 is invalid"),
+        (lambda: chain_break_radius(4.5, 4.0), "hi = 4.0 m is invalid; valid range: hi > 4.5"),
+        (lambda: chain_break_radius(0, 4.5), "turn_radius = 0 m is invalid"),
+        (lambda: head_peak_ratios([4.0]), "cannot follow the S-curve"),
     ],
 )
 def test_bad_input(call, word):
@@ -223,5 +248,98 @@ def test_leaps_are_found_for_a_tiny_disc():
     from dragon_lib.uturn import chain_leaps
 
     assert chain_leaps(UTurnPath(turn_radius_m=0.01))
-    with pytest.raises(ValueError, match="turn_radius = 0.01 m .* cannot follow"):
+    with pytest.raises(
+        ValueError, match=r"\(turn_radius, ratio\) = \(0.01, 2.0\) .* cannot follow"
+    ):
         max_head_speed(turn_radius=0.01)
+
+
+def test_an_unreachable_s_curve_names_both_parameters_in_the_one_form():
+    with pytest.raises(ValueError) as error:
+        u_turn_clearance(ratio=2.4, start_arc_m=0.0)
+    assert str(error.value).startswith(
+        "(turn_radius, ratio) = (4.5, 2.4) is invalid; valid range: an S-curve the chain can "
+        "follow continuously: a larger turn_radius or a ratio closer to 1 (here the chain "
+        "cannot follow the S-curve continuously: arc 2, radius 1.326 m"
+    )
+
+
+# ------------------------------------------------ entering deeper: what it buys and costs
+
+
+def test_sampled_separation_matches_a_direct_computation():
+    sep = sampled_separation(4.0, before_m=2.0, after_m=20.0, step_m=0.5)
+    path = UTurnPath(turn_radius_m=4.0)
+    s = np.arange(-2.0, path.length + 20.0 + 0.25, 0.5)
+    m = u_turn(s, turn_radius=4.0)
+    g, i, j = min_separation(bench_boxes(m.xy), 0.5)
+    k = int(np.argmin(g))
+    assert sep.value_m == g[k] and sep.head_arc_m == s[k] and sep.benches == (i[k], j[k])
+    assert sep.window_m == (s[0], s[-1]) and sep.step_m == 0.5
+
+
+def test_chain_jump_at_a_tight_turn_and_not_at_the_contest():
+    assert chain_jump(4.5) is None
+    jump = chain_jump(4.2)
+    assert jump.handle == 1  # the head bench's rear handle
+    (s0, s1), (a0, a1) = jump.head_arc_m, jump.handle_arc_m
+    assert s1 - s0 == pytest.approx(0.002)
+    assert a1 - a0 > 0.5  # a leap of more than half a metre in 2 mm of the head's travel
+    # the two states are genuine: the rear handle on the path, a spacing behind the head
+    path = UTurnPath(turn_radius_m=4.2)
+    m = u_turn([s0, s1], turn_radius=4.2, dragon=HEAD_BENCH)
+    np.testing.assert_allclose(path.arc_length(m.theta[:, 1]), [a0, a1])
+    np.testing.assert_allclose(np.linalg.norm(m.xy[:, 0] - m.xy[:, 1], axis=1), 2.86, atol=1e-9)
+
+
+def test_handle_track_is_the_chain_on_a_grid():
+    s, arc = handle_track(4.2, 1)
+    path = UTurnPath(turn_radius_m=4.2)
+    span = float(HEAD_BENCH.spacings_m.sum())  # one dragon length past the S-curve
+    np.testing.assert_array_equal(s, np.arange(0.0, path.length + span, 0.01))
+    m = u_turn(s[::50], turn_radius=4.2, dragon=HEAD_BENCH)
+    np.testing.assert_allclose(arc[::50], path.arc_length(m.theta[:, 1]), rtol=0, atol=1e-12)
+    # at 4.2 m the rear handle leaps where chain_jump finds it; at 4.5 m it moves smoothly
+    jump = chain_jump(4.2)
+    k = int(np.argmax(np.diff(arc)))
+    assert np.diff(arc)[k] > 0.5 and s[k] <= jump.head_arc_m[1] and s[k + 1] >= jump.head_arc_m[0]
+    assert np.diff(handle_track(4.5, 1)[1]).max() < 0.05
+    assert handle_track(4.5, 0)[1] == pytest.approx(handle_track(4.5, 0)[0], abs=1e-9)
+
+
+def test_chain_break_radius_is_the_exact_touching_radius():
+    r_star = chain_break_radius(4.2, 4.3)
+    assert r_star == pytest.approx(4.269997, abs=2e-6)  # the reviewer's independent value
+    # at R*, the circle of 2.86 m about the head touches arc 2 exactly at T
+    path = UTurnPath(turn_radius_m=r_star)
+    pts, r2 = path.points, path.radii[1]
+    x = pts["T"] + 2.86 * (pts["C2"] - pts["T"]) / r2
+    q = 2 * path.turn_angle + np.linspace(0.0, 1.0, 200_001)
+    assert np.linalg.norm(path.position(q) - x, axis=1).min() < 1e-5
+    # below R* a handle leaps, above it none does: on a fine grid away from R*, and by
+    # the exact condition close to it
+    assert chain_jump(r_star - 2e-3, step_m=5e-4) is not None
+    assert chain_jump(r_star + 2e-3, step_m=5e-4) is None
+    assert chain_breaks(r_star - 1e-5) and not chain_breaks(r_star + 1e-5)
+    with pytest.raises(
+        ValueError,
+        match=r"\(lo, hi\) = \(4.4, 4.5\) m is invalid; valid range: .* the chain breaks at lo",
+    ):
+        chain_break_radius(4.4, 4.5)
+
+
+def test_chain_breaks_at_the_known_limits():
+    assert not chain_breaks(4.5)  # the contest
+    assert chain_breaks(4.5, ratio=2.17) and not chain_breaks(4.5, ratio=2.15)
+    assert chain_breaks(4.5, ratio=4.0) and chain_breaks(3.0)
+    assert chain_break_radius(2.5, 4.5, ratio=1.0) == pytest.approx(2.834249, abs=2e-6)
+
+
+def test_head_peak_ratios_are_the_front_of_the_dragon():
+    (ratio,) = head_peak_ratios([4.5])
+    # the first three handles of the whole dragon, sampled densely, never exceed it
+    s = np.arange(-4.5, 30.0, 0.01)
+    m = u_turn(s)
+    assert m.speed[:, :3].max() <= ratio + 1e-9
+    assert m.speed[:, :3].max() > ratio - 1e-3
+    assert ratio < max_head_speed().peak_ratio  # body benches further back peak higher

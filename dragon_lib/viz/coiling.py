@@ -1,5 +1,10 @@
 r"""Question 1 drawn: snapshots, the speed profile, the animation and the time explorer.
 
+Every number comes from the model: the motion from :func:`dragon_lib.coiling.coil_in`,
+the head's trail from :func:`dragon_lib.coiling.head_trail`, the explorer's table from
+:func:`dragon_lib.coiling.key_handle_table` (importable from here too). Panels:
+:func:`draw_speed_profile`, and the dragon's own panels of :mod:`dragon_lib.viz.dragon`.
+
 Used in chapter "Coiling in" (``book/04_coiling_in.md``: :func:`plot_dragon_snapshots`,
 :func:`plot_speed_profile`, :func:`animate_coil_in`, :func:`coil_in_explorer`).
 """
@@ -12,25 +17,28 @@ from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.collections import PolyCollection
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from ..coiling import Motion, coil_in
+from ..coiling import Motion, coil_in, head_trail, key_handle_table
 from ..collision import bench_outlines
-from ..contest import KEY_HANDLES, PITCH_M
-from ..dragon import CONTEST_DRAGON
+from ..contest import KEY_HANDLES, PITCH_M, Q1_TIMES_S
+from ..dragon import CONTEST_DRAGON, handle_name
+from ..validation import check_integer, invalid
 from . import style
 from .animation import CoilInAnimation, closed_animation
 from .dragon import (
-    _bench_colours,
     _cm,
-    _extent,
+    _handle_label,
     _legend_handles,
-    _spiral_xy,
-    handle_name,
+    _outward,
+    _window,
+    draw_benches,
+    draw_dragon,
+    draw_path,
     plot_dragon,
 )
-from .widgets import time_slider
+from .widgets import explorer, time_slider
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
@@ -38,10 +46,16 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "animate_coil_in",
     "coil_in_explorer",
+    "draw_speed_profile",
     "key_handle_table",
     "plot_dragon_snapshots",
     "plot_speed_profile",
 ]
+
+
+def _spread(n: int, count: int) -> np.ndarray:
+    """Up to ``count`` indices into ``n`` moments, evenly spread, first and last kept."""
+    return np.unique(np.linspace(0, n - 1, count).round().astype(int))
 
 
 def plot_dragon_snapshots(
@@ -49,10 +63,10 @@ def plot_dragon_snapshots(
     indices: Sequence[int],
     ncols: int = 3,
     *,
-    highlight: Sequence[int] = (0, 223),
+    highlight: Sequence[int] = (KEY_HANDLES[0], KEY_HANDLES[-1]),
     panel_size_in: float = 3.6,
 ) -> Figure:
-    """A grid of :func:`plot_dragon` panels at several moments, on shared axes.
+    """A grid of :func:`~dragon_lib.viz.dragon.draw_dragon` panels at several moments.
 
     Parameters
     ----------
@@ -71,7 +85,8 @@ def plot_dragon_snapshots(
     Returns
     -------
     matplotlib.figure.Figure
-        One axes per moment (unused grid cells removed), one legend below the grid.
+        One axes per moment on shared axes (unused grid cells removed), one legend
+        below the grid.
 
     Notes
     -----
@@ -79,7 +94,7 @@ def plot_dragon_snapshots(
     """
     indices = list(indices)
     if not indices:
-        raise ValueError("indices is empty; valid: at least one index into motion.t")
+        raise invalid("indices", indices, "at least one index into motion.t")
     ncols = max(1, min(int(ncols), len(indices)))
     nrows = math.ceil(len(indices) / ncols)
     fig, axes = plt.subplots(
@@ -95,39 +110,21 @@ def plot_dragon_snapshots(
         if j >= len(indices):
             ax.remove()
             continue
-        plot_dragon(motion, indices[j], ax=ax, highlight=highlight, legend=False)
+        draw_dragon(ax, motion, indices[j], highlight=highlight, legend=False)
         ax.label_outer()
     fig.legend(handles=_legend_handles(), loc="outside lower center", ncols=3, frameon=False)
     fig.suptitle(f"Coiling in along the spiral of pitch {_cm(motion.spiral.pitch_m)}")
     return fig
 
 
-def plot_speed_profile(motion: Motion, indices: Sequence[int] | None = None) -> Figure:
-    """Speed of every handle along the dragon, one line per moment.
+def draw_speed_profile(ax: Axes, motion: Motion, indices: Sequence[int]) -> Axes:
+    """Speed of every handle along the dragon at the moments ``indices``, in ``ax``.
 
-    Parameters
-    ----------
-    motion : Motion
-        A coil-in result.
-    indices : sequence of int, optional
-        Moments to draw (indices into ``motion.t``); default: up to six, evenly spread
-        over the motion.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        x: handle index (0 = head's front handle ... ``n_handles - 1`` = tail's rear
-        handle); y: speed, m/s. One ``Line2D`` per moment, legend with the times.
-
-    Notes
-    -----
-    Used in chapter "Coiling in" (``book/04_coiling_in.md``).
+    x: handle index; y: speed, m/s; one ``Line2D`` per moment (viridis, in order),
+    labelled with its time. Returns ``ax``.
     """
-    if indices is None:
-        indices = np.unique(np.linspace(0, len(motion.t) - 1, min(6, len(motion.t))).round())
     indices = [int(i) for i in indices]
     handle = np.arange(motion.dragon.n_handles)
-    fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
     colours = plt.cm.viridis(np.linspace(0.0, 0.9, len(indices)))
     for i, colour in zip(indices, colours, strict=True):
         ax.plot(handle, motion.speed[i], color=colour, lw=1.6, label=f"t = {motion.t[i]:g} s")
@@ -142,9 +139,56 @@ def plot_speed_profile(motion: Motion, indices: Sequence[int] | None = None) -> 
     ax.set_ylabel("speed (m/s)")
     ax.ticklabel_format(axis="y", useOffset=False)
     ax.grid(alpha=0.3)
-    ax.legend(title="time", fontsize=8.5, ncols=2 if len(indices) > 6 else 1)
+    ax.legend(title="time", fontsize=style.SMALL_PT, ncols=2 if len(indices) > 6 else 1)
     ax.set_title("Handle speeds along the dragon")
-    return fig
+    return ax
+
+
+def plot_speed_profile(
+    motion: Motion, indices: Sequence[int] | None = None, *, ax: Axes | None = None
+) -> Figure:
+    """Speed of every handle along the dragon, one line per moment.
+
+    Parameters
+    ----------
+    motion : Motion
+        A coil-in result.
+    indices : sequence of int, optional
+        Moments to draw (indices into ``motion.t``); default: up to six, evenly spread
+        over the motion.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in; a new 8 x 4.5 inch figure if omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        x: handle index (0 = head's front handle ... ``n_handles - 1`` = tail's rear
+        handle); y: speed, m/s. One ``Line2D`` per moment, legend with the times (the
+        panel :func:`draw_speed_profile`).
+
+    Notes
+    -----
+    Used in chapter "Coiling in" (``book/04_coiling_in.md``).
+    """
+    if indices is None:
+        indices = _spread(len(motion.t), min(6, len(motion.t)))
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
+    draw_speed_profile(ax, motion, indices)
+    return ax.figure
+
+
+def _frames(frames: int | Sequence[int] | None, n: int) -> list[int]:
+    """The animation's moments: all ``n``, ``frames`` evenly spread, or the indices given."""
+    if frames is None:
+        return list(range(n))
+    if isinstance(frames, (int, np.integer)):
+        count = check_integer("frames", frames, low=1)
+        return [int(i) for i in _spread(n, count)]
+    chosen = [int(i) for i in frames]
+    if not chosen or min(chosen) < -n or max(chosen) >= n:
+        raise invalid("frames", chosen, f"indices into motion.t ({-n}..{n - 1}), at least one")
+    return chosen
 
 
 def animate_coil_in(
@@ -185,104 +229,41 @@ def animate_coil_in(
 
     Notes
     -----
-    Each frame moves one ``PolyCollection`` of benches, the head's trail (the stretch
-    of spiral its front handle has covered since the first frame) and the labelled
-    head and tail handles. Used in chapter "Coiling in" (``book/04_coiling_in.md``).
+    Each frame moves one ``PolyCollection`` of benches (:func:`draw_benches`), the head's
+    trail (:func:`dragon_lib.coiling.head_trail`, the stretch of spiral its front handle
+    has covered since the first frame) and the labelled head and tail handles. Used in
+    chapter "Coiling in" (``book/04_coiling_in.md``).
     """
-    n = len(motion.t)
-    if frames is None:
-        frames = range(n)
-    elif isinstance(frames, (int, np.integer)):
-        frames = np.unique(np.linspace(0, n - 1, max(1, int(frames))).round().astype(int))
-    frames = [int(i) for i in frames]
-    if not frames or min(frames) < -n or max(frames) >= n:
-        raise ValueError(
-            f"frames = {frames!r} is invalid; valid: indices into motion.t (0..{n - 1})"
-        )
+    frames = _frames(frames, len(motion.t))
     dragon = motion.dragon
     corners = bench_outlines(motion.xy, dragon)
     fig, ax = plt.subplots(figsize=(figsize_in, figsize_in), dpi=dpi, layout="constrained")
-    extent = _extent(motion)
-    ax.plot(*_spiral_xy(motion).T, color=style.PATH, lw=0.5, zorder=0)
+    draw_path(ax, motion, lw=0.5)
     (trail,) = ax.plot([], [], color=style.HEAD, lw=1.0, alpha=0.8, zorder=3)
-    benches = PolyCollection(
-        corners[frames[0]],
-        facecolors=_bench_colours(dragon),
-        edgecolors=style.EDGE,
-        linewidths=0.3,
-        zorder=2,
-    )
-    ax.add_collection(benches)
+    draw_benches(ax, motion.xy[frames[0]], dragon, lw=0.3)
+    benches = ax.collections[-1]
     ends_idx = [0, dragon.n_handles - 1]
     (ends,) = ax.plot([], [], "o", ms=4, mfc="white", mec="k", zorder=4)
     labels = [
-        ax.annotate(
-            handle_name(k, dragon),
-            (0, 0),
-            xytext=(0, 0),
-            textcoords="offset points",
-            fontsize=9,
-            ha="center",
-            va="center",
-            zorder=5,
-            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "0.6", "alpha": 0.85},
-            arrowprops={"arrowstyle": "-", "color": "0.35", "lw": 0.7},
-        )
+        _handle_label(ax, handle_name(k, dragon), (0, 0), (0, 0), fontsize=style.LABEL_PT, pad=0.15)
         for k in ends_idx
     ]
-    ax.set_xlim(-extent, extent)
-    ax.set_ylim(-extent, extent)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
+    _window(ax, motion)
     title = ax.set_title("")
 
     def draw(i: int):
         xy = motion.xy[i]
         benches.set_verts(corners[i])
-        covered = np.linspace(motion.theta[frames[0], 0], motion.theta[i, 0], 400)
-        trail.set_data(*motion.spiral.position(covered).T)
+        trail.set_data(*head_trail(motion, frames[0], i).T)
         ends.set_data(*xy[ends_idx].T)
         for label, k in zip(labels, ends_idx, strict=True):
-            radial = xy[k] / max(np.linalg.norm(xy[k]), 1e-9)
             label.xy = tuple(xy[k])
-            label.xyann = tuple(24 * radial)
+            label.xyann = tuple(24 * _outward(xy[k]))
         title.set_text(f"Coiling in: t = {motion.t[i]:g} s")
         return benches, trail, ends, title, *labels
 
     draw(frames[0])
     return closed_animation(fig, draw, frames, interval_ms, frame_format)
-
-
-def key_handle_table(motion: Motion, index: int, handles=KEY_HANDLES) -> str:
-    """A fixed-width text table of some handles' positions and speeds at one moment.
-
-    Parameters
-    ----------
-    motion : Motion
-        A coil-in result.
-    index : int
-        The moment, an index into ``motion.t``.
-    handles : sequence of int
-        Handle indices (default: the seven the contest's tables report; indices beyond
-        the dragon's last handle are skipped).
-
-    Returns
-    -------
-    str
-        One line per handle: name, x (m), y (m) and speed (m/s), 6 decimals.
-    """
-    lines = [
-        f"t = {motion.t[index]:g} s",
-        f"{'handle':<13}{'x (m)':>12}{'y (m)':>12}{'v (m/s)':>11}",
-    ]
-    for k in handles:
-        if 0 <= k < motion.dragon.n_handles:
-            # rounded first, then + 0.0, so that -1e-15 prints 0.000000, not -0.000000
-            x, y = np.round(motion.xy[index, k], 6) + 0.0
-            v = np.round(motion.speed[index, k], 6) + 0.0
-            lines.append(f"{handle_name(k, motion.dragon):<13}{x:>12.6f}{y:>12.6f}{v:>11.6f}")
-    return "\n".join(lines)
 
 
 def coil_in_explorer(
@@ -293,7 +274,7 @@ def coil_in_explorer(
     Parameters
     ----------
     motion : Motion, optional
-        The motion to explore; if omitted, ``coil_in(np.arange(0, 301), pitch)``: every
+        The motion to explore; if omitted, ``coil_in(contest.Q1_TIMES_S, pitch)``: every
         second from 0 s to 300 s (the contest's question 1).
     pitch : float
         Spiral pitch, m, used only when ``motion`` is omitted.
@@ -301,10 +282,11 @@ def coil_in_explorer(
     Returns
     -------
     ipywidgets.interactive
-        Displays a play button and a time slider (s; whole seconds 0..300 by
-        default), then :func:`dragon_lib.plotting.plot_dragon` at the nearest moment
-        of ``motion`` and a table of the seven key handles' positions and speeds.
-        The slider is ``.kwargs_widgets[0]``; the redraw runs once at construction.
+        Built with :func:`dragon_lib.viz.widgets.explorer`: a play button linked to a
+        time slider (s; whole seconds 0..300 by default), then
+        :func:`dragon_lib.viz.dragon.plot_dragon` at the nearest moment of ``motion`` and
+        :func:`dragon_lib.coiling.key_handle_table` of the seven key handles. The slider
+        is ``.kwargs_widgets[0]``; the redraw runs once at construction.
 
     Notes
     -----
@@ -312,23 +294,17 @@ def coil_in_explorer(
     shows the figure and the animation first. Used in chapter "Coiling in"
     (``book/04_coiling_in.md``).
     """
-    import ipywidgets as widgets
-    import matplotlib.pyplot as plt
-    from IPython.display import display
-
     if motion is None:
-        motion = coil_in(np.arange(0, 301, 1), pitch)
+        motion = coil_in(np.asarray(Q1_TIMES_S), pitch)
     t_s = np.asarray(motion.t, dtype=float)
     slider, play = time_slider(t_s, "t (s)")
 
-    def show(t: float) -> None:
-        index = int(np.argmin(np.abs(t_s - t)))
-        fig = plot_dragon(motion, index)
-        display(fig)
-        plt.close(fig)  # displayed once, by the widget's output area
-        print(key_handle_table(motion, index))
+    def nearest(t: float) -> int:
+        return int(np.argmin(np.abs(t_s - t)))
 
-    explorer = widgets.interactive(show, t=slider)
-    if play is not None:
-        explorer.children = (widgets.HBox([play, slider]), *explorer.children[1:])
-    return explorer
+    return explorer(
+        lambda t: plot_dragon(motion, nearest(t)),
+        {"t": slider},
+        text=lambda t: key_handle_table(motion, nearest(t)),
+        play=play,
+    )

@@ -1,8 +1,15 @@
 r"""The dragon drawn: one bench with its dimensions, and the whole chain at one moment.
 
 Benches are drawn as the rectangles of :func:`dragon_lib.collision.bench_outlines`, the
-same ones the collision analysis uses. Every function returns a matplotlib object and never
-shows or saves it.
+same ones the collision analysis uses; the path under them is
+:func:`dragon_lib.coiling.path_points` and the handles' names are
+:func:`dragon_lib.dragon.handle_name`. Every function draws and returns a matplotlib object
+and never shows or saves it.
+
+Panels (each draws on a given Axes and returns it): :func:`draw_bench` (one bench,
+dimensioned), :func:`draw_pinned_pair` (two benches pinned through a handle),
+:func:`draw_path`, :func:`draw_benches`, :func:`draw_key_handles` and :func:`draw_dragon`
+(the whole dragon at one moment, made of the three before).
 
 Used in chapters "The problem" (``book/02_problem.md``: :func:`plot_bench_geometry`) and
 "Coiling in" (``book/04_coiling_in.md``: :func:`plot_dragon`), and by every figure that
@@ -22,23 +29,39 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon
 
-from ..coiling import Motion
+from ..coiling import Motion, path_points
 from ..collision import bench_outlines, outlines
-from ..contest import KEY_HANDLES
-from ..dragon import CONTEST_DRAGON, Dragon
+from ..contest import HOLE_DIAMETER_M, KEY_HANDLES
+from ..dragon import CONTEST_DRAGON, Dragon, handle_name
 from . import style
 
-__all__ = ["bench_outlines", "handle_name", "plot_bench_geometry", "plot_dragon"]
+__all__ = [
+    "draw_bench",
+    "draw_benches",
+    "draw_dragon",
+    "draw_key_handles",
+    "draw_path",
+    "draw_pinned_pair",
+    "plot_bench_geometry",
+    "plot_dragon",
+]
 
-
-def handle_name(k: int, dragon: Dragon = CONTEST_DRAGON) -> str:
-    """English name of handle ``k``: ``head``, ``body k``, ``tail`` or ``tail (rear)``."""
-    return dragon.handle_names()[k]
+# ``handle_name`` (dragon_lib.dragon) and ``bench_outlines`` (dragon_lib.collision) are model
+# functions, imported here for drawing; ``from .dragon import handle_name`` keeps working.
 
 
 def _cm(length_m: float) -> str:
     """A length in m formatted in cm without float noise: 0.275 -> '27.5 cm'."""
     return f"{round(length_m * 100, 6):g} cm"
+
+
+def _plain(ax: Axes) -> None:
+    """Equal aspect, cm on x, small ticks, no top or right spine: the bench panels' frame."""
+    ax.set_aspect("equal")
+    ax.set_xlabel("cm")
+    ax.tick_params(labelsize=style.SMALL_PT)
+    for side in ("top", "right"):
+        ax.spines[side].set_visible(False)
 
 
 # --- chapter "The problem": the bench, dimensioned ------------------------------------------
@@ -48,19 +71,8 @@ def _dimension(ax: Axes, p0, p1, text: str, *, offset=(0.0, 0.0), **text_kw) -> 
     """A dimension line with arrows at both ends from ``p0`` to ``p1``, shifted by ``offset``."""
     p0, p1, off = np.asarray(p0, float), np.asarray(p1, float), np.asarray(offset, float)
     q0, q1 = p0 + off, p1 + off
-    ax.annotate(
-        "",
-        q0,
-        q1,
-        arrowprops={
-            "arrowstyle": "<|-|>",
-            "color": "0.2",
-            "lw": 0.9,
-            "shrinkA": 0,
-            "shrinkB": 0,
-            "mutation_scale": 9,
-        },
-    )
+    arrows = {"arrowstyle": "<|-|>", "color": "0.2", "lw": 0.9, "shrinkA": 0, "shrinkB": 0}
+    ax.annotate("", q0, q1, arrowprops=arrows | {"mutation_scale": 9})
     if off.any():  # extension lines from the object to the dimension line
         for p, q in ((p0, q0), (p1, q1)):
             ax.plot(*np.stack([p + 0.15 * off, q + 0.25 * off]).T, color="0.55", lw=0.6)
@@ -89,16 +101,22 @@ def _draw_board(
         ax.plot(*p, marker="+", color="k", ms=7, mew=0.9)
 
 
-def _dimensioned_bench(
+def draw_bench(
     ax: Axes,
     length_m: float,
     spacing_m: float,
-    dragon: Dragon,
-    hole_diameter: float,
-    colour: str,
-    title: str,
-) -> None:
-    """A bench drawn horizontally in cm (front on the right) with its dimensions."""
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    hole_diameter: float = HOLE_DIAMETER_M,
+    colour: str = style.BODY,
+    title: str = "",
+) -> Axes:
+    """One bench drawn horizontally in cm (front on the right), with its dimensions.
+
+    ``length_m`` is the board length and ``spacing_m`` the handle spacing, m; the hole
+    offset and width are ``dragon``'s, the holes ``hole_diameter`` m across. Every label
+    is formatted from these numbers. Returns ``ax``.
+    """
     a, w, L, d = (100 * v for v in (dragon.hole_offset_m, dragon.width_m, length_m, spacing_m))
     rear, front = np.array([a, 0.0]), np.array([a + d, 0.0])
     _draw_board(ax, front, rear, dragon, hole_diameter, colour)
@@ -107,7 +125,14 @@ def _dimensioned_bench(
     for x0, x1, side in ((0.0, a, "right"), (L - a, L, "left")):  # the hole offsets
         _dimension(ax, (x0, -w / 2), (x1, -w / 2), "", offset=(0, -11))
         x_text = x0 - 3 if side == "right" else x1 + 3
-        ax.text(x_text, -w / 2 - 11, _cm(dragon.hole_offset_m), ha=side, va="center", fontsize=8)
+        ax.text(
+            x_text,
+            -w / 2 - 11,
+            _cm(dragon.hole_offset_m),
+            ha=side,
+            va="center",
+            fontsize=style.SMALL_PT,
+        )
     _dimension(
         ax, (L, -w / 2), (L, w / 2), _cm(dragon.width_m), offset=(16, 0), ha="left", bbox=None
     )
@@ -115,18 +140,91 @@ def _dimensioned_bench(
         f"hole ⌀ {_cm(hole_diameter)}",
         front + (0.35 * 100 * hole_diameter, 0.0),
         (front[0] - 0.22 * d, w / 2 + 8),
-        fontsize=8,
+        fontsize=style.SMALL_PT,
         ha="center",
         va="bottom",
         arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.7},
     )
     ink = "white" if colour == style.HEAD else "0.15"
-    ax.text(rear[0] + 7, 0, "rear handle", fontsize=8, va="center", color=ink)
-    ax.text(front[0] - 7, 0, "front handle", fontsize=8, va="center", ha="right", color=ink)
-    ax.set_title(title, loc="left", fontsize=10.5)
+    ax.text(rear[0] + 7, 0, "rear handle", fontsize=style.SMALL_PT, va="center", color=ink)
+    ax.text(
+        front[0] - 7, 0, "front handle", fontsize=style.SMALL_PT, va="center", ha="right", color=ink
+    )
+    ax.set_title(title, loc="left", fontsize=style.TEXT_PT)
+    ax.set_ylim(-w / 2 - 40, w / 2 + 40)
+    _plain(ax)
+    return ax
 
 
-def plot_bench_geometry(dragon: Dragon = CONTEST_DRAGON, *, hole_diameter: float = 0.055) -> Figure:
+def _pair_labels(ax: Axes, ahead, shared, behind, turn_rad: float, w: float, d: float) -> None:
+    """The names of the three handles and two benches of the pinned pair, and the arrows."""
+    line = {"arrowstyle": "-", "color": "0.3", "lw": 0.7}
+    for p, name in (
+        (ahead, "handle k"),
+        (shared, "handle k + 1\n(shared)"),
+        (behind, "handle k + 2"),
+    ):
+        ax.annotate(
+            name, p, p + (0, 34), ha="center", va="bottom", fontsize=style.LABEL_PT, arrowprops=line
+        )
+    ax.text(0.5 * d, -w / 2 - 10, "bench k", ha="center", va="top", fontsize=style.LABEL_PT)
+    ax.text(
+        *(0.5 * behind + (22, -w / 2 - 10)),
+        "bench k + 1",
+        ha="center",
+        va="top",
+        fontsize=style.LABEL_PT,
+        rotation=math.degrees(turn_rad),
+        rotation_mode="anchor",
+    )
+    ax.annotate(
+        "boards stacked: they overlap\naround the handle they share",
+        (8, -8),
+        (0.32 * d, -w - 55),
+        fontsize=style.SMALL_PT,
+        ha="center",
+        va="top",
+        arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 0.8},
+    )
+    arrow = {"arrowstyle": "-|>", "color": "0.3", "lw": 1.0}
+    ax.annotate("", ahead + (60, 0), ahead + (20, 0), arrowprops=arrow)
+    ax.text(*(ahead + (62, 0)), " direction\n of travel", va="center", fontsize=style.SMALL_PT)
+
+
+def draw_pinned_pair(
+    ax: Axes,
+    dragon: Dragon = CONTEST_DRAGON,
+    *,
+    hole_diameter: float = HOLE_DIAMETER_M,
+    turn_deg: float = 24.0,
+) -> Axes:
+    """Two body benches of ``dragon`` pinned through the handle they share, in cm.
+
+    The bench ahead points along +x (the direction of travel); the one behind is turned by
+    ``turn_deg`` degrees about the shared handle, their boards overlapping there. A
+    schematic: the angle is chosen for the drawing, not computed. Returns ``ax``.
+    """
+    d, turn = 100 * dragon.spacings_m[-1], math.radians(turn_deg)
+    w = 100 * dragon.width_m
+    shared = np.array([0.0, 0.0])
+    ahead = shared + d * np.array([1.0, 0.0])
+    behind = shared - d * np.array([math.cos(turn), math.sin(turn)])
+    _draw_board(ax, shared, behind, dragon, hole_diameter, style.BODY, alpha=0.85)
+    _draw_board(ax, ahead, shared, dragon, hole_diameter, style.BENCH_AHEAD, alpha=0.85)
+    ax.plot(*shared, "o", ms=6, color="k")
+    _pair_labels(ax, ahead, shared, behind, turn, w, d)
+    ax.set_title(
+        "Two benches pinned together by the handle they share", loc="left", fontsize=style.TEXT_PT
+    )
+    ax.set_ylim(behind[1] - 45, 80)
+    ax.set_xlim(behind[0] - 50, ahead[0] + 130)
+    _plain(ax)
+    return ax
+
+
+def plot_bench_geometry(
+    dragon: Dragon = CONTEST_DRAGON, *, hole_diameter: float = HOLE_DIAMETER_M
+) -> Figure:
     """The head bench, a body bench and two pinned benches, dimensioned (top view, cm).
 
     Every number on the drawing is formatted from ``dragon``: board lengths, hole
@@ -144,7 +242,8 @@ def plot_bench_geometry(dragon: Dragon = CONTEST_DRAGON, *, hole_diameter: float
     -------
     matplotlib.figure.Figure
         Three panels: the head bench, a body bench (the tail bench is the same), and
-        two body benches pinned through one handle, their boards overlapping there.
+        two body benches pinned through one handle, their boards overlapping there
+        (:func:`draw_bench` twice, :func:`draw_pinned_pair`).
 
     Notes
     -----
@@ -157,87 +256,21 @@ def plot_bench_geometry(dragon: Dragon = CONTEST_DRAGON, *, hole_diameter: float
     ax_head = fig.add_subplot(grid[0])
     ax_body = fig.add_subplot(grid[1], sharex=ax_head)
     ax_pair = fig.add_subplot(grid[2])
-    _dimensioned_bench(
-        ax_head, head_L, head_d, dragon, hole_diameter, style.HEAD, "Head bench (bench 1)"
-    )
-    _dimensioned_bench(
-        ax_body,
-        body_L,
-        body_d,
-        dragon,
-        hole_diameter,
-        style.BODY,
+    bench = {"dragon": dragon, "hole_diameter": hole_diameter}
+    draw_bench(ax_head, head_L, head_d, colour=style.HEAD, title="Head bench (bench 1)", **bench)
+    body_title = (
         "Body bench (benches 2 to 222; the tail bench is the same)"
         if dragon == CONTEST_DRAGON
-        else "Body and tail benches",
+        else "Body and tail benches"
     )
-    w = 100 * dragon.width_m
-    for ax in (ax_head, ax_body):
-        ax.set_ylim(-w / 2 - 40, w / 2 + 40)
-
-    # two body benches pinned at one handle, the rear one turned by a small angle
-    d, turn = 100 * body_d, math.radians(24)
-    shared = np.array([0.0, 0.0])
-    ahead = shared + d * np.array([1.0, 0.0])
-    behind = shared - d * np.array([math.cos(turn), math.sin(turn)])
-    _draw_board(ax_pair, shared, behind, dragon, hole_diameter, style.BODY, alpha=0.85)
-    _draw_board(ax_pair, ahead, shared, dragon, hole_diameter, "#f3d88a", alpha=0.85)
-    ax_pair.plot(*shared, "o", ms=6, color="k")
-    for p, name in (
-        (ahead, "handle k"),
-        (shared, "handle k + 1\n(shared)"),
-        (behind, "handle k + 2"),
-    ):
-        ax_pair.annotate(
-            name,
-            p,
-            p + (0, 34),
-            ha="center",
-            va="bottom",
-            fontsize=9,
-            arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.7},
-        )
-    ax_pair.text(0.5 * d, -w / 2 - 10, "bench k", ha="center", va="top", fontsize=9.5)
-    ax_pair.text(
-        *(0.5 * behind + (22, -w / 2 - 10)),
-        "bench k + 1",
-        ha="center",
-        va="top",
-        fontsize=9.5,
-        rotation=math.degrees(turn),
-        rotation_mode="anchor",
-    )
-    ax_pair.annotate(
-        "boards stacked: they overlap\naround the handle they share",
-        (8, -8),
-        (0.32 * d, -w - 55),
-        fontsize=8.5,
-        ha="center",
-        va="top",
-        arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 0.8},
-    )
-    ax_pair.annotate(
-        "",
-        ahead + (60, 0),
-        ahead + (20, 0),
-        arrowprops={"arrowstyle": "-|>", "color": "0.3", "lw": 1.0},
-    )
-    ax_pair.text(*(ahead + (62, 0)), " direction\n of travel", va="center", fontsize=8.5)
-    ax_pair.set_title(
-        "Two benches pinned together by the handle they share", loc="left", fontsize=10.5
-    )
-    ax_pair.set_ylim(behind[1] - 45, 80)
-    ax_pair.set_xlim(behind[0] - 50, ahead[0] + 130)
-    for ax in (ax_head, ax_body, ax_pair):
-        ax.set_aspect("equal")
-        ax.set_xlabel("cm")
-        ax.tick_params(labelsize=8)
-        for side in ("top", "right"):
-            ax.spines[side].set_visible(False)
+    draw_bench(ax_body, body_L, body_d, colour=style.BODY, title=body_title, **bench)
+    draw_pinned_pair(ax_pair, dragon, hole_diameter=hole_diameter)
     ax_head.set_xlim(-45, 100 * max(head_L, body_L) + 45)
     ax_head.tick_params(labelbottom=False)
     ax_head.set_xlabel("")
-    fig.suptitle("Bench geometry (top view; a handle is a point at a hole centre)", fontsize=12)
+    fig.suptitle(
+        "Bench geometry (top view; a handle is a point at a hole centre)", fontsize=style.TITLE_PT
+    )
     return fig
 
 
@@ -251,15 +284,14 @@ def _extent(motion: Motion) -> float:
     )
 
 
-def _spiral_xy(motion: Motion) -> np.ndarray:
-    """Points, m, of the path: for a spiral from its centre out to the dragon's outermost
-    handle; for the U-turn's path (whose ``theta`` are path parameters, negative on the
-    coil-in spiral) from half a turn behind the tail to half a turn beyond the head."""
-    if hasattr(motion.path, "turn_angle"):  # UTurnPath
-        lo, hi = float(motion.theta.min()) - math.pi, float(motion.theta.max()) + math.pi
-        return motion.path.position(np.linspace(lo, hi, max(2000, int(40 * (hi - lo)))))
-    theta_max = float(motion.theta.max()) + math.pi
-    return motion.spiral.position(np.linspace(0.0, theta_max, max(2000, int(40 * theta_max))))
+def _window(ax: Axes, motion: Motion) -> None:
+    """The square window of :func:`_extent`, equal aspect, axes in m."""
+    extent = _extent(motion)
+    ax.set_xlim(-extent, extent)
+    ax.set_ylim(-extent, extent)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
 
 
 def _legend_handles() -> list:
@@ -272,6 +304,100 @@ def _legend_handles() -> list:
 
 def _bench_colours(dragon: Dragon) -> list[str]:
     return [style.HEAD] + [style.BODY] * (dragon.n_benches - 1)
+
+
+def _handle_label(ax: Axes, text: str, point, offset_pt, *, fontsize: float, pad: float):
+    """A boxed label ``offset_pt`` points from ``point``, joined to it by a thin line."""
+    return ax.annotate(
+        text,
+        tuple(point),
+        xytext=tuple(offset_pt),
+        fontsize=fontsize,
+        textcoords="offset points",
+        ha="center",
+        va="center",
+        zorder=5,
+        bbox={"boxstyle": f"round,pad={pad}", "fc": "white", "ec": "0.6", "alpha": 0.85},
+        arrowprops={"arrowstyle": "-", "color": "0.35", "lw": 0.7},
+    )
+
+
+def _outward(point: np.ndarray) -> np.ndarray:
+    """The unit vector from the centre towards ``point`` (label placement)."""
+    return point / max(np.linalg.norm(point), 1e-9)
+
+
+def draw_path(ax: Axes, motion: Motion, *, lw: float = 0.6) -> Axes:
+    """The path under the dragon (:func:`dragon_lib.coiling.path_points`), faint. Returns ``ax``."""
+    ax.plot(*path_points(motion).T, color=style.PATH, lw=lw, zorder=0)
+    return ax
+
+
+def draw_benches(ax: Axes, xy: np.ndarray, dragon: Dragon, *, lw: float = 0.4) -> Axes:
+    """Every bench of ``dragon`` with handles at ``xy`` (m, shape (n_handles, 2)).
+
+    One ``PolyCollection`` with gid ``"benches"`` (``n_benches`` polygons, the head's in
+    ``style.HEAD``, the others ``style.BODY``). Returns ``ax``.
+    """
+    benches = PolyCollection(
+        bench_outlines(xy, dragon),
+        facecolors=_bench_colours(dragon),
+        edgecolors=style.EDGE,
+        linewidths=lw,
+        zorder=2,
+    )
+    benches.set_gid("benches")
+    ax.add_collection(benches)
+    return ax
+
+
+def draw_key_handles(
+    ax: Axes, xy: np.ndarray, dragon: Dragon, highlight: Sequence[int] = KEY_HANDLES
+) -> Axes:
+    """Every handle as a dot; those in ``highlight`` ringed and named. Returns ``ax``.
+
+    Indices in ``highlight`` beyond the dragon's last handle are skipped; each name sits
+    outward from the centre.
+    """
+    ax.plot(*xy.T, ".", color="k", ms=1.8, zorder=3)
+    keys = [k for k in highlight if 0 <= k < dragon.n_handles]
+    ax.plot(*xy[keys].T, "o", ms=5, mfc="white", mec="k", mew=1.0, zorder=4)
+    for k in keys:
+        offset = 22 * _outward(xy[k])
+        _handle_label(ax, handle_name(k, dragon), xy[k], offset, fontsize=style.LABEL_PT, pad=0.2)
+    return ax
+
+
+def draw_dragon(
+    ax: Axes,
+    motion: Motion,
+    index: int = 0,
+    *,
+    show_spiral: bool = True,
+    highlight: Sequence[int] = KEY_HANDLES,
+    legend: bool = True,
+) -> Axes:
+    """The whole dragon at ``motion.t[index]`` in ``ax``: path, benches, key handles.
+
+    See :func:`plot_dragon` for the parameters; returns ``ax``.
+    """
+    xy = motion.xy[index]
+    if show_spiral:
+        draw_path(ax, motion)
+    draw_benches(ax, xy, motion.dragon)
+    draw_key_handles(ax, xy, motion.dragon, highlight)
+    _window(ax, motion)
+    ax.set_title(f"t = {motion.t[index]:g} s")
+    if legend:
+        ax.legend(
+            handles=_legend_handles(),
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.08),
+            ncols=3,
+            fontsize=style.LABEL_PT,
+            frameon=False,
+        )
+    return ax
 
 
 def plot_dragon(
@@ -288,13 +414,13 @@ def plot_dragon(
     Parameters
     ----------
     motion : Motion
-        A coil-in result (``dragon_lib.coil_in``).
+        A coil-in result (``dragon_lib.coil_in``) or a U-turn one (``dragon_lib.u_turn``).
     index : int
         Which moment: ``motion.t[index]`` s.
     ax : matplotlib.axes.Axes, optional
         Axes to draw in; a new 7 x 7 inch figure if omitted.
     show_spiral : bool
-        Draw the spiral faintly behind the dragon.
+        Draw the path faintly behind the dragon.
     highlight : sequence of int
         Handles to mark and label (default: the seven the contest's tables report;
         indices beyond the dragon's last handle are skipped).
@@ -310,55 +436,10 @@ def plot_dragon(
     Notes
     -----
     The window is the same for every ``index`` of one motion (it holds every handle at
-    every moment), so panels and frames can be compared. Used in chapter "Coiling in"
-    (``book/04_coiling_in.md``).
+    every moment), so panels and frames can be compared. The panel is
+    :func:`draw_dragon`. Used in chapter "Coiling in" (``book/04_coiling_in.md``).
     """
-    dragon = motion.dragon
-    xy = motion.xy[index]
     if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 7), layout="constrained")
-    extent = _extent(motion)
-    if show_spiral:
-        ax.plot(*_spiral_xy(motion).T, color=style.PATH, lw=0.6, zorder=0)
-    benches = PolyCollection(
-        bench_outlines(xy, dragon),
-        facecolors=_bench_colours(dragon),
-        edgecolors=style.EDGE,
-        linewidths=0.4,
-        zorder=2,
-    )
-    benches.set_gid("benches")
-    ax.add_collection(benches)
-    ax.plot(*xy.T, ".", color="k", ms=1.8, zorder=3)
-    keys = [k for k in highlight if 0 <= k < dragon.n_handles]
-    ax.plot(*xy[keys].T, "o", ms=5, mfc="white", mec="k", mew=1.0, zorder=4)
-    for k in keys:
-        radial = xy[k] / max(np.linalg.norm(xy[k]), 1e-9)
-        ax.annotate(
-            handle_name(k, dragon),
-            xy[k],
-            xytext=tuple(22 * radial),
-            fontsize=9.5,
-            textcoords="offset points",
-            ha="center",
-            va="center",
-            zorder=5,
-            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "0.6", "alpha": 0.85},
-            arrowprops={"arrowstyle": "-", "color": "0.35", "lw": 0.7},
-        )
-    ax.set_xlim(-extent, extent)
-    ax.set_ylim(-extent, extent)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(f"t = {motion.t[index]:g} s")
-    if legend:
-        ax.legend(
-            handles=_legend_handles(),
-            loc="upper center",
-            bbox_to_anchor=(0.5, -0.08),
-            ncols=3,
-            fontsize=9,
-            frameon=False,
-        )
+        _, ax = plt.subplots(figsize=(style.PLAN_IN, style.PLAN_IN), layout="constrained")
+    draw_dragon(ax, motion, index, show_spiral=show_spiral, highlight=highlight, legend=legend)
     return ax.figure

@@ -1,56 +1,81 @@
-r"""Figures and a widget for question 5: how fast the head can go through the U-turn.
+"""Figures and a widget for question 5: how fast the head can go through the U-turn.
 
-Along a rigid bench both handles have the same velocity component along the bench, so
-with :math:`e` the unit vector along bench :math:`i` (front handle :math:`i`, rear handle
-:math:`i+1`) and :math:`T` the unit tangents of the path in the direction of travel,
+Every figure draws what :mod:`dragon_lib.head_speed` computes: each handle's speed over
+the head's (:func:`~dragon_lib.head_speed.speed_ratios`), the speed factor of each bench
+and their running product (:func:`~dragon_lib.head_speed.bench_factors`,
+:func:`~dragon_lib.head_speed.factor_products`), the benches straddling the junctions
+``A``, ``T``, ``B`` and their factors, and :func:`dragon_lib.max_head_speed`'s scan.
 
-.. math:: v_{i+1} = v_i \, f_i, \qquad f_i = \frac{T_i \cdot e}{T_{i+1} \cdot e},
-          \qquad \frac{v_k}{v_0} = \prod_{i<k} f_i
-
-(:func:`dragon_lib.kinematics.path_rates`). The factors :math:`f_i` depend only on where
-the handles are, hence only on where the head is: every handle's speed is the head's
-times a ratio fixed by the head's position, and the largest head speed is the limit over
-the largest ratio over the whole motion (:func:`dragon_lib.max_head_speed`). A factor is
-exactly 1 for a bench with both handles on one circular arc, close to 1 on the spirals,
-and far from 1 for a bench that straddles a junction of the path where the curvature
-jumps: ``A`` (coil-in spiral to arc 1), ``T`` (arc 1 to arc 2, where the turning
-direction reverses) and ``B`` (arc 2 to the coil-out spiral).
-
-Every function returns a matplotlib figure (or a widget) and never shows or saves it.
-Used in chapter "How fast can the head go" (``book/09_head_speed.md``).
+The figures are built from panels: each ``draw_*(ax, ...)`` draws one Axes and returns
+it; each ``plot_*`` lays out its panels and returns the figure, and never shows or saves
+it. :func:`speed_explorer` redraws :func:`plot_speed_state` with
+:func:`dragon_lib.viz.widgets.explorer`. Used in chapter "How fast can the head go"
+(``book/09_head_speed.md``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
 from typing import TYPE_CHECKING
 
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle
+from matplotlib.patches import Circle, Rectangle
 
 from ..coiling import Motion
 from ..contest import MAX_HANDLE_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
 from ..dragon import CONTEST_DRAGON, Dragon
-from ..head_speed import HeadSpeed
+from ..head_speed import (
+    JUNCTION_NAMES,
+    JUNCTIONS,
+    HeadSpeed,
+    arc_2_diameter_m,
+    at_head_speed,
+    bench_angles_deg,
+    bench_factors,
+    factor_products,
+    fastest_handles,
+    fastest_moment,
+    head_arc_m,
+    junction_arcs_m,
+    junction_factors,
+    largest_ratio,
+    max_head_speed,
+    ratio_motion,
+    speed_ratios,
+    straddling_benches,
+    u_turn_window,
+)
 from ..paths import UTurnPath
-from ..uturn import u_turn
+from ..validation import check_integer, check_number, check_positive
 from . import style
 from .coiling import plot_speed_profile
 from .dragon import plot_dragon
+from .widgets import explorer, float_slider
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
 
 __all__ = [
-    "bench_angles_deg",
-    "bench_factors",
-    "head_arc_m",
-    "junction_arcs_m",
+    "draw_arc_2_diameter",
+    "draw_bench_factor_bars",
+    "draw_dragon_in_s_curve",
+    "draw_factor_product",
+    "draw_handle_speeds",
+    "draw_junction_factors",
+    "draw_largest_ratio",
+    "draw_peak_by_step",
+    "draw_ratio_heat_map",
+    "draw_ratio_profile_labels",
+    "draw_s_curve",
+    "draw_scan_samples",
+    "draw_speed_vs_ratio",
+    "draw_straddling_traces",
+    "draw_tangent_arrows",
     "plot_bench_factors",
     "plot_junction_factors",
     "plot_ratio_map",
@@ -59,91 +84,114 @@ __all__ = [
     "plot_speed_state",
     "plot_speed_vs_ratio",
     "speed_explorer",
-    "straddling_benches",
 ]
 
-JUNCTIONS = ("A", "T", "B")
-JUNCTION_NAMES = {
-    "A": "A: coil-in spiral → arc 1",
-    "T": "T: arc 1 → arc 2",
-    "B": "B: arc 2 → coil-out spiral",
-}
+_HEAD_SPACING_M = float(CONTEST_DRAGON.spacings_m[0])  # the head bench's handle spacing
+_HANDLE_TICKS = (0, 2, 4, 6, 8, 10, 15, 20, 50, 100, 223)
+_S_LABEL = "head's position s (m from the S-curve's start)"
 
 
-# --- quantities along the body --------------------------------------------------------------
+def _mark_peak(ax: Axes, answer: HeadSpeed | None) -> None:
+    """Star :func:`dragon_lib.max_head_speed`'s peak: the head's position, the ratio."""
+    if answer is not None:
+        ax.plot(
+            answer.head_arc_m,
+            answer.peak_ratio,
+            "*",
+            ms=15,
+            mfc=style.PAPER,
+            mec=style.INK,
+            mew=1.3,
+            zorder=6,
+        )
 
 
-def junction_arcs_m(path: UTurnPath) -> np.ndarray:
-    """Arc lengths of the junctions ``A``, ``T``, ``B`` from the S-curve's start, m."""
-    l1, l2 = path.arc_lengths
-    return np.array([0.0, l1, l1 + l2])
+def _handle_axis(ax: Axes, n_handles: int, label: str) -> None:
+    """The handle index as x: linear to 20, then logarithmic."""
+    ax.set_xscale("symlog", linthresh=20, linscale=1.5)
+    ax.set_xlim(0, n_handles - 1)
+    ax.set_xticks(list(_HANDLE_TICKS))
+    ax.set_xticklabels([str(k) for k in _HANDLE_TICKS])
+    ax.set_xlabel(label)
 
 
-def head_arc_m(motion: Motion) -> np.ndarray:
-    """The head's arc length at each moment, m from the S-curve's start (shape (n,))."""
-    return motion.path.arc_length(motion.theta[:, 0])
-
-
-def bench_factors(motion: Motion) -> np.ndarray:
-    """The speed factor of every bench, ``v_rear / v_front``, at every moment.
-
-    Parameters
-    ----------
-    motion : Motion
-        A U-turn result (:func:`dragon_lib.u_turn`).
-
-    Returns
-    -------
-    numpy.ndarray, shape (n, n_benches)
-        ``(T_front . e) / (T_rear . e)`` for each bench (dimensionless): the ratio of the
-        signed path speeds of its rear and front handles. Their running product along the
-        body is each handle's speed over the head's.
-    """
-    return motion.ds_dt[:, 1:] / motion.ds_dt[:, :-1]
-
-
-def bench_angles_deg(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
-    """Angles between each bench and the path's tangent at its front and rear handles.
-
-    Returns
-    -------
-    (numpy.ndarray, numpy.ndarray), each of shape (n, n_benches)
-        Front and rear angles, degrees, in [0, 90) while the chain moves forwards: the
-        factor of :func:`bench_factors` is ``cos(front) / cos(rear)``.
-    """
-    e = motion.xy[:, :-1] - motion.xy[:, 1:]
-    e /= np.linalg.norm(e, axis=-1, keepdims=True)
-    tangent = motion.path.tangent(motion.theta)
-    front = np.sum(tangent[:, :-1] * e, axis=-1)
-    rear = np.sum(tangent[:, 1:] * e, axis=-1)
-    return np.degrees(np.arccos(np.clip(front, -1, 1))), np.degrees(np.arccos(np.clip(rear, -1, 1)))
-
-
-def straddling_benches(motion: Motion) -> np.ndarray:
-    """Which bench straddles each junction, at every moment.
-
-    Returns
-    -------
-    numpy.ndarray of int, shape (n, 3)
-        For ``A``, ``T``, ``B`` (columns): the bench whose front handle is past the
-        junction and whose rear handle is not yet (0 the head bench), or -1 if none.
-    """
-    s = motion.path.arc_length(motion.theta)
-    joins = junction_arcs_m(motion.path)
-    across = (s[:, :-1, None] > joins) & (s[:, 1:, None] <= joins)  # (n, benches, 3)
-    return np.where(across.any(axis=1), across.argmax(axis=1), -1)
-
-
-def _ratios(motion: Motion) -> np.ndarray:
-    return motion.speed / motion.speed[:, :1]
+def _straddling_bands(ax: Axes, motion: Motion, index: int, *, labelled: bool = False) -> None:
+    """A band over each bench straddling a junction at moment ``index``, in its colour."""
+    dragon = motion.dragon
+    for name, k in zip(JUNCTIONS, straddling_benches(motion)[index], strict=True):
+        if k >= 0:
+            label = {"label": f"{dragon.bench_name(k)} straddles {name}"} if labelled else {}
+            ax.axvspan(k, k + 1, color=style.JUNCTIONS[name], alpha=0.3, lw=0, **label)
 
 
 # --- the ratios over the whole motion -------------------------------------------------------
 
 
-def _mark_peak(ax: Axes, answer: HeadSpeed | None, y: float) -> None:
+def draw_largest_ratio(ax: Axes, motion: Motion, answer: HeadSpeed | None = None) -> Axes:
+    """The largest ratio over the handles against the head's position (first line).
+
+    ``motion`` is a U-turn result at any head speed; ``answer``'s peak is starred.
+    """
+    ax.plot(head_arc_m(motion), speed_ratios(motion).max(axis=1), color=style.CURVE, lw=0.9)
+    ax.axhline(1.0, color=style.GUIDE, lw=0.8, ls=":")
+    _mark_peak(ax, answer)
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def _ratio_norm(motion: Motion) -> TwoSlopeNorm:
+    """Colour scale of the ratios: white at 1, up to the largest ratio."""
+    ratios = speed_ratios(motion)
+    return TwoSlopeNorm(
+        vcenter=1.0, vmin=min(float(ratios.min()), 0.99), vmax=float(ratios.max(axis=1).max())
+    )
+
+
+def draw_ratio_heat_map(ax: Axes, motion: Motion, *, norm: TwoSlopeNorm | None = None) -> Axes:
+    """Every handle's speed over the head's: handle index against the head's position.
+
+    An ``AxesImage`` with gid ``"ratios"`` of shape (n_handles, n), coloured with
+    ``norm`` (default: white at 1, red above, blue below, up to the largest ratio).
+    """
+    s = head_arc_m(motion)
+    n = motion.dragon.n_handles
+    step = 0.5 * float(np.median(np.diff(s))) if s.size > 1 else 0.5
+    image = ax.imshow(
+        speed_ratios(motion).T,
+        origin="lower",
+        aspect="auto",
+        interpolation="nearest",
+        cmap=style.RATIO_CMAP,
+        norm=_ratio_norm(motion) if norm is None else norm,
+        extent=(s[0] - step, s[-1] + step, -0.5, n - 0.5),
+    )
+    image.set_gid("ratios")
+    ax.set_xlabel(_S_LABEL)
+    return ax
+
+
+def draw_straddling_traces(
+    ax: Axes, motion: Motion, answer: HeadSpeed | None = None, *, handles: int = 40
+) -> Axes:
+    """The bench straddling ``A``, ``T`` and ``B`` against the head's position.
+
+    One line per junction (label :data:`~dragon_lib.head_speed.JUNCTION_NAMES`, y the
+    bench's index + 0.5, NaN while none straddles it); y limited to the first ``handles``
+    handles; ``answer``'s fastest handle starred.
+    """
+    s = head_arc_m(motion)
+    across = straddling_benches(motion)
+    for j, name in enumerate(JUNCTIONS):
+        k = across[:, j].astype(float)
+        k[k < 0] = np.nan
+        ax.plot(s, k + 0.5, color=style.JUNCTIONS[name], lw=1.4, label=JUNCTION_NAMES[name])
+    ax.set_ylim(-0.5, min(motion.dragon.n_handles, handles) - 0.5)
+    ax.legend(title="the bench straddling", fontsize=style.SMALL_PT, loc="upper left")
     if answer is not None:
-        ax.plot(answer.head_arc_m, y, "*", ms=15, mfc="white", mec=style.INK, mew=1.3, zorder=6)
+        ax.plot(
+            answer.head_arc_m, answer.handle, "*", ms=14, mfc=style.PAPER, mec=style.INK, zorder=6
+        )
+    return ax
 
 
 def plot_ratio_map(
@@ -166,17 +214,12 @@ def plot_ratio_map(
     Returns
     -------
     matplotlib.figure.Figure
-        Top: the largest ratio over the handles. Bottom: a heat map, handle index
-        against the head's arc length (m from the S-curve's start), colour the ratio
-        (white at 1, red above, blue below; an ``AxesImage`` with gid ``"ratios"`` of
-        shape (n_handles, n)). The right-hand column zooms on ``zoom_m``, with the
-        benches straddling ``A``, ``T`` and ``B`` traced.
+        Top: :func:`draw_largest_ratio`. Bottom: :func:`draw_ratio_heat_map` (white at
+        1, red above, blue below). The right-hand column zooms on ``zoom_m``, with
+        :func:`draw_straddling_traces`.
     """
     s = head_arc_m(motion)
-    ratios = _ratios(motion)
-    best = ratios.max(axis=1)
-    across = straddling_benches(motion)
-    norm = TwoSlopeNorm(vcenter=1.0, vmin=min(float(ratios.min()), 0.99), vmax=float(best.max()))
+    norm = _ratio_norm(motion)
     fig, axes = plt.subplots(
         2,
         2,
@@ -188,47 +231,45 @@ def plot_ratio_map(
     )
     axes[0, 1].sharey(axes[0, 0])  # the top row shares its ratio axis; the bottom row does
     # not: the whole motion shows every handle, the zoom only the front of the dragon
-    n = motion.dragon.n_handles
-    step = 0.5 * float(np.median(np.diff(s))) if s.size > 1 else 0.5
     for col, (lo, hi) in enumerate(((float(s[0]), float(s[-1])), zoom_m)):
-        ax = axes[0, col]
-        ax.plot(s, best, color="k", lw=0.9)
-        ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
-        _mark_peak(ax, answer, float(best.max()) if answer is None else answer.peak_ratio)
-        ax.grid(alpha=0.3)
-        ax.set_xlim(lo, hi)
-        image = axes[1, col].imshow(
-            ratios.T,
-            origin="lower",
-            aspect="auto",
-            interpolation="nearest",
-            cmap="RdBu_r",
-            norm=norm,
-            extent=(s[0] - step, s[-1] + step, -0.5, n - 0.5),
-        )
-        image.set_gid("ratios")
-        axes[1, col].set_xlim(lo, hi)
-        axes[1, col].set_xlabel("head's position s (m from the S-curve's start)")
-    for j, name in enumerate(JUNCTIONS):
-        k = across[:, j].astype(float)
-        k[k < 0] = np.nan
-        axes[1, 1].plot(s, k + 0.5, color=style.JUNCTIONS[name], lw=1.4, label=JUNCTION_NAMES[name])
-    axes[1, 1].set_ylim(-0.5, min(n, 40) - 0.5)
-    axes[1, 1].legend(title="the bench straddling", fontsize=8, loc="upper left")
-    if answer is not None:
-        axes[1, 1].plot(
-            answer.head_arc_m, answer.handle, "*", ms=14, mfc="white", mec=style.INK, zorder=6
-        )
+        draw_largest_ratio(axes[0, col], motion, answer).set_xlim(lo, hi)
+        draw_ratio_heat_map(axes[1, col], motion, norm=norm).set_xlim(lo, hi)
+    draw_straddling_traces(axes[1, 1], motion, answer)
     axes[0, 0].set_ylabel("largest ratio")
     axes[1, 0].set_ylabel("handle index (0 = head)")
     axes[0, 0].set_title("The whole motion")
     axes[0, 1].set_title("Zoom: the front of the dragon through the S-curve")
+    image = axes[1, 1].get_images()[0]
     fig.colorbar(image, ax=axes[1, :], label="handle speed / head speed", shrink=0.9)
     return fig
 
 
+def draw_ratio_profile_labels(
+    ax: Axes, motion: Motion, indices: Sequence[int], *, peak_ratio: float | None = None
+) -> Axes:
+    """Label a speed profile of the ratios with the head's positions; draw the peak ratio.
+
+    ``ax`` holds one line per moment of ``indices`` (in that order), as
+    :func:`dragon_lib.viz.coiling.plot_speed_profile` draws them; ``peak_ratio``, the
+    largest ratio of the whole motion, becomes a dotted line.
+    """
+    s = head_arc_m(motion)
+    for line, i in zip(ax.get_lines(), indices, strict=True):
+        line.set_label(f"head at s = {s[i]:.2f} m")
+    if peak_ratio is not None:
+        ax.axhline(peak_ratio, color=style.INK, lw=0.9, ls=":", label="largest ratio")
+    ax.legend(fontsize=style.SMALL_PT, loc="lower right", ncols=2)
+    ax.set_ylabel("handle speed / head speed")
+    ax.set_title("Speeds along the dragon, as multiples of the head's speed")
+    return ax
+
+
 def plot_ratio_profiles(
-    motion: Motion, indices: Sequence[int], *, peak_ratio: float | None = None
+    motion: Motion,
+    indices: Sequence[int],
+    *,
+    peak_ratio: float | None = None,
+    ax: Axes | None = None,
 ) -> Figure:
     """Each handle's speed over the head's, along the body, at a few moments.
 
@@ -240,92 +281,159 @@ def plot_ratio_profiles(
         The moments drawn (indices into ``motion.t``).
     peak_ratio : float, optional
         The largest ratio of the whole motion, drawn as a dotted line.
+    ax : matplotlib.axes.Axes, optional
+        Draw there; default: a new figure.
 
     Returns
     -------
     matplotlib.figure.Figure
-        :func:`dragon_lib.plotting.plot_speed_profile` of the ratios (one ``Line2D`` per
-        moment), labelled with the head's position (m from the S-curve's start).
+        :func:`dragon_lib.viz.coiling.plot_speed_profile` of the ratios
+        (:func:`dragon_lib.head_speed.ratio_motion`; one ``Line2D`` per moment), labelled
+        with the head's position (m from the S-curve's start) by
+        :func:`draw_ratio_profile_labels`.
     """
-    s = head_arc_m(motion)
-    scaled = Motion(
-        t=motion.t,
-        xy=motion.xy,
-        speed=_ratios(motion),
-        ds_dt=motion.ds_dt / motion.ds_dt[:, :1],
-        theta=motion.theta,
-        spiral=motion.path,
-        dragon=motion.dragon,
-    )
-    fig = plot_speed_profile(scaled, indices)
-    ax = fig.axes[0]
-    for line, i in zip(ax.get_lines(), indices, strict=True):
-        line.set_label(f"head at s = {s[i]:.2f} m")
-    if peak_ratio is not None:
-        ax.axhline(peak_ratio, color=style.INK, lw=0.9, ls=":", label="largest ratio")
-    ax.legend(fontsize=8.5, loc="lower right", ncols=2)
-    ax.set_ylabel("handle speed / head speed")
-    ax.set_title("Speeds along the dragon, as multiples of the head's speed")
+    fig = plot_speed_profile(ratio_motion(motion), indices, ax=ax)
+    ax = fig.axes[0] if ax is None else ax
+    draw_ratio_profile_labels(ax, motion, indices, peak_ratio=peak_ratio)
     return fig
 
 
 # --- one moment: the dragon in the S-curve and the speeds along its body --------------------
 
 
-def _draw_path(ax: Axes, path: UTurnPath, reach_m: float = 60.0) -> None:
-    """The coil-in spiral, the two arcs, the coil-out spiral and the junctions."""
+def draw_s_curve(ax: Axes, path: UTurnPath, reach_m: float = 60.0) -> Axes:
+    """The coil-in spiral, the two arcs, the coil-out spiral, the disc and the junctions.
+
+    The spirals are drawn ``reach_m`` (m of path) either side of the S-curve; arc 1 and
+    arc 2 in :data:`style.ARCS`, labelled with their radii; the junctions ``A``, ``T``,
+    ``B`` as diamonds in :data:`style.JUNCTIONS`.
+    """
+    reach_m = check_positive("reach_m", reach_m, "m")
     joins = junction_arcs_m(path)
-    pieces = (
-        (-reach_m, joins[0], style.PATH, "coil-in spiral"),
-        (joins[0], joins[1], style.ARCS[0], f"arc 1 (r = {path.radii[0]:.3f} m)"),
-        (joins[1], joins[2], style.ARCS[1], f"arc 2 (r = {path.radii[1]:.3f} m)"),
-        (joins[2], joins[2] + reach_m, style.PATH, None),
+    pieces = (  # from, to (m of path), colour, label, line width, z-order, line style
+        (-reach_m, joins[0], style.PATH, "coil-in spiral", 0.9, 1, "-"),
+        (joins[0], joins[1], style.ARC_1, f"arc 1 (r = {path.radii[0]:.3f} m)", 2.2, 2.5, "-"),
+        (joins[1], joins[2], style.ARC_2, f"arc 2 (r = {path.radii[1]:.3f} m)", 2.2, 2.5, "-"),
+        (joins[2], joins[2] + reach_m, style.PATH, None, 0.9, 1, "--"),
     )
-    for lo, hi, colour, label in pieces:
+    for lo, hi, colour, label, lw, z, ls in pieces:
         xy = path.position(path.q_at(np.linspace(lo, hi, 1500)))
-        ax.plot(
-            *xy.T,
-            color=colour,
-            lw=2.2 if label and "arc" in label else 0.9,
-            zorder=2.5 if label and "arc" in label else 1,
-            alpha=0.85,
-            label=label,
-            ls="--" if label is None else "-",
-        )
-    ax.add_patch(Circle((0, 0), path.turn_radius_m, fill=False, ec="0.55", lw=0.8, ls=":"))
-    points = path.position(path.q_at(joins))
-    for name, p in zip(JUNCTIONS, points, strict=True):
-        ax.plot(*p, "D", ms=7, mfc=style.JUNCTIONS[name], mec="k", zorder=7)
+        ax.plot(*xy.T, color=colour, lw=lw, zorder=z, alpha=0.85, label=label, ls=ls)
+    ax.add_patch(Circle((0, 0), path.turn_radius_m, fill=False, ec=style.DISC, lw=0.8, ls=":"))
+    for name in JUNCTIONS:
+        p = path.points[name]
+        ax.plot(*p, "D", ms=7, mfc=style.JUNCTIONS[name], mec=style.CURVE, zorder=7)
         ax.annotate(
             name,
             p,
             xytext=(7, 7),
             textcoords="offset points",
-            fontsize=12,
+            fontsize=style.TITLE_PT,
             fontweight="bold",
             color=style.JUNCTIONS[name],
             zorder=8,
         )
+    return ax
 
 
-def _tangent_arrows(ax: Axes, motion: Motion, index: int, bench: int) -> None:
-    """The path's tangents at the two handles of ``bench`` and their angles to it."""
+def draw_tangent_arrows(ax: Axes, motion: Motion, index: int, bench: int) -> Axes:
+    """The path's tangents at the two handles of ``bench`` and their angles to it (°).
+
+    The angles are :func:`dragon_lib.head_speed.bench_angles_deg` at moment ``index``.
+    """
+    bench = check_integer("bench", bench, low=0, high=motion.dragon.n_benches - 1)
     front, rear = bench_angles_deg(motion)
     tangent = motion.path.tangent(motion.theta[index, bench : bench + 2])
     for k, (p, t) in enumerate(zip(motion.xy[index, bench : bench + 2], tangent, strict=True)):
-        ax.annotate(
-            "", p + 1.3 * t, p, arrowprops={"arrowstyle": "->", "lw": 1.6, "color": "k"}, zorder=8
-        )
+        arrow = {"arrowstyle": "->", "lw": 1.6, "color": style.CURVE}
+        ax.annotate("", p + 1.3 * t, p, arrowprops=arrow, zorder=8)
         angle = (front if k == 0 else rear)[index, bench]
         ax.annotate(
             f"{angle:.1f}°",
             p + 1.3 * t,
             xytext=(4, -12),
             textcoords="offset points",
-            fontsize=10,
+            fontsize=style.TEXT_PT,
             zorder=8,
-            bbox={"fc": "white", "ec": "none", "alpha": 0.8},
+            bbox={"fc": style.PAPER, "ec": "none", "alpha": 0.8},
         )
+    return ax
+
+
+def draw_dragon_in_s_curve(
+    ax: Axes,
+    motion: Motion,
+    index: int,
+    *,
+    window_m: float = 6.5,
+    arrows_bench: int | None = None,
+) -> Axes:
+    """The dragon at moment ``index`` in the S-curve, the handles coloured by speed.
+
+    :func:`dragon_lib.viz.dragon.plot_dragon` on :func:`draw_s_curve`; the benches
+    straddling a junction in that junction's colour; the handles a scatter (gid
+    ``"handle speeds"``, coloured by speed in m/s); with ``arrows_bench``,
+    :func:`draw_tangent_arrows` on that bench. The window is ``window_m`` (m) either side
+    of the centre.
+    """
+    window_m = check_positive("window_m", window_m, "m")
+    speed = motion.speed[index]
+    plot_dragon(motion, index, ax=ax, show_spiral=False, highlight=(0,), legend=False)
+    draw_s_curve(ax, motion.path, reach_m=8 * window_m)
+    benches = next(c for c in ax.collections if c.get_gid() == "benches")
+    colours = list(benches.get_facecolors())
+    for name, k in zip(JUNCTIONS, straddling_benches(motion)[index], strict=True):
+        if k >= 0:
+            colours[k] = style.JUNCTIONS[name]
+    benches.set_facecolors(colours)
+    ax.scatter(
+        *motion.xy[index].T,
+        c=speed,
+        cmap=style.SPEED_CMAP,
+        s=18,
+        zorder=5,
+        vmin=float(speed.min()),
+        vmax=float(speed.max()),
+        gid="handle speeds",
+    )
+    if arrows_bench is not None:
+        draw_tangent_arrows(ax, motion, index, arrows_bench)
+    ax.set_xlim(-window_m, window_m)
+    ax.set_ylim(-window_m, window_m)
+    ax.legend(loc="lower left", fontsize=style.SMALL_PT)
+    s_head = float(head_arc_m(motion)[index])
+    ax.set_title(f"Head {s_head:.2f} m from A (t = {motion.t[index]:.3f} s)")
+    return ax
+
+
+def draw_handle_speeds(
+    ax: Axes, motion: Motion, index: int, *, limit_m_s: float | None = None
+) -> Axes:
+    """Every handle's speed (m/s) at moment ``index`` against the handle index.
+
+    A ``Line2D`` with gid ``"speed"``; the fastest handles
+    (:func:`dragon_lib.head_speed.fastest_handles`) circled and named; the benches
+    straddling a junction as bands; ``limit_m_s`` (m/s) dashed.
+    """
+    dragon = motion.dragon
+    speed = motion.speed[index]
+    handle = np.arange(dragon.n_handles)
+    ax.plot(handle, speed, "-", color=style.CURVE, lw=1.2, gid="speed")
+    ax.plot(handle[:16], speed[:16], "o", color=style.CURVE, ms=3)
+    ties = fastest_handles(motion, index)
+    names = dragon.handle_names()
+    who = names[ties[0]] if ties.size == 1 else f"{names[ties[0]]} to {names[ties[-1]]}"
+    label = f"fastest: {who}, {speed[ties[0]]:.4f} m/s"
+    ax.plot(ties, speed[ties], "o", ms=9, mfc="none", mec=style.HEAD, mew=1.8, label=label)
+    _straddling_bands(ax, motion, index, labelled=True)
+    if limit_m_s is not None:
+        ax.axhline(limit_m_s, color=style.HEAD, ls="--", lw=1, label=f"limit {limit_m_s:g} m/s")
+    _handle_axis(ax, dragon.n_handles, "handle index (0 = head; linear to 20, then logarithmic)")
+    ax.set_ylabel("speed (m/s)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=style.SMALL_PT, loc="best")
+    ax.set_title(f"Head speed {speed[0]:.6f} m/s")
+    return ax
 
 
 def plot_speed_state(
@@ -354,82 +462,81 @@ def plot_speed_state(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: :func:`dragon_lib.plotting.plot_dragon` on the U-turn path (arc 1 orange,
-        arc 2 purple, junctions ``A``, ``T``, ``B`` as diamonds), the benches straddling
-        a junction in that junction's colour, the handles coloured by speed. Right: the
-        speeds (m/s) against the handle index (``Line2D`` with gid ``"speed"``), the
-        straddling benches marked by vertical lines, the fastest handle by a dot.
+        Left: :func:`draw_dragon_in_s_curve` (arc 1 orange, arc 2 magenta, junctions
+        ``A``, ``T``, ``B`` as diamonds, the straddling benches in their junction's
+        colour, the handles coloured by speed, with its colour bar). Right:
+        :func:`draw_handle_speeds` (``Line2D`` with gid ``"speed"``, the straddling
+        benches as bands, the fastest handles circled).
     """
-    dragon = motion.dragon
-    speed = motion.speed[index]
-    across = straddling_benches(motion)[index]
     fig, (ax, bx) = plt.subplots(
         1, 2, figsize=(14, 6.6), width_ratios=(1, 1.15), layout="constrained"
     )
-    plot_dragon(motion, index, ax=ax, show_spiral=False, highlight=(0,), legend=False)
-    _draw_path(ax, motion.path, reach_m=8 * window_m)
-    benches = next(c for c in ax.collections if c.get_gid() == "benches")
-    colours = list(benches.get_facecolors())
-    for name, k in zip(JUNCTIONS, across, strict=True):
-        if k >= 0:
-            colours[k] = style.JUNCTIONS[name]
-    benches.set_facecolors(colours)
-    dots = ax.scatter(
-        *motion.xy[index].T,
-        c=speed,
-        cmap="viridis",
-        s=18,
-        zorder=5,
-        vmin=float(speed.min()),
-        vmax=float(speed.max()),
-    )
+    draw_dragon_in_s_curve(ax, motion, index, window_m=window_m, arrows_bench=arrows_bench)
+    dots = next(c for c in ax.collections if c.get_gid() == "handle speeds")
     fig.colorbar(dots, ax=ax, label="handle speed (m/s)", shrink=0.8)
-    if arrows_bench is not None:
-        _tangent_arrows(ax, motion, index, arrows_bench)
-    ax.set_xlim(-window_m, window_m)
-    ax.set_ylim(-window_m, window_m)
-    ax.legend(loc="lower left", fontsize=8)
-    s_head = float(head_arc_m(motion)[index])
-    ax.set_title(f"Head {s_head:.2f} m from A (t = {motion.t[index]:.3f} s)")
-
-    handle = np.arange(dragon.n_handles)
-    bx.plot(handle, speed, "-", color="k", lw=1.2, gid="speed")
-    bx.plot(handle[:16], speed[:16], "o", color="k", ms=3)
-    ties = np.flatnonzero(speed >= speed.max() * (1 - 1e-9))
-    names = dragon.handle_names()
-    who = names[ties[0]] if ties.size == 1 else f"{names[ties[0]]} to {names[ties[-1]]}"
-    bx.plot(
-        ties,
-        speed[ties],
-        "o",
-        ms=9,
-        mfc="none",
-        mec=style.HEAD,
-        mew=1.8,
-        label=f"fastest: {who}, {speed[ties[0]]:.4f} m/s",
-    )
-    for name, k in zip(JUNCTIONS, across, strict=True):
-        if k >= 0:
-            bx.axvspan(
-                k,
-                k + 1,
-                color=style.JUNCTIONS[name],
-                alpha=0.3,
-                lw=0,
-                label=f"{dragon.bench_name(k)} straddles {name}",
-            )
-    if limit_m_s is not None:
-        bx.axhline(limit_m_s, color=style.HEAD, ls="--", lw=1, label=f"limit {limit_m_s:g} m/s")
-    bx.set_xscale("symlog", linthresh=20, linscale=1.5)
-    bx.set_xlim(0, handle[-1])
-    bx.set_xticks([0, 2, 4, 6, 8, 10, 15, 20, 50, 100, 223])
-    bx.set_xticklabels(["0", "2", "4", "6", "8", "10", "15", "20", "50", "100", "223"])
-    bx.set_xlabel("handle index (0 = head; linear to 20, then logarithmic)")
-    bx.set_ylabel("speed (m/s)")
-    bx.grid(alpha=0.3)
-    bx.legend(fontsize=8.5, loc="best")
-    bx.set_title(f"Head speed {speed[0]:.6f} m/s")
+    draw_handle_speeds(bx, motion, index, limit_m_s=limit_m_s)
     return fig
+
+
+# --- the factors bench by bench -------------------------------------------------------------
+
+
+def draw_bench_factor_bars(
+    ax: Axes, motion: Motion, index: int, *, front_benches: int = 12
+) -> Axes:
+    """Bars of :func:`dragon_lib.head_speed.bench_factors` for the first benches.
+
+    A ``BarContainer`` of the first ``front_benches`` benches at moment ``index``, the
+    benches straddling a junction in its colour, each value printed above its bar.
+    """
+    front_benches = check_integer("front_benches", front_benches, low=1)
+    n = min(front_benches, motion.dragon.n_benches)
+    factors = bench_factors(motion)[index, :n]
+    colours = [style.BODY] * n
+    for name, k in zip(JUNCTIONS, straddling_benches(motion)[index], strict=True):
+        if 0 <= k < n:
+            colours[k] = style.JUNCTIONS[name]
+    ax.bar(np.arange(n), factors, color=colours, edgecolor=style.EDGE, width=0.75)
+    for k in range(n):
+        ax.annotate(
+            f"{factors[k]:.4f}",
+            (k, factors[k]),
+            xytext=(0, 3),
+            textcoords="offset points",
+            ha="center",
+            fontsize=style.SMALL_PT,
+            rotation=90,
+        )
+    lo, hi = float(min(factors.min(), 1.0)), float(max(factors.max(), 1.0))
+    ax.set_ylim(lo - 0.1 * (hi - lo) - 0.02, hi + 0.22 * (hi - lo) + 0.02)
+    ax.axhline(1.0, color=style.CURVE, lw=0.8)
+    ax.set_xticks(np.arange(n))
+    ax.set_xticklabels(["head"] + [str(k) for k in range(1, n)])
+    ax.set_xlabel("bench (head, then body bench 1, 2, ...)")
+    ax.set_ylabel("factor (T_front·e) / (T_rear·e)")
+    patches = [Rectangle((0, 0), 1, 1, color=style.JUNCTIONS[m]) for m in JUNCTIONS]
+    labels = [f"straddles {JUNCTION_NAMES[m]}" for m in JUNCTIONS]
+    ax.legend(patches, labels, fontsize=style.SMALL_PT, loc="upper right")
+    ax.set_title("Speed factor of each bench: rear handle / front handle")
+    return ax
+
+
+def draw_factor_product(ax: Axes, motion: Motion, index: int) -> Axes:
+    """The running product of the factors, each handle's speed over the head's.
+
+    :func:`dragon_lib.head_speed.factor_products` at moment ``index`` for the whole body
+    (``Line2D`` with gid ``"product"``), the benches straddling a junction as bands.
+    """
+    n = motion.dragon.n_handles
+    product = factor_products(motion)[index]
+    ax.plot(np.arange(n), product, color=style.CURVE, lw=1.3, gid="product")
+    ax.plot(np.arange(16), product[:16], "o", color=style.CURVE, ms=3)
+    _straddling_bands(ax, motion, index)
+    _handle_axis(ax, n, "handle index (linear to 20, then logarithmic)")
+    ax.set_ylabel("handle speed / head speed")
+    ax.grid(alpha=0.3)
+    ax.set_title("The running product of the factors")
+    return ax
 
 
 def plot_bench_factors(motion: Motion, index: int, *, front_benches: int = 12) -> Figure:
@@ -447,65 +554,46 @@ def plot_bench_factors(motion: Motion, index: int, *, front_benches: int = 12) -
     Returns
     -------
     matplotlib.figure.Figure
-        Left: bars of :func:`bench_factors` for the first ``front_benches`` benches
-        (a ``BarContainer``; straddling benches in their junction's colour, the value
-        printed above each bar). Right: the running product, each handle's speed over
-        the head's, for the whole body (``Line2D`` with gid ``"product"``).
+        Left: :func:`draw_bench_factor_bars` (a ``BarContainer``; straddling benches in
+        their junction's colour, the value printed above each bar). Right:
+        :func:`draw_factor_product` for the whole body (``Line2D`` with gid
+        ``"product"``).
     """
-    dragon = motion.dragon
-    factors = bench_factors(motion)[index]
-    across = straddling_benches(motion)[index]
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(13, 4.8), layout="constrained")
-    n = min(front_benches, dragon.n_benches)
-    colours = ["#e8b94a"] * n
-    for name, k in zip(JUNCTIONS, across, strict=True):
-        if 0 <= k < n:
-            colours[k] = style.JUNCTIONS[name]
-    ax.bar(np.arange(n), factors[:n], color=colours, edgecolor="0.3", width=0.75)
-    for k in range(n):
-        ax.annotate(
-            f"{factors[k]:.4f}",
-            (k, factors[k]),
-            xytext=(0, 3),
-            textcoords="offset points",
-            ha="center",
-            fontsize=7.5,
-            rotation=90,
-        )
-    lo = float(min(factors[:n].min(), 1.0))
-    hi = float(max(factors[:n].max(), 1.0))
-    ax.set_ylim(lo - 0.1 * (hi - lo) - 0.02, hi + 0.22 * (hi - lo) + 0.02)
-    ax.axhline(1.0, color="k", lw=0.8)
-    ax.set_xticks(np.arange(n))
-    ax.set_xticklabels(["head"] + [str(k) for k in range(1, n)])
-    ax.set_xlabel("bench (head, then body bench 1, 2, ...)")
-    ax.set_ylabel("factor (T_front·e) / (T_rear·e)")
-    handles = [plt.Rectangle((0, 0), 1, 1, color=style.JUNCTIONS[m]) for m in JUNCTIONS]
-    ax.legend(
-        handles,
-        [f"straddles {JUNCTION_NAMES[m]}" for m in JUNCTIONS],
-        fontsize=8,
-        loc="upper right",
-    )
-    ax.set_title("Speed factor of each bench: rear handle / front handle")
-    product = np.r_[1.0, np.cumprod(factors)]
-    bx.plot(np.arange(dragon.n_handles), product, color="k", lw=1.3, gid="product")
-    bx.plot(np.arange(16), product[:16], "o", color="k", ms=3)
-    for name, k in zip(JUNCTIONS, across, strict=True):
-        if k >= 0:
-            bx.axvspan(k, k + 1, color=style.JUNCTIONS[name], alpha=0.3, lw=0)
-    bx.set_xscale("symlog", linthresh=20, linscale=1.5)
-    bx.set_xlim(0, dragon.n_handles - 1)
-    bx.set_xticks([0, 2, 4, 6, 8, 10, 15, 20, 50, 100, 223])
-    bx.set_xticklabels(["0", "2", "4", "6", "8", "10", "15", "20", "50", "100", "223"])
-    bx.set_xlabel("handle index (linear to 20, then logarithmic)")
-    bx.set_ylabel("handle speed / head speed")
-    bx.grid(alpha=0.3)
-    bx.set_title("The running product of the factors")
+    draw_bench_factor_bars(ax, motion, index, front_benches=front_benches)
+    draw_factor_product(bx, motion, index)
     return fig
 
 
-def plot_junction_factors(motion: Motion, answer: HeadSpeed | None = None) -> Figure:
+def draw_junction_factors(ax: Axes, motion: Motion, answer: HeadSpeed | None = None) -> Axes:
+    """The factors of the benches straddling ``A``, ``T``, ``B`` against the head's position.
+
+    One ``Line2D`` per junction (:func:`dragon_lib.head_speed.junction_factors`, label
+    starting with the junction's letter), the head bench's own factor dashed (label
+    ``"head bench"``), the largest ratio over the handles (label ``"largest ratio"``),
+    ``answer``'s peak starred.
+    """
+    s = head_arc_m(motion)
+    best = speed_ratios(motion).max(axis=1)
+    ax.plot(s, best, color=style.CURVE, lw=2.4, label="largest ratio", zorder=3)
+    for name, value in zip(JUNCTIONS, junction_factors(motion).T, strict=True):
+        label = f"{JUNCTION_NAMES[name]}: factor of the bench across it"
+        ax.plot(s, value, color=style.JUNCTIONS[name], lw=1.5, label=label)
+    head = bench_factors(motion)[:, 0]
+    ax.plot(s, head, ls="--", color=style.HEAD, lw=1.2, label="head bench", zorder=4)
+    ax.axhline(1.0, color=style.GUIDE, lw=0.8, ls=":")
+    _mark_peak(ax, answer)
+    ax.set_xlim(s[0], s[-1])
+    ax.set_xlabel(_S_LABEL)
+    ax.set_ylabel("factor, ratio")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=style.SMALL_PT, loc="upper right")
+    return ax
+
+
+def plot_junction_factors(
+    motion: Motion, answer: HeadSpeed | None = None, *, ax: Axes | None = None
+) -> Figure:
     """The factors of the benches straddling ``A``, ``T`` and ``B`` as the head moves.
 
     Parameters
@@ -514,42 +602,80 @@ def plot_junction_factors(motion: Motion, answer: HeadSpeed | None = None) -> Fi
         A U-turn result on a fine grid of moments around the peak.
     answer : HeadSpeed, optional
         Its peak is starred.
+    ax : matplotlib.axes.Axes, optional
+        Draw there; default: a new figure.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Against the head's position (m from ``A``): one ``Line2D`` per junction (label
-        starting with the junction's letter; NaN while no bench straddles it), the head
-        bench's own factor dashed (label ``"head bench"``), and the largest ratio over
-        the handles in black (label ``"largest ratio"``).
+        :func:`draw_junction_factors` against the head's position (m from ``A``): one
+        ``Line2D`` per junction (NaN while no bench straddles it), the head bench's own
+        factor dashed, the largest ratio over the handles.
     """
-    s = head_arc_m(motion)
-    factors = bench_factors(motion)
-    across = straddling_benches(motion)
-    rows = np.arange(s.size)
-    fig, ax = plt.subplots(figsize=(11, 5), layout="constrained")
-    ax.plot(s, _ratios(motion).max(axis=1), color="k", lw=2.4, label="largest ratio", zorder=3)
-    for j, name in enumerate(JUNCTIONS):
-        value = np.where(across[:, j] >= 0, factors[rows, np.maximum(across[:, j], 0)], np.nan)
-        ax.plot(
-            s,
-            value,
-            color=style.JUNCTIONS[name],
-            lw=1.5,
-            label=f"{JUNCTION_NAMES[name]}: factor of the bench across it",
-        )
-    ax.plot(s, factors[:, 0], ls="--", color=style.HEAD, lw=1.2, label="head bench", zorder=4)
-    ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
-    _mark_peak(ax, answer, 0.0 if answer is None else answer.peak_ratio)
-    ax.set_xlim(s[0], s[-1])
-    ax.set_xlabel("head's position s (m from the S-curve's start)")
-    ax.set_ylabel("factor, ratio")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8.5, loc="upper right")
-    return fig
+    if ax is None:
+        _, ax = plt.subplots(figsize=(11, 5), layout="constrained")
+    return draw_junction_factors(ax, motion, answer).figure
 
 
 # --- the scan does not miss the peak --------------------------------------------------------
+
+
+def _step_colours(n: int) -> np.ndarray:
+    """One colour per scan step, smallest step first."""
+    return matplotlib.colormaps[style.SERIES_CMAP](np.linspace(0.05, 0.8, n))
+
+
+def draw_scan_samples(
+    ax: Axes,
+    results: Mapping[float, HeadSpeed],
+    arc_m: np.ndarray,
+    fine_ratio: np.ndarray,
+    *,
+    fine_step_m: float,
+) -> Axes:
+    """The largest ratio on a fine grid, each scan's samples on it, each refined peak.
+
+    ``fine_ratio`` (gid ``"fine"``) at the head positions ``arc_m`` (m, every
+    ``fine_step_m``); the samples of each result's scan inside them (one marker
+    ``Line2D`` per step, label ``"step ... m"``); each refined peak a star.
+    """
+    label = f"every {fine_step_m * 1e3:g} mm"
+    ax.plot(arc_m, fine_ratio, color=style.GUIDE, lw=1.0, gid="fine", label=label)
+    steps = sorted(results)
+    for step, colour in zip(steps, _step_colours(len(steps)), strict=True):
+        r = results[step]
+        x, y, _ = r.scan
+        inside = (x >= arc_m[0]) & (x <= arc_m[-1])
+        size = 4 + 2 * (step == steps[-1])
+        ax.plot(x[inside], y[inside], "o", color=colour, ms=size, label=f"step {step:g} m")
+        ax.plot(r.head_arc_m, r.peak_ratio, "*", ms=13, mfc=colour, mec=style.CURVE, zorder=5)
+    ax.set_xlabel(_S_LABEL)
+    ax.set_ylabel("largest ratio over the handles")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=style.SMALL_PT)
+    ax.set_title("Samples of the scan near the peak; stars: after refinement")
+    return ax
+
+
+def draw_peak_by_step(ax: Axes, results: Mapping[float, HeadSpeed], fine_max: float) -> Axes:
+    """The largest sample (hollow) and the refined peak ratio (filled) against the step.
+
+    Log x (m); ``fine_max``, the fine grid's maximum, dotted.
+    """
+    steps = sorted(results)
+    for step, colour in zip(steps, _step_colours(len(steps)), strict=True):
+        r = results[step]
+        ax.plot(step, r.scan[1].max(), "o", mfc=style.PAPER, mec=colour, ms=8, mew=1.6)
+        ax.plot(step, r.peak_ratio, "o", color=colour, ms=6)
+    ax.axhline(fine_max, color=style.GUIDE, lw=0.9, ls=":", label="fine grid's maximum")
+    ax.plot([], [], "o", mfc=style.PAPER, mec=style.CURVE, label="largest sample")
+    ax.plot([], [], "o", color=style.CURVE, label="after refinement")
+    ax.set_xscale("log")
+    ax.set_xlabel("scan step (m)")
+    ax.set_ylabel("peak ratio")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=style.SMALL_PT)
+    return ax
 
 
 def plot_scan_steps(
@@ -580,56 +706,62 @@ def plot_scan_steps(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: the largest ratio over the handles on a fine grid (gid ``"fine"``) and the
-        samples of each scan (one marker ``Line2D`` per step, label ``"step ... m"``),
-        each result's refined peak as a star. Right: the sampled maximum (hollow) and the
-        refined peak ratio (filled) against the step, log x.
+        Left: :func:`draw_scan_samples`, the reference curve being
+        :func:`dragon_lib.head_speed.largest_ratio` on the fine grid. Right:
+        :func:`draw_peak_by_step`.
     """
-    steps = sorted(results)
-    centre = results[steps[0]].head_arc_m
+    half_width_m = check_positive("half_width_m", half_width_m, "m")
+    fine_step_m = check_positive("fine_step_m", fine_step_m, "m")
+    centre = results[min(results)].head_arc_m
     s = np.arange(centre - half_width_m, centre + half_width_m, fine_step_m)
-    fine = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon).speed.max(axis=1)
+    fine = largest_ratio(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
     fig, (ax, bx) = plt.subplots(
         1, 2, figsize=(13, 4.8), width_ratios=(1.6, 1), layout="constrained"
     )
-    ax.plot(s, fine, color="0.3", lw=1.0, gid="fine", label=f"every {fine_step_m * 1e3:g} mm")
-    colours = plt.cm.plasma(np.linspace(0.05, 0.8, len(steps)))
-    for step, colour in zip(steps, colours, strict=True):
-        r = results[step]
-        x, y, _ = r.scan
-        inside = (x >= s[0]) & (x <= s[-1])
-        ax.plot(
-            x[inside],
-            y[inside],
-            "o",
-            color=colour,
-            ms=4 + 2 * (step == steps[-1]),
-            label=f"step {step:g} m",
-        )
-        ax.plot(r.head_arc_m, r.peak_ratio, "*", ms=13, mfc=colour, mec="k", zorder=5)
-        bx.plot(step, y.max(), "o", mfc="white", mec=colour, ms=8, mew=1.6)
-        bx.plot(step, r.peak_ratio, "o", color=colour, ms=6)
-    ax.set_xlabel("head's position s (m from the S-curve's start)")
-    ax.set_ylabel("largest ratio over the handles")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8.5)
-    ax.set_title("Samples of the scan near the peak; stars: after refinement")
-    bx.axhline(fine.max(), color="0.3", lw=0.9, ls=":", label="fine grid's maximum")
-    bx.plot([], [], "o", mfc="white", mec="k", label="largest sample")
-    bx.plot([], [], "o", color="k", label="after refinement")
-    bx.set_xscale("log")
-    bx.set_xlabel("scan step (m)")
-    bx.set_ylabel("peak ratio")
-    bx.grid(alpha=0.3, which="both")
-    bx.legend(fontsize=8.5)
+    draw_scan_samples(ax, results, s, fine, fine_step_m=fine_step_m)
+    draw_peak_by_step(bx, results, float(fine.max()))
     return fig
 
 
 # --- the answer against the ratio of the radii ----------------------------------------------
 
 
+def draw_speed_vs_ratio(ax: Axes, ratios: Sequence[float], results: Sequence[HeadSpeed]) -> Axes:
+    """The largest head speed (m/s, dots with gid ``"speed"``, values printed) against k."""
+    k = np.asarray(ratios, dtype=float)
+    speed = np.array([r.speed_m_s for r in results])
+    ax.plot(k, speed, "o-", color=style.INK, gid="speed")
+    for x, v in zip(k, speed, strict=True):
+        ax.annotate(
+            f"{v:.3f}", (x, v), xytext=(6, 4), textcoords="offset points", fontsize=style.SMALL_PT
+        )
+    ax.set_xlabel("k = r1 / r2")
+    ax.set_ylabel("largest head speed (m/s)")
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def draw_arc_2_diameter(
+    ax: Axes, ratios: np.ndarray, *, head_spacing_m: float = _HEAD_SPACING_M
+) -> Axes:
+    """Arc 2's diameter (m, :func:`dragon_lib.head_speed.arc_2_diameter_m`) against k.
+
+    With the head bench's handle spacing ``head_spacing_m`` (m) as a dashed line.
+    """
+    ax.plot(ratios, arc_2_diameter_m(ratios), color=style.ARC_2, label="diameter of arc 2")
+    ax.axhline(head_spacing_m, color=style.HEAD, ls="--", label="head bench's handle spacing")
+    ax.set_xlabel("k = r1 / r2")
+    ax.set_ylabel("m")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=style.LABEL_PT)
+    return ax
+
+
 def plot_speed_vs_ratio(
-    ratios: Sequence[float], results: Sequence[HeadSpeed], *, head_spacing_m: float = 2.86
+    ratios: Sequence[float],
+    results: Sequence[HeadSpeed],
+    *,
+    head_spacing_m: float = _HEAD_SPACING_M,
 ) -> Figure:
     """The largest head speed against the ratio ``k`` of the S-curve's radii.
 
@@ -640,38 +772,19 @@ def plot_speed_vs_ratio(
     results : sequence of HeadSpeed
         :func:`dragon_lib.max_head_speed` at each ratio.
     head_spacing_m : float
-        The head bench's handle spacing, m, compared with arc 2's diameter.
+        The head bench's handle spacing, m (default: the contest dragon's, 2.86 m),
+        compared with arc 2's diameter.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Left: the largest head speed (m/s, dots with gid ``"speed"``). Right: the
-        diameter of arc 2 (m) against ``k`` on a fine grid, with the head bench's
-        spacing as a horizontal line.
+        Left: :func:`draw_speed_vs_ratio` (dots with gid ``"speed"``). Right:
+        :func:`draw_arc_2_diameter` on a fine grid of ``k`` over the same range.
     """
     k = np.asarray(ratios, dtype=float)
-    speed = np.array([r.speed_m_s for r in results])
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.4), layout="constrained")
-    ax.plot(k, speed, "o-", color="#2e6fb7", gid="speed")
-    for x, r in zip(k, results, strict=True):
-        ax.annotate(
-            f"{r.speed_m_s:.3f}",
-            (x, r.speed_m_s),
-            xytext=(6, 4),
-            textcoords="offset points",
-            fontsize=8.5,
-        )
-    ax.set_xlabel("k = r1 / r2")
-    ax.set_ylabel("largest head speed (m/s)")
-    ax.grid(alpha=0.3)
-    fine = np.linspace(k.min(), k.max(), 200)
-    diameter = np.array([2 * UTurnPath(ratio=float(x)).radii[1] for x in fine])
-    bx.plot(fine, diameter, color=style.ARCS[1], label="diameter of arc 2")
-    bx.axhline(head_spacing_m, color=style.HEAD, ls="--", label="head bench's handle spacing")
-    bx.set_xlabel("k = r1 / r2")
-    bx.set_ylabel("m")
-    bx.grid(alpha=0.3)
-    bx.legend(fontsize=9)
+    draw_speed_vs_ratio(ax, k, results)
+    draw_arc_2_diameter(bx, np.linspace(k.min(), k.max(), 200), head_spacing_m=head_spacing_m)
     return fig
 
 
@@ -691,9 +804,9 @@ def speed_explorer(
     Parameters
     ----------
     motion : Motion, optional
-        The moments to explore; default: :func:`dragon_lib.u_turn` every ``step_m`` of
-        the head's path from -100 m until the tail's rear handle leaves the S-curve, at
-        ``head_speed``.
+        The moments to explore; default: :func:`dragon_lib.head_speed.u_turn_window`
+        every ``step_m`` of the head's path from -100 m until the tail's rear handle
+        leaves the S-curve, at ``head_speed``.
     head_speed : float, optional
         Used only when ``motion`` is omitted, m/s; default: the largest head speed
         (:func:`dragon_lib.max_head_speed`), so the fastest handle touches the limit.
@@ -707,66 +820,50 @@ def speed_explorer(
     Returns
     -------
     ipywidgets.interactive
-        A FloatSlider "head s (m)" (``.kwargs_widgets[0]``) over the head's positions and
-        one "head speed (m/s)" (``.kwargs_widgets[1]``, starting at the motion's head
-        speed), then :func:`plot_speed_state` at the nearest moment and one line naming
-        the fastest handle and whether it is within the limit. The positions depend on
-        the head's place only and every speed is proportional to the head's, so a
-        different head speed rescales the motion exactly (no new computation). The
-        redraw runs once at construction.
+        Built with :func:`dragon_lib.viz.widgets.explorer`: a FloatSlider "head s (m)"
+        (``.kwargs_widgets[0]``) over the head's positions, starting at the fastest
+        moment, and one "head speed (m/s)" (``.kwargs_widgets[1]``, starting at the
+        motion's head speed), then :func:`plot_speed_state` at the nearest moment and one
+        line naming the fastest handle and whether it is within the limit. The positions
+        depend on the head's place only and every speed is proportional to the head's, so
+        a different head speed rescales the motion exactly
+        (:func:`dragon_lib.head_speed.at_head_speed`, no new computation). The redraw
+        runs once at construction.
     """
-    import ipywidgets as widgets
-    from IPython.display import display
-
-    from ..head_speed import max_head_speed
-    from ..uturn import tail_exit_arc_m
-
+    limit_m_s = check_positive("limit_m_s", limit_m_s, "m/s")
+    lo = check_positive("speed_range[0]", speed_range[0], "m/s")
+    hi = check_number("speed_range[1]", speed_range[1], "m/s", low=lo, low_open=True)
     if motion is None:
         if head_speed is None:
             head_speed = max_head_speed(limit_m_s).speed_m_s
-        end = tail_exit_arc_m(UTurnPath(1.7)) + step_m
-        motion = u_turn(np.arange(-100.0, end, step_m) / head_speed, head_speed=head_speed)
+        motion = u_turn_window(head_speed, step_m=step_m)
     s = head_arc_m(motion)
-    slider = widgets.FloatSlider(
-        value=float(s[np.argmax(motion.speed.max(axis=1))]),
-        min=float(s[0]),
-        max=float(s[-1]),
-        step=float(np.median(np.diff(s))) if s.size > 1 else 1.0,
-        description="head s (m)",
-        readout_format=".2f",
-        continuous_update=False,
-        style={"description_width": "initial"},
-        layout=widgets.Layout(width="620px"),
-    )
-
     v0 = float(motion.speed[0, 0])  # the head's speed in ``motion``
-    lo, hi = speed_range
-    speed_slider = widgets.FloatSlider(
-        value=min(max(v0, lo), hi),
-        min=lo,
-        max=hi,
-        step=0.001,
-        description="head speed (m/s)",
-        readout_format=".3f",
-        continuous_update=False,
-        style={"description_width": "initial"},
-        layout=widgets.Layout(width="620px"),
-    )
+    step = float(np.median(np.diff(s))) if s.size > 1 else 1.0
+    controls = {
+        "head_s": float_slider("head s (m)", s[fastest_moment(motion)], s[0], s[-1], step),
+        "head_speed": float_slider(
+            "head speed (m/s)", min(max(v0, lo), hi), lo, hi, 0.001, readout_format=".3f"
+        ),
+    }
 
-    def show(head_s: float, head_speed: float) -> None:
-        k = int(np.argmin(np.abs(s - head_s)))
-        f = head_speed / v0
-        moment = replace(motion, t=motion.t / f, speed=motion.speed * f, ds_dt=motion.ds_dt * f)
-        fig = plot_speed_state(moment, k, limit_m_s=limit_m_s)
-        display(fig)
-        plt.close(fig)  # displayed once, by the widget's output area
+    def nearest(head_s: float) -> int:
+        return int(np.argmin(np.abs(s - head_s)))
+
+    def figure(head_s: float, head_speed: float) -> Figure:
+        moment = at_head_speed(motion, head_speed)
+        return plot_speed_state(moment, nearest(head_s), limit_m_s=limit_m_s)
+
+    def text(head_s: float, head_speed: float) -> str:
+        k = nearest(head_s)
+        moment = at_head_speed(motion, head_speed)
         fastest = int(np.argmax(moment.speed[k]))
         top = float(moment.speed[k, fastest])
         verdict = "within" if top <= limit_m_s else "OVER"
-        print(
+        return (
             f"head at s = {s[k]:.2f} m, t = {moment.t[k]:.3f} s, head speed {head_speed:.3f} m/s: "
             f"fastest handle {motion.dragon.handle_names()[fastest]} at {top:.6f} m/s "
             f"({verdict} the {limit_m_s:g} m/s limit)"
         )
 
-    return widgets.interactive(show, head_s=slider, head_speed=speed_slider)
+    return explorer(figure, controls, text=text)

@@ -1,4 +1,4 @@
-r"""Figures, tables and a widget for the seed paper's "limit cycle" model (its Q3 method).
+r"""Figures and a widget for the seed paper's "limit cycle" model (its Q3 method).
 
 The model is the one of :mod:`dragon_lib.limit_cycle`: the paper's eq. (25),
 
@@ -7,13 +7,19 @@ The model is the one of :mod:`dragon_lib.limit_cycle`: the paper's eq. (25),
 
 integrated with ``odeint`` as printed (reading ``"published"``: the spiral coils out) or
 with its sign reversed (reading ``"inward"``), and a bisection on :math:`b` that compares
-:math:`r(\theta_{max})` with :math:`r_c` (its printed rule or the corrected one). The
-"pitch" of a result is :math:`2\pi b`, the turn-to-turn distance of the plain spiral
-:math:`r = r_0 - b\theta` of that :math:`b`. Lengths in m, angles in rad.
+:math:`r(\theta_{max})` with :math:`r_c` (its printed rule or the corrected one). Every
+number drawn here comes from that module (the trajectories, the bisections, the final
+radius against ``b``, the sweeps, the closed form without the control term); this one
+only draws. Lengths in m, angles in rad.
 
-Every ``plot_*`` function returns a matplotlib ``Figure`` and never shows or saves it.
-:func:`trajectory_explorer` puts :func:`plot_trajectories` behind ipywidgets sliders
-(ipywidgets and IPython are imported inside it, so ``import dragon_lib`` stays light).
+Each figure is a layout of ``draw_*(ax, ...)`` panels, which draw on a given Axes and
+return it: :func:`draw_radius_curves` and :func:`draw_spirals` (:func:`plot_trajectories`),
+:func:`draw_bisection_bracket` and :func:`draw_bisection_radius` (:func:`plot_bisection`),
+:func:`draw_final_radius` (:func:`plot_final_radius`), :func:`draw_pitch_against_lambda`,
+:func:`draw_pitch_against` and :func:`draw_reference_pitches`
+(:func:`plot_pitch_dependence`), and :func:`draw_disc`. Every ``plot_*`` function returns a
+matplotlib ``Figure`` and never shows or saves it. :func:`trajectory_explorer` puts
+:func:`plot_trajectories` behind sliders, built with :func:`dragon_lib.viz.widgets.explorer`.
 
 Used in chapter "The paper's limit cycle" (``book/07_limit_cycle.md``).
 """
@@ -21,7 +27,7 @@ Used in chapter "The paper's limit cycle" (``book/07_limit_cycle.md``).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
@@ -32,22 +38,31 @@ from matplotlib.patches import Circle
 
 from ..contest import TURN_RADIUS_M
 from ..limit_cycle import (
+    ALPHA_CHECKED_MAX,
     PAPER_MIN_PITCH_CM,
     Bisection,
+    FinalRadiusCurve,
     LimitCycle,
-    bisect_b,
+    final_radius_curve,
+    plain_pitch,
+    trajectory_end,
 )
-from ..tables import Table
 from . import style
+from .widgets import explorer, float_slider
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
 
 __all__ = [
-    "ALPHA_CHECKED_MAX",
-    "bisection_table",
-    "corrected_pitch",
-    "pitch_sweep",
+    "draw_bisection_bracket",
+    "draw_bisection_radius",
+    "draw_disc",
+    "draw_final_radius",
+    "draw_pitch_against",
+    "draw_pitch_against_lambda",
+    "draw_radius_curves",
+    "draw_reference_pitches",
+    "draw_spirals",
     "plot_bisection",
     "plot_final_radius",
     "plot_pitch_dependence",
@@ -56,99 +71,108 @@ __all__ = [
     "trajectory_text",
 ]
 
-ALPHA_CHECKED_MAX = 3.0
-"""Largest :math:`\\alpha` (1/m) at which the chapter checks ``LimitCycle.trajectory``
-against an independent integrator; the widget's slider stops there."""
-
 READING_TITLES = {
     "published": "eq. (25) as printed: coils out",
     "inward": "sign reversed (inward reading): coils in",
 }
+WHERE_WORDS = {"inside": "inside", "outside": "outside", "boundary": "on the boundary of"}
 
 
 def _colours(n: int) -> np.ndarray:
-    return plt.get_cmap("viridis")(np.linspace(0.0, 0.85, max(n, 1)))
-
-
-# --- computations the figures show ----------------------------------------------------------
-
-
-def corrected_pitch(model: LimitCycle, *, tol: float = 1e-9, **changes) -> Bisection:
-    """The corrected bisection on the inward reading of ``model`` with some parameters changed.
-
-    Parameters
-    ----------
-    model : LimitCycle
-        The base model; its ``reading`` is replaced by ``"inward"``.
-    tol : float
-        Bisection tolerance, m (on the final radius) and m/rad (on the bracket).
-    **changes
-        ``lam``, ``alpha``, ``r0``, ``rc``, ``theta_max`` to override.
-
-    Returns
-    -------
-    Bisection
-        From ``bisect_b(..., rule="corrected")`` over the bracket ``[0, 0.5]`` m/rad;
-        ``.pitch_m`` is ``2 pi b``, m.
-    """
-    return bisect_b(model.with_(reading="inward", **changes), rule="corrected", tol=tol)
-
-
-def pitch_sweep(
-    model: LimitCycle, name: str, values: Sequence[float], *, tol: float = 1e-9
-) -> np.ndarray:
-    """:func:`corrected_pitch` for each value of one parameter, m.
-
-    Parameters
-    ----------
-    model : LimitCycle
-        The base model (inward reading used).
-    name : {"lam", "alpha", "r0", "rc", "theta_max"}
-        The parameter that varies.
-    values : sequence of float
-        Its values (in its units: m/rad, 1/m, m, m, rad).
-    tol : float
-        Bisection tolerance.
-
-    Returns
-    -------
-    numpy.ndarray, shape (len(values),)
-        The bisection's pitch ``2 pi b`` for each value, m.
-    """
-    return np.array([corrected_pitch(model, tol=tol, **{name: v}).pitch_m for v in values])
-
-
-def bisection_table(result: Bisection, rows: int | None = None) -> Table:
-    """The bisection's steps as a table.
-
-    Parameters
-    ----------
-    result : Bisection
-        From :func:`dragon_lib.limit_cycle.bisect_b`.
-    rows : int, optional
-        Show only the first ``rows`` steps (default: all).
-
-    Returns
-    -------
-    Table
-        One row per step ("step 1", ...): ``b_low``, ``b_high``, ``b_mid`` (m/rad) and the
-        final radius ``r(theta_max)`` at ``b_mid`` (m).
-    """
-    history = np.array(result.history[:rows], dtype=float)
-    return Table(
-        "Bisection steps",
-        ("b_low (m/rad)", "b_high (m/rad)", "b_mid (m/rad)", "r(θ_max) (m)"),
-        tuple(f"step {k + 1}" for k in range(len(history))),
-        history,
-        (6, 6, 6, 4),
-    )
+    return plt.get_cmap(style.SERIES_CMAP)(np.linspace(0.0, 0.85, max(n, 1)))
 
 
 # --- trajectories ---------------------------------------------------------------------------
 
 
-def _draw_disc(ax: Axes, rc: float, label: str | None = None) -> None:
+def draw_disc(ax: Axes, rc: float, label: str | None = None) -> Axes:
+    """The disc ``r <= rc`` (m), shaded in the U-turn disc's colour; returns ``ax``."""
     ax.add_patch(Circle((0, 0), rc, fc=style.DISC, alpha=0.08, ec=style.DISC, lw=1.2, label=label))
+    return ax
+
+
+def _trajectories(model: LimitCycle, bs: Sequence[float], n: int, trajectories):
+    return [model.trajectory(b, n=n) for b in bs] if trajectories is None else trajectories
+
+
+def draw_radius_curves(
+    ax: Axes,
+    model: LimitCycle,
+    bs: Sequence[float],
+    *,
+    n: int = 2001,
+    trajectories: Sequence[tuple[np.ndarray, np.ndarray]] | None = None,
+) -> Axes:
+    """``r`` (m) against ``theta / 2 pi`` (turns) for each ``b``, with ``r = rc`` and the stalls.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    model : LimitCycle
+        The model; its reading and parameters make the title.
+    bs : sequence of float
+        Pitch coefficients, m/rad: one line each, labelled ``"b = ... m/rad"``.
+    n : int
+        Angles per trajectory (when ``trajectories`` is not given).
+    trajectories : sequence of (theta, r), optional
+        ``model.trajectory(b, n=n)`` for each ``b``, if already computed.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``, with the line ``r = rc`` (label ``"$r_c$ = ... m"``) and, in the inward
+        reading where the spiral stalls (``lambda >= b``), its stall radius dotted.
+    """
+    trajectories = _trajectories(model, bs, n, trajectories)
+    for b, (theta, r), colour in zip(bs, trajectories, _colours(len(bs)), strict=True):
+        ax.plot(theta / (2 * math.pi), r, color=colour, lw=1.5, label=f"b = {b:.4g} m/rad")
+        stall = model.stall_radius(b)
+        if model.reading == "inward" and math.isfinite(stall):
+            ax.axhline(stall, color=colour, lw=0.9, ls=":")
+    ax.axhline(model.rc, color=style.DISC, lw=1.0, ls="--", label=f"$r_c$ = {model.rc:g} m")
+    ax.set_xlabel(r"$\theta / 2\pi$ (turns)")
+    ax.set_ylabel("r (m)")
+    ax.set_xlim(0.0, model.theta_max / (2 * math.pi))
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=style.SMALL_PT, framealpha=0.95)
+    ax.set_title(
+        f"{READING_TITLES[model.reading]}\n"
+        f"λ = {model.lam:g} m/rad, α = {model.alpha:g} 1/m, $r_0$ = {model.r0:g} m",
+        fontsize=style.TEXT_PT,
+    )
+    return ax
+
+
+def draw_spirals(
+    ax: Axes,
+    model: LimitCycle,
+    bs: Sequence[float],
+    *,
+    n: int = 2001,
+    trajectories: Sequence[tuple[np.ndarray, np.ndarray]] | None = None,
+) -> Axes:
+    """The spirals of :func:`draw_radius_curves` in the plane, the disc and the start.
+
+    Same parameters as :func:`draw_radius_curves`. Draws ``(r cos theta, r sin theta)``
+    for each ``b`` (m), the disc ``r <= rc`` shaded and the start ``(r0, 0)`` marked, on
+    equal axes that hold every spiral; returns ``ax``.
+    """
+    trajectories = _trajectories(model, bs, n, trajectories)
+    extent = model.r0
+    for (theta, r), colour in zip(trajectories, _colours(len(bs)), strict=True):
+        ax.plot(r * np.cos(theta), r * np.sin(theta), color=colour, lw=0.8)
+        extent = max(extent, float(np.abs(r).max()))
+    draw_disc(ax, model.rc, label=f"disc $r \\leq$ {model.rc:g} m")
+    ax.plot(model.r0, 0.0, "o", color=style.CURVE, ms=4, label=f"start, $r_0$ = {model.r0:g} m")
+    lim = 1.05 * extent
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper left", fontsize=style.SMALL_PT, framealpha=0.9)
+    return ax
 
 
 def plot_trajectories(
@@ -171,75 +195,67 @@ def plot_trajectories(
     Returns
     -------
     matplotlib.figure.Figure
-        Per model, two axes. Left: ``r`` (m) against ``theta / 2 pi`` (turns), one line
-        per ``b`` labelled ``"b = ... m/rad"`` (x data ``theta / 2 pi``, y data ``r``), the
-        line ``r = rc`` and, where the spiral stalls (``lambda >= b``), its stall radius
-        dotted. Right: the same spirals as ``(r cos theta, r sin theta)`` with the disc
-        ``r <= rc`` shaded and the start marked. The title names the reading and the
-        parameters.
+        Per model, two axes. Left (:func:`draw_radius_curves`): ``r`` (m) against
+        ``theta / 2 pi`` (turns), one line per ``b`` labelled ``"b = ... m/rad"`` (x data
+        ``theta / 2 pi``, y data ``r``), the line ``r = rc`` and, where the spiral stalls
+        (``lambda >= b``), its stall radius dotted. Right (:func:`draw_spirals`): the same
+        spirals as ``(r cos theta, r sin theta)`` with the disc ``r <= rc`` shaded and the
+        start marked. The title names the reading and the parameters.
     """
     models = [models] if isinstance(models, LimitCycle) else list(models)
     fig, axes = plt.subplots(
         len(models),
         2,
-        figsize=(11.0, 4.3 * len(models)),
+        figsize=style.figsize(4.3 * len(models), 11.0),
         width_ratios=(1.55, 1.0),
         layout="constrained",
         squeeze=False,
     )
     for model, (ax_r, ax_xy) in zip(models, axes, strict=True):
-        extent = model.r0
-        for b, colour in zip(bs, _colours(len(bs)), strict=True):
-            theta, r = model.trajectory(b, n=n)
-            label = f"b = {b:.4g} m/rad"
-            ax_r.plot(theta / (2 * math.pi), r, color=colour, lw=1.5, label=label)
-            stall = model.stall_radius(b)
-            if model.reading == "inward" and math.isfinite(stall):
-                ax_r.axhline(stall, color=colour, lw=0.9, ls=":")
-            ax_xy.plot(r * np.cos(theta), r * np.sin(theta), color=colour, lw=0.8)
-            extent = max(extent, float(np.abs(r).max()))
-        ax_r.axhline(model.rc, color=style.DISC, lw=1.0, ls="--", label=f"$r_c$ = {model.rc:g} m")
-        ax_r.set_xlabel(r"$\theta / 2\pi$ (turns)")
-        ax_r.set_ylabel("r (m)")
-        ax_r.set_xlim(0.0, model.theta_max / (2 * math.pi))
-        ax_r.grid(alpha=0.3)
-        ax_r.legend(loc="best", fontsize=8.5, framealpha=0.95)
-        ax_r.set_title(
-            f"{READING_TITLES[model.reading]}\n"
-            f"λ = {model.lam:g} m/rad, α = {model.alpha:g} 1/m, $r_0$ = {model.r0:g} m",
-            fontsize=10,
-        )
-        _draw_disc(ax_xy, model.rc, label=f"disc $r \\leq$ {model.rc:g} m")
-        ax_xy.plot(model.r0, 0.0, "ko", ms=4, label=f"start, $r_0$ = {model.r0:g} m")
-        lim = 1.05 * extent
-        ax_xy.set_xlim(-lim, lim)
-        ax_xy.set_ylim(-lim, lim)
-        ax_xy.set_aspect("equal")
-        ax_xy.set_xlabel("x (m)")
-        ax_xy.set_ylabel("y (m)")
-        ax_xy.legend(loc="upper left", fontsize=8, framealpha=0.9)
+        trajectories = [model.trajectory(b, n=n) for b in bs]
+        draw_radius_curves(ax_r, model, bs, trajectories=trajectories)
+        draw_spirals(ax_xy, model, bs, trajectories=trajectories)
     return fig
 
 
 # --- the bisection --------------------------------------------------------------------------
 
 
-def _draw_steps(ax_b: Axes, ax_r: Axes, result: Bisection, rc: float, title: str) -> None:
+def draw_bisection_bracket(ax: Axes, result: Bisection, title: str = "") -> Axes:
+    """``b_low``, ``b_high`` and ``b_mid`` (m/rad) at each step of a bisection.
+
+    Lines labelled ``"$b_{low}$"``, ``"$b_{high}$"``, ``"$b_{mid}$"``, x data the step 1,
+    2, ... of ``result.history``; returns ``ax``.
+    """
     history = np.array(result.history, dtype=float)
     step = np.arange(1, len(history) + 1)
-    ax_b.plot(step, history[:, 0], "s-", color=style.LOW, ms=3.5, lw=1.0, label="$b_{low}$")
-    ax_b.plot(step, history[:, 1], "^-", color=style.HIGH, ms=3.5, lw=1.0, label="$b_{high}$")
-    ax_b.plot(step, history[:, 2], "o", color="k", ms=2.5, label="$b_{mid}$")
-    ax_b.set_ylabel("b (m/rad)")
-    ax_b.set_title(title, fontsize=10)
-    ax_b.grid(alpha=0.3)
-    ax_b.legend(loc="best", fontsize=8.5)
-    ax_r.plot(step, history[:, 3], "o-", color="k", ms=2.5, lw=0.8, label=r"$r(\theta_{max})$")
-    ax_r.axhline(rc, color=style.DISC, ls="--", lw=1.0, label=f"$r_c$ = {rc:g} m")
-    ax_r.set_xlabel("step")
-    ax_r.set_ylabel(r"$r(\theta_{max})$ at $b_{mid}$ (m)")
-    ax_r.grid(alpha=0.3)
-    ax_r.legend(loc="best", fontsize=8.5)
+    ax.plot(step, history[:, 0], "s-", color=style.LOW, ms=3.5, lw=1.0, label="$b_{low}$")
+    ax.plot(step, history[:, 1], "^-", color=style.HIGH, ms=3.5, lw=1.0, label="$b_{high}$")
+    ax.plot(step, history[:, 2], "o", color=style.CURVE, ms=2.5, label="$b_{mid}$")
+    ax.set_ylabel("b (m/rad)")
+    ax.set_title(title, fontsize=style.TEXT_PT)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=style.SMALL_PT)
+    return ax
+
+
+def draw_bisection_radius(ax: Axes, result: Bisection, rc: float = TURN_RADIUS_M) -> Axes:
+    """The final radius at ``b_mid`` (m) at each step of a bisection, and ``r = rc``.
+
+    The line labelled ``r"$r(\\theta_{max})$"`` (x data the step) and the target ``rc``
+    (m) dashed; returns ``ax``.
+    """
+    history = np.array(result.history, dtype=float)
+    step = np.arange(1, len(history) + 1)
+    ax.plot(
+        step, history[:, 3], "o-", color=style.CURVE, ms=2.5, lw=0.8, label=r"$r(\theta_{max})$"
+    )
+    ax.axhline(rc, color=style.DISC, ls="--", lw=1.0, label=f"$r_c$ = {rc:g} m")
+    ax.set_xlabel("step")
+    ax.set_ylabel(r"$r(\theta_{max})$ at $b_{mid}$ (m)")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=style.SMALL_PT)
+    return ax
 
 
 def plot_bisection(
@@ -259,20 +275,119 @@ def plot_bisection(
     Returns
     -------
     matplotlib.figure.Figure
-        Two columns (printed, corrected), two rows. Top: ``b_low``, ``b_high`` and
-        ``b_mid`` (m/rad) at each step (lines labelled ``"$b_{low}$"`` etc., x data the
-        step 1, 2, ...); the printed one on a log scale, since ``b_high`` halves each
-        step. Bottom: the final radius at ``b_mid`` (m) and ``r = rc``.
+        Two columns (printed, corrected), two rows. Top (:func:`draw_bisection_bracket`):
+        ``b_low``, ``b_high`` and ``b_mid`` (m/rad) at each step; the printed one on a log
+        scale, since ``b_high`` halves each step. Bottom (:func:`draw_bisection_radius`):
+        the final radius at ``b_mid`` (m) and ``r = rc``.
     """
-    fig, axes = plt.subplots(2, 2, figsize=(11.0, 6.4), sharex="col", layout="constrained")
-    _draw_steps(*axes[:, 0], printed, rc, "as printed: both branches set $b_{high} = b_{mid}$")
-    _draw_steps(*axes[:, 1], corrected, rc, "corrected: $r > r_c$ raises $b_{low}$")
+    fig, axes = plt.subplots(
+        2, 2, figsize=style.figsize(6.4, 11.0), sharex="col", layout="constrained"
+    )
+    titles = (
+        "as printed: both branches set $b_{high} = b_{mid}$",
+        "corrected: $r > r_c$ raises $b_{low}$",
+    )
+    for col, (result, title) in enumerate(zip((printed, corrected), titles, strict=True)):
+        draw_bisection_bracket(axes[0, col], result, title)
+        draw_bisection_radius(axes[1, col], result, rc)
     axes[0, 0].set_yscale("symlog", linthresh=1e-6)
     axes[0, 0].set_ylim(bottom=min(0.0, float(np.min(np.array(printed.history)[:, :3]))))
     return fig
 
 
 # --- the final radius against b -------------------------------------------------------------
+
+
+def draw_final_radius(
+    ax: Axes,
+    model: LimitCycle,
+    alphas: Sequence[float],
+    curves: Sequence[FinalRadiusCurve],
+    results: Sequence[Bisection] | None = None,
+    *,
+    zoom: bool = False,
+) -> Axes:
+    """The inward reading's final radius against ``b``, one curve per ``alpha``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    model : LimitCycle
+        Supplies ``lam``, ``r0``, ``rc``, ``theta_max`` for the lines and the title.
+    alphas : sequence of float
+        The sharpness of each curve, 1/m (labels ``"α = ... 1/m"``).
+    curves : sequence of FinalRadiusCurve
+        :func:`dragon_lib.limit_cycle.final_radius_curve` for each ``alpha`` (same ``b``).
+    results : sequence of Bisection, optional
+        The corrected bisection for each ``alpha``, marked at ``(b, final_radius_m)``
+        (label ``"bisection, α = ..."``).
+    zoom : bool
+        False: the whole range, with the labels, title and legend; True: ``r`` near ``rc``
+        and ``b`` near ``lambda``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``, with the stall radii dotted, the lines ``r = rc`` and ``b = lambda`` and
+        the plain spiral ``r0 - b theta_max`` dash-dotted.
+    """
+    for k, (alpha, curve, colour) in enumerate(
+        zip(alphas, curves, _colours(len(alphas)), strict=True)
+    ):
+        ax.plot(curve.b, curve.final_radius_m, color=colour, lw=1.5, label=f"α = {alpha:g} 1/m")
+        ax.plot(curve.b, curve.stall_radius_m, color=colour, lw=0.9, ls=":")
+        if results is not None:
+            res = results[k]
+            ax.plot(
+                res.b,
+                res.final_radius_m,
+                "o",
+                color=colour,
+                mec=style.CURVE,
+                ms=6,
+                zorder=5,
+                label=f"bisection, α = {alpha:g}",
+            )
+    bs, plain = curves[0].b, curves[0].plain_radius_m
+    ax.plot(
+        bs, plain, color=style.GUIDE, lw=1.0, ls="-.", label=r"plain spiral $r_0 - b\theta_{max}$"
+    )
+    ax.axhline(model.rc, color=style.DISC, ls="--", lw=1.0)
+    ax.axvline(model.lam, color=style.GUIDE, ls="--", lw=0.8)
+    ax.set_xlabel("b (m/rad)")
+    ax.grid(alpha=0.3)
+    if zoom:
+        width = max(0.25 * model.lam, 0.01)
+        ax.set_xlim(model.lam - width, model.lam + width)
+        ax.set_ylim(model.rc - 0.5, model.rc + 0.5)
+        ax.set_title(
+            "near $b = \\lambda$, $r = r_c$ (dotted: stall radius)", fontsize=style.TEXT_PT
+        )
+    else:
+        _label_whole_range(ax, model, bs, plain)
+    return ax
+
+
+def _label_whole_range(ax: Axes, model: LimitCycle, bs: np.ndarray, plain: np.ndarray) -> None:
+    """Limits, labels, title and legend of :func:`draw_final_radius` over the whole range."""
+    ax.set_ylabel(r"final radius $r(\theta_{max})$ (m)")
+    ax.set_xlim(bs.min(), bs.max())
+    ax.set_ylim(min(0.0, float(plain.min())), model.r0)
+    ax.annotate(
+        f"$b = \\lambda$ = {model.lam:g}",
+        (model.lam, model.r0),
+        xytext=(4, -14),
+        textcoords="offset points",
+        fontsize=style.LABEL_PT,
+    )
+    ax.text(bs.min(), model.rc, f" $r_c$ = {model.rc:g} m", va="bottom", fontsize=style.LABEL_PT)
+    ax.set_title(
+        f"inward reading, λ = {model.lam:g} m/rad, {model.theta_max / (2 * math.pi):g} turns "
+        f"from $r_0$ = {model.r0:g} m",
+        fontsize=style.TEXT_PT,
+    )
+    ax.legend(loc="lower left", fontsize=style.SMALL_PT, ncol=2)
 
 
 def plot_final_radius(
@@ -290,7 +405,7 @@ def plot_final_radius(
     bs : sequence of float
         Pitch coefficients, m/rad (the x grid).
     alphas : sequence of float
-        One curve per sharpness ``alpha``, 1/m.
+        One curve per sharpness ``alpha``, 1/m (at least one).
     results : sequence of Bisection, optional
         The corrected bisection for each ``alpha``; each result is marked with a dot
         at ``(result.b, result.final_radius_m)`` (label ``"bisection, alpha = ..."``).
@@ -298,70 +413,29 @@ def plot_final_radius(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: the curves (labelled ``"alpha = ... 1/m"``), the stall radius
-        ``rc + arccosh(sqrt(lambda / b)) / alpha`` dotted for ``b <= lambda``, the lines
-        ``r = rc`` and ``b = lambda`` and the plain spiral ``r0 - b theta_max``. Right: a
-        zoom on ``r`` near ``rc`` and ``b`` near ``lambda`` with the same curves.
+        Left: the curves of :func:`dragon_lib.limit_cycle.final_radius_curve` (labelled
+        ``"alpha = ... 1/m"``), the stall radius ``rc + arccosh(sqrt(lambda / b)) / alpha``
+        dotted for ``b <= lambda``, the lines ``r = rc`` and ``b = lambda`` and the plain
+        spiral ``r0 - b theta_max``. Right: a zoom on ``r`` near ``rc`` and ``b`` near
+        ``lambda`` with the same curves (:func:`draw_final_radius` both).
     """
     inward = model.with_(reading="inward")
-    bs = np.asarray(bs, dtype=float)
-    fig, (ax, zoom) = plt.subplots(1, 2, figsize=(11.0, 4.3), layout="constrained")
-    for k, (alpha, colour) in enumerate(zip(alphas, _colours(len(alphas)), strict=True)):
-        m = inward.with_(alpha=alpha)
-        r_end = np.array([m.final_radius(b) for b in bs])
-        stall = np.array([m.stall_radius(b) for b in bs])
-        for a in (ax, zoom):
-            a.plot(bs, r_end, color=colour, lw=1.5, label=f"α = {alpha:g} 1/m")
-            a.plot(bs, stall, color=colour, lw=0.9, ls=":")
-            if results is not None:
-                res = results[k]
-                a.plot(
-                    res.b,
-                    res.final_radius_m,
-                    "o",
-                    color=colour,
-                    mec="k",
-                    ms=6,
-                    zorder=5,
-                    label=f"bisection, α = {alpha:g}",
-                )
-    plain = inward.r0 - bs * inward.theta_max
-    for a in (ax, zoom):
-        a.plot(
-            bs, plain, color="0.55", lw=1.0, ls="-.", label=r"plain spiral $r_0 - b\theta_{max}$"
-        )
-        a.axhline(inward.rc, color=style.DISC, ls="--", lw=1.0)
-        a.axvline(inward.lam, color="0.3", ls="--", lw=0.8)
-        a.set_xlabel("b (m/rad)")
-        a.grid(alpha=0.3)
-    ax.set_ylabel(r"final radius $r(\theta_{max})$ (m)")
-    ax.set_xlim(bs.min(), bs.max())
-    ax.set_ylim(min(0.0, float(plain.min())), inward.r0)
-    ax.annotate(
-        f"$b = \\lambda$ = {inward.lam:g}",
-        (inward.lam, inward.r0),
-        xytext=(4, -14),
-        textcoords="offset points",
-        fontsize=9,
-    )
-    ax.text(bs.min(), inward.rc, f" $r_c$ = {inward.rc:g} m", va="bottom", fontsize=9)
-    ax.set_title(
-        f"inward reading, λ = {inward.lam:g} m/rad, {inward.theta_max / (2 * math.pi):g} turns "
-        f"from $r_0$ = {inward.r0:g} m",
-        fontsize=10,
-    )
-    ax.legend(loc="lower left", fontsize=8, ncol=2)
-    width = max(0.25 * inward.lam, 0.01)
-    zoom.set_xlim(inward.lam - width, inward.lam + width)
-    zoom.set_ylim(inward.rc - 0.5, inward.rc + 0.5)
-    zoom.set_title("near $b = \\lambda$, $r = r_c$ (dotted: stall radius)", fontsize=10)
+    curves = [final_radius_curve(inward.with_(alpha=alpha), bs) for alpha in alphas]
+    fig, (ax, zoom) = plt.subplots(1, 2, figsize=style.figsize(4.3, 11.0), layout="constrained")
+    draw_final_radius(ax, inward, alphas, curves, results)
+    draw_final_radius(zoom, inward, alphas, curves, results, zoom=True)
     return fig
 
 
 # --- what the answer depends on -------------------------------------------------------------
 
 
-def _reference_lines(ax: Axes, collision_pitch_m: float | None) -> None:
+def draw_reference_pitches(ax: Axes, collision_pitch_m: float | None = None) -> Axes:
+    """The printed 45.03 cm and, if given, the collision-based pitch (m) as horizontal lines.
+
+    Labels ``'printed "R = 45.03 cm"'`` and ``"collision-based pitch ... m"``; returns
+    ``ax`` (with a grid).
+    """
     if collision_pitch_m is not None:
         ax.axhline(
             collision_pitch_m,
@@ -377,6 +451,61 @@ def _reference_lines(ax: Axes, collision_pitch_m: float | None) -> None:
         label=f'printed "R = {PAPER_MIN_PITCH_CM:g} cm"',
     )
     ax.grid(alpha=0.3)
+    return ax
+
+
+def draw_pitch_against_lambda(
+    ax: Axes,
+    lams: Sequence[float],
+    pitch_by_alpha: Mapping[float, Sequence[float]],
+    *,
+    collision_pitch_m: float | None = None,
+    model: LimitCycle | None = None,
+) -> Axes:
+    """The corrected bisection's pitch (m) against ``lambda`` (m/rad), one line per ``alpha``.
+
+    Lines labelled ``"α = ... 1/m"`` (y data ``pitch_by_alpha[alpha]``), the line
+    ``2 pi lambda`` (label ``"2π λ"``) and :func:`draw_reference_pitches`; ``model``
+    (default ``LimitCycle()``) names ``r0`` and the turns in the title. Returns ``ax``.
+    """
+    model = LimitCycle() if model is None else model
+    lams = np.asarray(lams, dtype=float)
+    for (alpha, pitch), colour in zip(
+        pitch_by_alpha.items(), _colours(len(pitch_by_alpha)), strict=True
+    ):
+        ax.plot(lams, pitch, "o-", color=colour, ms=3, lw=1.3, label=f"α = {alpha:g} 1/m")
+    ax.plot(lams, 2 * math.pi * lams, color=style.GUIDE, ls="-.", lw=1.0, label="2π λ")
+    draw_reference_pitches(ax, collision_pitch_m)
+    ax.set_xlabel("λ (m/rad)")
+    ax.set_ylabel("pitch 2πb from the bisection (m)")
+    ax.set_ylim(0.0, 1.15 * max(float(np.max(p)) for p in pitch_by_alpha.values()))
+    ax.set_title(
+        f"against λ ($r_0$ = {model.r0:g} m, {model.theta_max / (2 * math.pi):g} turns)",
+        fontsize=style.TEXT_PT,
+    )
+    ax.legend(loc="upper left", fontsize=style.SMALL_PT)
+    return ax
+
+
+def draw_pitch_against(
+    ax: Axes,
+    x: Sequence[float],
+    pitch: Sequence[float],
+    plain: Sequence[float],
+    xlabel: str,
+    *,
+    collision_pitch_m: float | None = None,
+    title: str = "",
+) -> Axes:
+    """The bisection's pitch (m, label ``"bisection"``) and the plain spiral's (``"λ = 0"``)
+    against one input ``x``, with :func:`draw_reference_pitches`; returns ``ax``."""
+    ax.plot(x, pitch, "o-", color=style.LOW, ms=3.5, lw=1.3, label="bisection")
+    ax.plot(x, plain, color=style.GUIDE, ls="-.", lw=1.0, label="λ = 0")
+    draw_reference_pitches(ax, collision_pitch_m)
+    ax.set_xlabel(xlabel)
+    ax.set_title(title, fontsize=style.TEXT_PT)
+    ax.legend(loc="best", fontsize=style.SMALL_PT)
+    return ax
 
 
 def plot_pitch_dependence(
@@ -397,7 +526,8 @@ def plot_pitch_dependence(
     lams : sequence of float
         Control strengths ``lambda``, m/rad (x of the left panel).
     pitch_by_alpha : dict of float to sequence of float
-        For each ``alpha`` (1/m), the pitch at each ``lam``, m (:func:`pitch_sweep`).
+        For each ``alpha`` (1/m), the pitch at each ``lam``, m
+        (:func:`dragon_lib.limit_cycle.pitch_sweep`).
     r0s, pitch_by_r0 : sequence of float
         Starting radii, m, and the pitch at each (other inputs from ``model``), m.
     turns, pitch_by_turns : sequence of float
@@ -411,54 +541,40 @@ def plot_pitch_dependence(
     Returns
     -------
     matplotlib.figure.Figure
-        Three axes of pitch (m): against ``lambda`` (one line per ``alpha``, labelled
-        ``"alpha = ... 1/m"``, and the line ``2 pi lambda`` labelled ``"2π λ"``), against
-        ``r0`` and against the turns (lines labelled ``"bisection"``, with the plain
-        spiral ``2 pi (r0 - rc) / theta_max`` labelled ``"λ = 0"``). Every panel shows the
-        printed 45.03 cm and, if given, the collision-based pitch.
+        Three axes of pitch (m): against ``lambda`` (:func:`draw_pitch_against_lambda`:
+        one line per ``alpha``, labelled ``"alpha = ... 1/m"``, and the line
+        ``2 pi lambda`` labelled ``"2π λ"``), against ``r0`` and against the turns
+        (:func:`draw_pitch_against`: lines labelled ``"bisection"``, with the plain spiral
+        ``2 pi (r0 - rc) / theta_max`` of :func:`dragon_lib.limit_cycle.plain_pitch`
+        labelled ``"λ = 0"``). Every panel shows the printed 45.03 cm and, if given, the
+        collision-based pitch.
     """
     model = LimitCycle() if model is None else model
-    lams = np.asarray(lams, dtype=float)
     fig, (ax_l, ax_r0, ax_t) = plt.subplots(
-        1, 3, figsize=(12.5, 4.3), width_ratios=(1.5, 1, 1), layout="constrained"
+        1, 3, figsize=style.figsize(4.3, 12.5), width_ratios=(1.5, 1, 1), layout="constrained"
     )
-    for (alpha, pitch), colour in zip(
-        pitch_by_alpha.items(), _colours(len(pitch_by_alpha)), strict=True
-    ):
-        ax_l.plot(lams, pitch, "o-", color=colour, ms=3, lw=1.3, label=f"α = {alpha:g} 1/m")
-    ax_l.plot(lams, 2 * math.pi * lams, color="0.5", ls="-.", lw=1.0, label="2π λ")
-    _reference_lines(ax_l, collision_pitch_m)
-    ax_l.set_xlabel("λ (m/rad)")
-    ax_l.set_ylabel("pitch 2πb from the bisection (m)")
-    ax_l.set_ylim(0.0, 1.15 * max(float(np.max(p)) for p in pitch_by_alpha.values()))
-    ax_l.set_title(
-        f"against λ ($r_0$ = {model.r0:g} m, {model.theta_max / (2 * math.pi):g} turns)",
-        fontsize=10,
+    draw_pitch_against_lambda(
+        ax_l, lams, pitch_by_alpha, collision_pitch_m=collision_pitch_m, model=model
     )
-    ax_l.legend(loc="upper left", fontsize=8)
-    r0s, turns = np.asarray(r0s, dtype=float), np.asarray(turns, dtype=float)
-    panels = (
-        (ax_r0, r0s, pitch_by_r0, 2 * math.pi * (r0s - model.rc) / model.theta_max, "$r_0$ (m)"),
-        (
-            ax_t,
-            turns,
-            pitch_by_turns,
-            (model.r0 - model.rc) / turns,
-            r"$\theta_{max} / 2\pi$ (turns)",
-        ),
+    turns_of = model.theta_max / (2 * math.pi)
+    draw_pitch_against(
+        ax_r0,
+        r0s,
+        pitch_by_r0,
+        [plain_pitch(model, r0=r0) for r0 in r0s],
+        "$r_0$ (m)",
+        collision_pitch_m=collision_pitch_m,
+        title=f"against $r_0$ (λ = {model.lam:g}, α = {model.alpha:g}, {turns_of:g} turns)",
     )
-    for ax, x, pitch, plain, xlabel in panels:
-        ax.plot(x, pitch, "o-", color=style.LOW, ms=3.5, lw=1.3, label="bisection")
-        ax.plot(x, plain, color="0.5", ls="-.", lw=1.0, label="λ = 0")
-        _reference_lines(ax, collision_pitch_m)
-        ax.set_xlabel(xlabel)
-        ax.legend(loc="best", fontsize=8)
-    ax_r0.set_title(
-        f"against $r_0$ (λ = {model.lam:g}, α = {model.alpha:g}, "
-        f"{model.theta_max / (2 * math.pi):g} turns)",
-        fontsize=10,
+    draw_pitch_against(
+        ax_t,
+        turns,
+        pitch_by_turns,
+        [plain_pitch(model, theta_max=2 * math.pi * t) for t in turns],
+        r"$\theta_{max} / 2\pi$ (turns)",
+        collision_pitch_m=collision_pitch_m,
+        title=f"against the angle range ($r_0$ = {model.r0:g} m)",
     )
-    ax_t.set_title(f"against the angle range ($r_0$ = {model.r0:g} m)", fontsize=10)
     return fig
 
 
@@ -468,6 +584,8 @@ def plot_pitch_dependence(
 def trajectory_text(model: LimitCycle, b: float) -> str:
     """One line: where the spiral of ``b`` ends and whether it stalls, for the widget.
 
+    The numbers are :func:`dragon_lib.limit_cycle.trajectory_end`'s.
+
     Parameters
     ----------
     model : LimitCycle
@@ -475,18 +593,14 @@ def trajectory_text(model: LimitCycle, b: float) -> str:
     b : float
         Pitch coefficient, m/rad.
     """
-    r_end = model.final_radius(b)
-    stall = model.stall_radius(b) if model.reading == "inward" else math.nan
-    if abs(r_end - model.rc) < 1e-6:
-        where = "on the boundary of"
-    else:
-        where = "inside" if r_end < model.rc else "outside"
+    end = trajectory_end(model, b)
     text = (
-        f"b = {b:.4f} m/rad (pitch 2πb = {2 * math.pi * b:.4f} m): r(θ_max) = {r_end:.4f} m, "
-        f"{where} the disc r ≤ {model.rc:g} m"
+        f"b = {end.b:.4f} m/rad (pitch 2πb = {end.pitch_m:.4f} m): "
+        f"r(θ_max) = {end.final_radius_m:.4f} m, "
+        f"{WHERE_WORDS[end.where]} the disc r ≤ {end.rc_m:g} m"
     )
-    if math.isfinite(stall):
-        text += f"; λ ≥ b, so it stalls at {stall:.4f} m"
+    if math.isfinite(end.stall_radius_m):
+        text += f"; λ ≥ b, so it stalls at {end.stall_radius_m:.4f} m"
     return text
 
 
@@ -504,8 +618,9 @@ def trajectory_explorer(model: LimitCycle | None = None, b: float = 0.05) -> ipy
     Returns
     -------
     ipywidgets.interactive
-        Its ``kwargs_widgets`` are FloatSliders ``b`` (m/rad), ``λ`` (m/rad), ``α``
-        (1/m, up to :data:`ALPHA_CHECKED_MAX`), ``r0`` (m) and ``turns``
+        From :func:`dragon_lib.viz.widgets.explorer`. Its ``kwargs_widgets`` are
+        FloatSliders ``b`` (m/rad), ``λ`` (m/rad), ``α`` (1/m, up to
+        :data:`dragon_lib.limit_cycle.ALPHA_CHECKED_MAX`), ``r0`` (m) and ``turns``
         (``theta_max / 2 pi``), and a Dropdown ``reading``; each change redraws
         :func:`plot_trajectories` for that model and ``b`` and prints
         :func:`trajectory_text`. The redraw runs once at construction.
@@ -513,25 +628,14 @@ def trajectory_explorer(model: LimitCycle | None = None, b: float = 0.05) -> ipy
     Notes
     -----
     Used in chapter "The paper's limit cycle" (``book/07_limit_cycle.md``), after the
-    static figure of the same function.
+    static figure of the same function, and in chapter "For the classroom".
     """
     import ipywidgets as widgets
-    from IPython.display import display
 
     model = LimitCycle(reading="inward") if model is None else model
 
     def slider(description: str, value: float, lo: float, hi: float, step: float, fmt: str):
-        return widgets.FloatSlider(
-            value=float(np.clip(value, lo, hi)),
-            min=lo,
-            max=hi,
-            step=step,
-            description=description,
-            readout_format=fmt,
-            continuous_update=False,
-            style={"description_width": "initial"},
-            layout=widgets.Layout(width="460px"),
-        )
+        return float_slider(description, np.clip(value, lo, hi), lo, hi, step, readout_format=fmt)
 
     controls = {
         "b": slider("b (m/rad)", b, 0.005, 0.15, 0.0005, ".4f"),
@@ -548,11 +652,15 @@ def trajectory_explorer(model: LimitCycle | None = None, b: float = 0.05) -> ipy
         ),
     }
 
-    def show(b, lam, alpha, r0, turns, reading) -> None:
-        m = model.with_(lam=lam, alpha=alpha, r0=r0, theta_max=2 * math.pi * turns, reading=reading)
-        fig = plot_trajectories(m, [b])
-        display(fig)
-        plt.close(fig)  # displayed once, by the widget's output area
-        print(trajectory_text(m, b))
+    def model_of(lam, alpha, r0, turns, reading) -> LimitCycle:
+        return model.with_(
+            lam=lam, alpha=alpha, r0=r0, theta_max=2 * math.pi * turns, reading=reading
+        )
 
-    return widgets.interactive(show, **controls)
+    def figure(b, **values) -> Figure:
+        return plot_trajectories(model_of(**values), [b])
+
+    def text(b, **values) -> str:
+        return trajectory_text(model_of(**values), b)
+
+    return explorer(figure, controls, text=text)

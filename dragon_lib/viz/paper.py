@@ -1,57 +1,73 @@
 """The seed paper's printed positions drawn beside the computed dragon.
 
+The points come from :func:`dragon_lib.review.paper_points` (printed, the reading that fits
+them, and computed). Panels: :func:`draw_start_circle` and :func:`draw_paper_points`, over
+the dragon of :func:`dragon_lib.viz.dragon.draw_dragon`.
+
 Used in chapter "Coiling in" (``book/04_coiling_in.md``).
 """
 
 from __future__ import annotations
 
+import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
-from .. import paper
-from ..coiling import coil_in
-from ..review import PAPER_HANDLES
+from ..review import PaperPoints, paper_points
+from . import style
+from .dragon import draw_dragon
 
-__all__ = ["plot_paper_positions"]
+__all__ = ["draw_paper_points", "draw_start_circle", "plot_paper_positions"]
 
 
-def plot_paper_positions(t_s: float = 300.0):
-    """The paper's printed handles at ``t_s`` beside the computed dragon and the reading.
-
-    The computed dragon is drawn whole; the printed points (head, bodies 101 and 201,
-    tail) are marked, with the reconstructed reading's points and the circle of radius
-    8.8 m on which the head starts. Returns a matplotlib Figure.
-    """
-    import matplotlib.pyplot as plt
-
-    from .dragon import plot_dragon
-
-    motion = coil_in([t_s])
-    fig, ax = plt.subplots(figsize=(7.0, 7.0), layout="constrained")
-    plot_dragon(motion, 0, ax=ax, highlight=(), legend=False)
-    times = list(paper.PAPER_TIMES_S)
-    k = times.index(t_s)
-    names = list(paper.PAPER_TABLE2_POSITIONS)
-    printed = np.array([paper.PAPER_TABLE2_POSITIONS[n][k] for n in names])
-    fitted = np.array([paper.reconstructed_positions(t_s, paper.PAPER_ROW_INDEX[n]) for n in names])
-    computed = motion.xy[0, [PAPER_HANDLES[n] for n in names]]
+def draw_start_circle(ax: Axes, radius_m: float) -> Axes:
+    """The circle of radius ``radius_m`` (m) on which the head starts, dashed. Returns ``ax``."""
     circle = np.linspace(0, 2 * np.pi, 400)
-    r0 = paper.R0_M
     ax.plot(
-        r0 * np.cos(circle),
-        r0 * np.sin(circle),
+        radius_m * np.cos(circle),
+        radius_m * np.sin(circle),
         "--",
-        color="tab:purple",
+        color=style.START_CIRCLE,
         lw=1.6,
         zorder=6,
-        label=f"start circle, r = {r0:.1f} m",
+        label=f"start circle, r = {radius_m:.1f} m",
     )
-    style = {"zorder": 7}
+    return ax
+
+
+def draw_paper_points(ax: Axes, points: PaperPoints) -> Axes:
+    """The computed, printed and reconstructed points of ``points``, the first two named.
+
+    Computed: open circles (``style.COMPUTED``); printed: crosses (``style.PRINTED``);
+    the reconstructed reading: plus signs (``style.RECONSTRUCTED``). Returns ``ax``.
+    """
+    on_top = {"zorder": 7}
+    ax.plot(
+        *points.computed.T,
+        "o",
+        ms=9,
+        mfc="none",
+        mec=style.COMPUTED,
+        mew=2,
+        label="computed",
+        **on_top,
+    )
+    ax.plot(
+        *points.printed.T, "X", ms=10, color=style.PRINTED, label="printed in the paper", **on_top
+    )
+    ax.plot(
+        *points.reconstructed.T,
+        "+",
+        ms=12,
+        color=style.RECONSTRUCTED,
+        mew=1.5,
+        label="reconstructed reading",
+        **on_top,
+    )
     box = {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85}
-    ax.plot(*computed.T, "o", ms=9, mfc="none", mec="tab:blue", mew=2, label="computed", **style)
-    ax.plot(*printed.T, "X", ms=10, color="tab:red", label="printed in the paper", **style)
-    ax.plot(*fitted.T, "+", ms=12, color="k", mew=1.5, label="reconstructed reading", **style)
-    for name, p, q in zip(names, printed, computed, strict=True):
-        for point, colour, dy in ((p, "tab:red", 8), (q, "tab:blue", -16)):
+    for name, p, q in zip(points.names, points.printed, points.computed, strict=True):
+        for point, colour, dy in ((p, style.PRINTED, 8), (q, style.COMPUTED, -16)):
             ax.annotate(
                 name,
                 point,
@@ -61,9 +77,39 @@ def plot_paper_positions(t_s: float = 300.0):
                 bbox=box,
                 zorder=8,
             )
-    extent = 1.1 * max(np.abs(printed).max(), np.abs(motion.xy).max())
+    return ax
+
+
+def plot_paper_positions(t_s: float = 300.0, *, ax: Axes | None = None) -> Figure:
+    """The paper's printed handles at ``t_s`` beside the computed dragon and the reading.
+
+    Parameters
+    ----------
+    t_s : float
+        One of the moments the paper prints, s (0, 120, 240 or 300).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in; a new 7 x 7 inch figure if omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The computed dragon drawn whole; the printed points (head, bodies 101 and 201,
+        tail) marked, with the reconstructed reading's points and the circle of radius
+        8.8 m on which the head starts.
+
+    Notes
+    -----
+    Used in chapter "Coiling in" (``book/04_coiling_in.md``).
+    """
+    points = paper_points(t_s)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(style.PLAN_IN, style.PLAN_IN), layout="constrained")
+    draw_dragon(ax, points.motion, 0, highlight=(), legend=False)
+    draw_start_circle(ax, points.start_radius_m)
+    draw_paper_points(ax, points)
+    extent = 1.1 * max(np.abs(points.printed).max(), np.abs(points.motion.xy).max())
     ax.set_xlim(-extent, extent)
     ax.set_ylim(-extent, extent)
     ax.set_title(f"The paper's printed positions at {t_s:g} s beside the computed dragon")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncols=2, frameon=False)
-    return fig
+    return ax.figure

@@ -14,14 +14,16 @@ whose root is the smallest pitch (:func:`dragon_lib.pitch.min_pitch`). Checking 
 :math:`c_p(R)`, the moment the head reaches the disc, gives
 :func:`dragon_lib.pitch.boundary_pitch`, a smaller and wrong answer.
 
-Every function returns a matplotlib object (or a widget) and never shows or saves it.
-Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
+Everything drawn here is computed by :mod:`dragon_lib.pitch` (the states, the curves, the
+envelope, the frames of the animation); this module only draws. Each figure is a layout of
+``draw_*(ax, ...)`` panels; every function returns a matplotlib object (or a widget) and
+never shows or saves it. Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -29,26 +31,40 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 
-from ..coiling import Motion, coil_in
+from ..coiling import Motion
 from ..collision import bench_outlines
-from ..contest import HEAD_SPEED_M_S, START_TURN, TURN_RADIUS_M
+from ..contest import START_TURN, TURN_RADIUS_M
 from ..dragon import CONTEST_DRAGON, Dragon
-from ..paths import Spiral
-from ..pitch import MinPitch, PathClearance, clearance_along_path
+from ..pitch import (
+    ClearanceCurves,
+    CriticalPassage,
+    MinPitch,
+    PathClearance,
+    clearance_curve,
+    closest_pair,
+    critical_passage,
+    envelope_from_outside,
+    motion_at_radius,
+)
 from . import style
 from .animation import CoilInAnimation, closed_animation
 from .dragon import plot_dragon
 from .stopping import plot_contact
+from .widgets import explorer, float_slider
 
 if TYPE_CHECKING:  # pragma: no cover
     import ipywidgets
 
 __all__ = [
-    "ClearanceCurves",
     "animate_critical_passage",
-    "clearance_curves",
-    "envelope_from_outside",
-    "motion_at_radius",
+    "draw_inner_turns",
+    "draw_min_pitch_vs_diameter",
+    "draw_passage_curve",
+    "draw_passage_pair",
+    "draw_path_clearance",
+    "draw_separation_vs_pitch",
+    "draw_state_curve",
+    "draw_zoom_clearance",
     "pitch_explorer",
     "plot_boundary_shortcut",
     "plot_clearance_curves",
@@ -58,120 +74,108 @@ __all__ = [
     "plot_separation_vs_pitch",
 ]
 
-
-# --- states and curves ----------------------------------------------------------------------
-
-
-def motion_at_radius(
-    pitch: float,
-    head_radius_m: float | Sequence[float],
-    *,
-    dragon: Dragon = CONTEST_DRAGON,
-    start_turn: float = START_TURN,
-) -> Motion:
-    """The coil-in motion at the moments the head's front handle is at given radii.
-
-    Parameters
-    ----------
-    pitch : float
-        Spiral pitch, m.
-    head_radius_m : float or sequence of float
-        Distances of the head's front handle from the centre, m (at most
-        ``start_turn * pitch``, where the head starts).
-    dragon : Dragon
-        The dragon.
-    start_turn : float
-        The head starts on this turn, at 1 m/s (as in :func:`dragon_lib.coil_in`).
-
-    Returns
-    -------
-    Motion
-        :func:`dragon_lib.coil_in` at the times ``t = s(2 pi start_turn) - s(r / b)``,
-        s: the arc length from the start to each radius, covered at 1 m/s.
-    """
-    spiral = Spiral(pitch)
-    r = np.atleast_1d(np.asarray(head_radius_m, dtype=float))
-    start = spiral.arc_length(2 * np.pi * start_turn)
-    t = start - spiral.arc_length(r / spiral.b)
-    return coil_in(t, pitch, dragon=dragon, head_speed=HEAD_SPEED_M_S, start_turn=start_turn)
+# a contact corner: a hollow star
+_STAR = {"marker": "*", "ls": "none", "mfc": style.PAPER, "mec": style.INK, "mew": 1.3}
 
 
-class ClearanceCurves(NamedTuple):
-    """The smallest separation against the head's radius, for several pitches.
-
-    ``path_r_m[k]``, ``path_value_m[k]``: the whole inward path of ``pitches[k]``, from
-    the start to the disc, m; ``zoom_r_m`` (shared) and ``zoom_value_m[k]``: a finer
-    grid on the last ``zoom_m`` metres of radius, m. Values are capped at ``margin_m``.
-    """
-
-    pitches: np.ndarray
-    turn_radius_m: float
-    margin_m: float
-    path_r_m: list[np.ndarray]
-    path_value_m: list[np.ndarray]
-    zoom_r_m: np.ndarray
-    zoom_value_m: np.ndarray  # (n_pitches, n_zoom)
-
-
-def clearance_curves(
-    pitches: Sequence[float],
-    *,
-    turn_radius: float = TURN_RADIUS_M,
-    start_turn: float = START_TURN,
-    n_path: int = 150,
-    zoom_m: float = 1.0,
-    n_zoom: int = 200,
-    margin_m: float = 0.2,
-    dragon: Dragon = CONTEST_DRAGON,
-) -> ClearanceCurves:
-    """:func:`dragon_lib.pitch.clearance_along_path` for each pitch, whole path and zoom.
-
-    Parameters
-    ----------
-    pitches : sequence of float
-        Spiral pitches, m.
-    turn_radius : float
-        Radius of the U-turn disc, m: every curve ends there.
-    start_turn : float
-        The head starts at radius ``start_turn * pitch``, m.
-    n_path, n_zoom : int
-        Radii on the whole path and on the zoom.
-    zoom_m : float
-        The zoom covers head radii from ``turn_radius`` to ``turn_radius + zoom_m``, m.
-    margin_m : float
-        Separations are capped at this, m.
-    dragon : Dragon
-        The dragon.
-
-    Returns
-    -------
-    ClearanceCurves
-        About 2.5 ms per radius and pitch.
-    """
-    pitches = np.asarray(pitches, dtype=float)
-    zoom_r = np.linspace(turn_radius, turn_radius + zoom_m, int(n_zoom))
-    path_r, path_v, zoom_v = [], [], []
-    for p in pitches:
-        r = np.linspace(turn_radius, start_turn * p, int(n_path))
-        path_r.append(r)
-        path_v.append(clearance_along_path(p, r, dragon=dragon, margin_m=margin_m)[0])
-        zoom_v.append(clearance_along_path(p, zoom_r, dragon=dragon, margin_m=margin_m)[0])
-    return ClearanceCurves(
-        pitches, float(turn_radius), float(margin_m), path_r, path_v, zoom_r, np.array(zoom_v)
-    )
-
-
-# --- the clearance against the head's radius ------------------------------------------------
+def _new_axes(ax: Axes | None, figsize: tuple[float, float]) -> Axes:
+    """``ax``, or the axes of a new figure of ``figsize`` inches."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=figsize, layout="constrained")
+    return ax
 
 
 def _radius_axis(ax: Axes, turn_radius_m: float) -> None:
     """Head radius decreasing to the right (the head coils in), the disc's boundary marked."""
     ax.axvline(turn_radius_m, color=style.DISC, lw=1.2, ls="-.")
-    ax.axhline(0, color="0.3", lw=0.8)
+    ax.axhline(0, color=style.ZERO_LINE, lw=0.8)
     lo, hi = ax.get_xlim()
     ax.set_xlim(max(lo, hi), min(lo, hi))
     ax.set_xlabel("head's distance from the centre (m), decreasing as it coils in")
     ax.grid(alpha=0.3)
+
+
+# --- the clearance against the head's radius ------------------------------------------------
+
+
+def _pitch_lines(
+    curves: ClearanceCurves, answer_pitch: float | None
+) -> list[tuple[str, dict, bool]]:
+    """Label, line style and whether it is the smallest pitch, for each pitch's curve."""
+    colours = plt.get_cmap(style.PITCH_CMAP)(np.linspace(0.0, 1.0, curves.pitches.size))
+    out = []
+    for k, p in enumerate(curves.pitches):
+        is_answer = answer_pitch is not None and np.isclose(p, answer_pitch, rtol=0, atol=1e-12)
+        line = (
+            {"color": style.INK, "lw": 2.0, "zorder": 4}
+            if is_answer
+            else {"color": colours[k], "lw": 1.3}
+        )
+        out.append((f"p = {p:.4f} m" + (" (smallest)" if is_answer else ""), line, is_answer))
+    return out
+
+
+def draw_path_clearance(
+    ax: Axes, curves: ClearanceCurves, *, answer_pitch: float | None = None
+) -> Axes:
+    """The smallest separation (cm) on the whole inward path, one line per pitch.
+
+    Lines labelled ``"p = 0.4300 m"`` (the smallest pitch's black, ``" (smallest)"``), the
+    boundary ``r = curves.turn_radius_m`` dash-dotted, the radius decreasing to the right.
+    """
+    for k, (label, line, _) in enumerate(_pitch_lines(curves, answer_pitch)):
+        ax.plot(curves.path_r_m[k], 100 * curves.path_value_m[k], label=label, **line)
+    _radius_axis(ax, curves.turn_radius_m)
+    ax.set_ylabel("smallest separation (cm)")
+    ax.set_title("The whole inward path", fontsize=style.TEXT_PT)
+    return ax
+
+
+def draw_zoom_clearance(
+    ax: Axes, curves: ClearanceCurves, *, answer_pitch: float | None = None
+) -> Axes:
+    """The smallest separation (cm) on the last metres before the disc, one line per pitch.
+
+    Dips below zero shaded (benches overlap), each curve's value at the boundary a dot, and
+    the smallest pitch's lowest sample (its contact on the way in) a star at zero.
+    """
+    star = None
+    for k, (label, line, is_answer) in enumerate(_pitch_lines(curves, answer_pitch)):
+        v = curves.zoom_value_m[k]
+        ax.plot(curves.zoom_r_m, 100 * v, label=label, **line)
+        ax.fill_between(
+            curves.zoom_r_m, 100 * v, 0, where=v < 0, color=style.OVERLAP, alpha=0.18, lw=0
+        )
+        ax.plot(curves.zoom_r_m[0], 100 * v[0], "o", color=line["color"], ms=5, zorder=5)
+        if is_answer:
+            star = (curves.zoom_lowest(k)[0], 0.0)
+    if star is not None:
+        ax.plot(*star, ms=15, zorder=6, **_STAR)
+        ax.annotate(
+            "contact on the way in",
+            star,
+            (-150, 40),
+            textcoords="offset points",
+            fontsize=style.LABEL_PT,
+            arrowprops={"arrowstyle": "->", "color": style.ZERO_LINE, "lw": 0.8},
+        )
+    _radius_axis(ax, curves.turn_radius_m)
+    ax.set_title(
+        f"The last {curves.zoom_r_m[-1] - curves.turn_radius_m:g} m (shaded: benches overlap; "
+        "dots: at the boundary)",
+        fontsize=style.TEXT_PT,
+    )
+    ax.text(
+        curves.turn_radius_m,
+        0.98,
+        " boundary ",
+        transform=ax.get_xaxis_transform(),
+        ha="right",
+        va="top",
+        fontsize=style.SMALL_PT,
+        color=style.DISC,
+    )
+    return ax
 
 
 def plot_clearance_curves(curves: ClearanceCurves, *, answer_pitch: float | None = None) -> Figure:
@@ -180,7 +184,7 @@ def plot_clearance_curves(curves: ClearanceCurves, *, answer_pitch: float | None
     Parameters
     ----------
     curves : ClearanceCurves
-        From :func:`clearance_curves`.
+        From :func:`dragon_lib.pitch.clearance_curves`.
     answer_pitch : float, optional
         The smallest pitch, m; its line (if among ``curves.pitches``) is drawn thick and
         black, and the contact where it touches zero is marked with a star.
@@ -188,10 +192,11 @@ def plot_clearance_curves(curves: ClearanceCurves, *, answer_pitch: float | None
     Returns
     -------
     matplotlib.figure.Figure
-        Left: the whole path (cm, capped at ``curves.margin_m``); right: the zoom on the
-        last metres, where every dip below zero is shaded (benches overlap) and each
-        curve's value at the boundary is a dot. The boundary ``r = R`` is dash-dotted.
-        One line per pitch in each panel, labelled ``"p = 0.4300 m"``.
+        Left: the whole path (cm, capped at ``curves.margin_m``, :func:`draw_path_clearance`);
+        right: the zoom on the last metres (:func:`draw_zoom_clearance`), where every dip
+        below zero is shaded (benches overlap) and each curve's value at the boundary is a
+        dot. The boundary ``r = R`` is dash-dotted. One line per pitch in each panel,
+        labelled ``"p = 0.4300 m"``, and one legend beneath.
 
     Notes
     -----
@@ -200,63 +205,63 @@ def plot_clearance_curves(curves: ClearanceCurves, *, answer_pitch: float | None
     fig, (ax, zoom) = plt.subplots(
         1, 2, figsize=(11.5, 4.4), width_ratios=(1, 1.35), layout="constrained"
     )
-    n = curves.pitches.size
-    colours = plt.cm.coolwarm(np.linspace(0.0, 1.0, n))
-    star = None
-    for k, p in enumerate(curves.pitches):
-        is_answer = answer_pitch is not None and np.isclose(p, answer_pitch, rtol=0, atol=1e-12)
-        line = (
-            {"color": style.INK, "lw": 2.0, "zorder": 4}
-            if is_answer
-            else {"color": colours[k], "lw": 1.3}
-        )
-        label = f"p = {p:.4f} m" + (" (smallest)" if is_answer else "")
-        ax.plot(curves.path_r_m[k], 100 * curves.path_value_m[k], label=label, **line)
-        v = curves.zoom_value_m[k]
-        zoom.plot(curves.zoom_r_m, 100 * v, label=label, **line)
-        zoom.fill_between(
-            curves.zoom_r_m, 100 * v, 0, where=v < 0, color=style.OVERLAP, alpha=0.18, lw=0
-        )
-        zoom.plot(curves.zoom_r_m[0], 100 * v[0], "o", color=line["color"], ms=5, zorder=5)
-        if is_answer:
-            star = (curves.zoom_r_m[int(np.argmin(v))], 0.0)
-    if star is not None:
-        zoom.plot(*star, "*", ms=15, mfc="white", mec=style.INK, mew=1.3, zorder=6)
-        zoom.annotate(
-            "contact on the way in",
-            star,
-            (-150, 40),
-            textcoords="offset points",
-            fontsize=9,
-            arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 0.8},
-        )
-    for a in (ax, zoom):
-        _radius_axis(a, curves.turn_radius_m)
-    ax.set_ylabel("smallest separation (cm)")
-    ax.set_title("The whole inward path", fontsize=10)
-    zoom.set_title(
-        f"The last {curves.zoom_r_m[-1] - curves.turn_radius_m:g} m (shaded: benches overlap; "
-        "dots: at the boundary)",
-        fontsize=10,
-    )
-    zoom.text(
-        curves.turn_radius_m,
-        0.98,
-        " boundary ",
-        transform=zoom.get_xaxis_transform(),
-        ha="right",
-        va="top",
-        fontsize=8.5,
-        color=style.DISC,
-    )
+    draw_path_clearance(ax, curves, answer_pitch=answer_pitch)
+    draw_zoom_clearance(zoom, curves, answer_pitch=answer_pitch)
     fig.legend(
         *ax.get_legend_handles_labels(),
         loc="outside lower center",
-        ncols=n,
-        fontsize=9,
+        ncols=curves.pitches.size,
+        fontsize=style.LABEL_PT,
         frameon=False,
     )
     return fig
+
+
+# --- the smallest separation against the pitch ----------------------------------------------
+
+
+def draw_separation_vs_pitch(
+    ax: Axes,
+    pitches: Sequence[float],
+    path_value_m: Sequence[float],
+    boundary_value_m: Sequence[float],
+    *,
+    answer_pitch: float,
+    boundary_pitch_m: float,
+    cap_m: float = 0.1,
+) -> Axes:
+    """Separation (cm) against pitch (m): the whole path and the boundary only, both roots.
+
+    The lines ``"whole path g(p)"`` and ``"at the boundary only"``, the cap dotted, the
+    pitches between the two roots shaded, the roots a star and a diamond at zero.
+    """
+    p = np.asarray(pitches, float)
+    boundary = {"ms": 3.5, "lw": 1.0, "label": "at the boundary only"}
+    ax.plot(p, 100 * np.asarray(boundary_value_m), "s-", color=style.BOUNDARY_ONLY, **boundary)
+    whole = {"ms": 4, "lw": 1.4, "label": "whole path g(p)"}
+    ax.plot(p, 100 * np.asarray(path_value_m), "o-", color=style.CLEARANCE, **whole)
+    ax.axhline(0, color=style.ZERO_LINE, lw=0.8)
+    cap = f"cap of g ({100 * cap_m:g} cm)"
+    ax.axhline(100 * cap_m, color=style.MARK, lw=0.8, ls=":", label=cap)
+    ax.axvspan(
+        boundary_pitch_m,
+        answer_pitch,
+        color=style.OVERLAP,
+        alpha=0.12,
+        lw=0,
+        label="clear at the boundary, collided on the way",
+    )
+    star = {**_STAR, "ms": 15, "zorder": 5, "label": f"smallest pitch {answer_pitch:.6f} m"}
+    ax.plot(answer_pitch, 0, **star)
+    diamond = {"ms": 7, "mfc": style.PAPER, "mec": style.BOUNDARY_ONLY, "mew": 1.3, "zorder": 5}
+    diamond["label"] = f"boundary-only pitch {boundary_pitch_m:.6f} m"
+    ax.plot(boundary_pitch_m, 0, "D", **diamond)
+    ax.set_xlabel("pitch (m)")
+    ax.set_ylabel("smallest separation (cm)")
+    ax.set_title("Smallest separation of any two non-adjacent benches")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=style.SMALL_PT, loc="upper left")
+    return ax
 
 
 def plot_separation_vs_pitch(
@@ -267,6 +272,7 @@ def plot_separation_vs_pitch(
     answer_pitch: float,
     boundary_pitch_m: float,
     cap_m: float = 0.1,
+    ax: Axes | None = None,
 ) -> Figure:
     """The smallest separation over the whole path, and at the boundary only, against the pitch.
 
@@ -283,6 +289,9 @@ def plot_separation_vs_pitch(
         :func:`dragon_lib.pitch.boundary_pitch`.
     cap_m : float
         Values of the whole path are not resolved above this, m (dotted).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in (:func:`draw_separation_vs_pitch`); a new 8.5 x 4.4 inch figure
+        if omitted.
 
     Returns
     -------
@@ -295,70 +304,23 @@ def plot_separation_vs_pitch(
     -----
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    p = np.asarray(pitches, float)
-    fig, ax = plt.subplots(figsize=(8.5, 4.4), layout="constrained")
-    ax.plot(
-        p,
-        100 * np.asarray(boundary_value_m),
-        "s-",
-        color="#1a7f37",
-        ms=3.5,
-        lw=1.0,
-        label="at the boundary only",
+    ax = _new_axes(ax, (8.5, 4.4))
+    draw_separation_vs_pitch(
+        ax,
+        pitches,
+        path_value_m,
+        boundary_value_m,
+        answer_pitch=answer_pitch,
+        boundary_pitch_m=boundary_pitch_m,
+        cap_m=cap_m,
     )
-    ax.plot(
-        p,
-        100 * np.asarray(path_value_m),
-        "o-",
-        color="#2e6fb7",
-        ms=4,
-        lw=1.4,
-        label="whole path g(p)",
-    )
-    ax.axhline(0, color="0.3", lw=0.8)
-    ax.axhline(100 * cap_m, color="0.5", lw=0.8, ls=":", label=f"cap of g ({100 * cap_m:g} cm)")
-    ax.axvspan(
-        boundary_pitch_m,
-        answer_pitch,
-        color=style.OVERLAP,
-        alpha=0.12,
-        lw=0,
-        label="clear at the boundary, collided on the way",
-    )
-    ax.plot(
-        answer_pitch,
-        0,
-        "*",
-        ms=15,
-        mfc="white",
-        mec=style.INK,
-        mew=1.3,
-        zorder=5,
-        label=f"smallest pitch {answer_pitch:.6f} m",
-    )
-    ax.plot(
-        boundary_pitch_m,
-        0,
-        "D",
-        ms=7,
-        mfc="white",
-        mec="#1a7f37",
-        mew=1.3,
-        zorder=5,
-        label=f"boundary-only pitch {boundary_pitch_m:.6f} m",
-    )
-    ax.set_xlabel("pitch (m)")
-    ax.set_ylabel("smallest separation (cm)")
-    ax.set_title("Smallest separation of any two non-adjacent benches")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8.5, loc="upper left")
-    return fig
+    return ax.figure
 
 
 # --- states ---------------------------------------------------------------------------------
 
 
-def _draw_inner_turns(
+def draw_inner_turns(
     ax: Axes,
     motion: Motion,
     index: int,
@@ -367,18 +329,23 @@ def _draw_inner_turns(
     turn_radius_m: float,
     extent_m: float,
     contact_point: np.ndarray | None = None,
-) -> None:
-    """The dragon near the centre (:func:`dragon_lib.plotting.plot_dragon`), the pair in
-    red and blue, the U-turn disc dashed, a contact corner starred."""
+) -> Axes:
+    """The dragon near the centre at ``motion.t[index]``, the pair red and blue, the disc dashed.
+
+    :func:`dragon_lib.viz.dragon.plot_dragon` in a window of half side ``extent_m``, m; the
+    benches of ``pair`` (``()``: none) in :data:`style.PAIR`, the U-turn disc of radius
+    ``turn_radius_m`` dashed, and ``contact_point`` (m) starred if given.
+    """
     plot_dragon(motion, index, ax=ax, highlight=(), legend=False)
     corners = bench_outlines(motion.xy[index], motion.dragon)
     for k, colour in zip(pair, style.PAIR, strict=False):
         ax.add_patch(Polygon(corners[k], fc=colour, ec=style.EDGE, lw=0.6, zorder=3))
     ax.add_patch(Circle((0, 0), turn_radius_m, fc="none", ec=style.DISC, lw=1.3, ls="--", zorder=4))
     if contact_point is not None:
-        ax.plot(*contact_point, "*", ms=14, mfc="white", mec=style.INK, mew=1.3, zorder=6)
+        ax.plot(*contact_point, ms=14, zorder=6, **_STAR)
     ax.set_xlim(-extent_m, extent_m)
     ax.set_ylim(-extent_m, extent_m)
+    return ax
 
 
 def plot_critical_contact(
@@ -405,9 +372,10 @@ def plot_critical_contact(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: the inner turns, the two touching benches red and blue, the contact corner
-        starred, the U-turn disc (diameter ``2 * answer.turn_radius_m``) dashed. Right:
-        :func:`dragon_lib.collision_plots.plot_contact` of the pair.
+        Left (:func:`draw_inner_turns`): the inner turns, the two touching benches red and
+        blue, the contact corner starred, the U-turn disc (diameter
+        ``2 * answer.turn_radius_m``) dashed. Right:
+        :func:`dragon_lib.viz.stopping.plot_contact` of the pair.
 
     Notes
     -----
@@ -416,7 +384,7 @@ def plot_critical_contact(
     c = answer.critical
     motion = motion_at_radius(answer.pitch_m, c.head_radius_m, dragon=dragon, start_turn=start_turn)
     fig, (ax, zoom) = plt.subplots(1, 2, figsize=(12, 6.6), layout="constrained")
-    _draw_inner_turns(
+    draw_inner_turns(
         ax,
         motion,
         0,
@@ -428,7 +396,7 @@ def plot_critical_contact(
     ax.set_title(
         f"Pitch {answer.pitch_m:.6f} m, head {c.head_radius_m:.4f} m from the centre\n"
         f"(dashed: the U-turn disc, diameter {2 * answer.turn_radius_m:g} m)",
-        fontsize=10,
+        fontsize=style.TEXT_PT,
     )
     plot_contact(
         motion,
@@ -461,7 +429,7 @@ def plot_boundary_shortcut(
     Returns
     -------
     matplotlib.figure.Figure
-        Two :func:`dragon_lib.collision_plots.plot_contact` panels of the pair
+        Two :func:`dragon_lib.viz.stopping.plot_contact` panels of the pair
         ``worst.benches``: (a) at ``worst.head_radius_m`` (overlapping, the deepest
         corner starred), (b) with the head at ``worst.turn_radius_m`` (apart). Titles
         give the head's radius.
@@ -479,50 +447,53 @@ def plot_boundary_shortcut(
         point = worst.contact_point if k == 0 else None
         plot_contact(motion, k, pair=worst.benches, contact_point=point, ax=ax)
         ax.set_title(
-            f"{what}: head {radii[k]:.4f} m from the centre\n{ax.get_title()}", fontsize=10
+            f"{what}: head {radii[k]:.4f} m from the centre\n{ax.get_title()}",
+            fontsize=style.TEXT_PT,
         )
-    fig.suptitle(f"Pitch {worst.pitch_m:.4f} m", fontsize=12)
+    fig.suptitle(f"Pitch {worst.pitch_m:.4f} m", fontsize=style.TITLE_PT)
     return fig
 
 
 # --- the smallest pitch against the disc's diameter ----------------------------------------
 
 
-def envelope_from_outside(
-    diameters_m: Sequence[float], boundary_pitches_m: Sequence[float]
-) -> tuple[np.ndarray, np.ndarray]:
-    """The running maximum of the boundary-only pitch, taken from the outside in.
+def draw_min_pitch_vs_diameter(
+    ax: Axes,
+    diameters_m: Sequence[float],
+    results: Sequence[MinPitch],
+    *,
+    boundary_diameters_m: Sequence[float],
+    boundary_pitches_m: Sequence[float],
+    contest_diameter_m: float = 9.0,
+) -> Axes:
+    """Pitch (m) against the disc's diameter (m): boundary-only, its envelope, the answers.
 
-    If the separation with the head at radius ``r`` grows with the pitch (it does for the
-    contest's dragon), a pitch is feasible for the disc of radius ``R`` exactly when it
-    exceeds ``q(r)`` (:func:`dragon_lib.pitch.boundary_pitch` at ``r``) for every radius
-    ``r >= R`` the head passes; so the smallest pitch is ``max_{r >= R} q(r)``.
-
-    Parameters
-    ----------
-    diameters_m : sequence of float
-        Increasing diameters ``2 r``, m.
-    boundary_pitches_m : sequence of float
-        ``q`` at each, m.
-
-    Returns
-    -------
-    envelope_m, where_m : numpy.ndarray
-        ``max`` of ``q`` over this and every larger diameter, m, and the diameter
-        attaining it, m (on the grid: a lower bound of the smallest pitch).
+    The lines ``"checking only at the boundary"`` and ``"largest boundary-only pitch further
+    out"`` (:func:`dragon_lib.pitch.envelope_from_outside`), the dots ``"smallest pitch,
+    whole path"`` numbered with the outer bench of each critical contact, the contest's
+    diameter dotted.
     """
     d = np.asarray(diameters_m, float)
-    q = np.asarray(boundary_pitches_m, float)
-    if d.ndim != 1 or d.shape != q.shape or np.any(np.diff(d) <= 0):
-        raise ValueError("diameters_m must increase and match boundary_pitches_m in length")
-    envelope = np.maximum.accumulate(q[::-1])[::-1]
-    where = np.empty_like(d)
-    best = len(d) - 1
-    for k in range(len(d) - 1, -1, -1):
-        if q[k] >= q[best]:
-            best = k
-        where[k] = d[best]
-    return envelope, where
+    pitch = np.array([m.pitch_m for m in results])
+    bd = np.asarray(boundary_diameters_m, float)
+    envelope, _ = envelope_from_outside(bd, boundary_pitches_m)
+    boundary = {"color": style.BOUNDARY_ONLY, "lw": 1.0, "label": "checking only at the boundary"}
+    ax.plot(bd, boundary_pitches_m, "-", **boundary)
+    further = "largest boundary-only pitch further out"
+    ax.plot(bd, envelope, "-", color=style.ENVELOPE, lw=2.2, alpha=0.6, label=further)
+    whole = {"color": style.CLEARANCE, "ms": 6, "zorder": 5, "label": "smallest pitch, whole path"}
+    ax.plot(d, pitch, "o", **whole)
+    for x, y, m in zip(d, pitch, results, strict=True):
+        j = m.critical.benches[-1]
+        number = {"textcoords": "offset points", "fontsize": 8, "color": style.ZERO_LINE}
+        ax.annotate(f"{j}", (x, y), (3, 6), **number)
+    ax.axvline(contest_diameter_m, color=style.MARK, lw=0.8, ls=":")
+    ax.set_xlabel("diameter of the U-turn disc (m)")
+    ax.set_ylabel("pitch (m)")
+    ax.grid(alpha=0.3)
+    ax.set_title("Smallest pitch (numbers: the outer bench touched)", fontsize=style.TEXT_PT)
+    ax.legend(fontsize=style.SMALL_PT, loc="upper right")
+    return ax
 
 
 def plot_min_pitch_vs_diameter(
@@ -532,6 +503,7 @@ def plot_min_pitch_vs_diameter(
     boundary_diameters_m: Sequence[float],
     boundary_pitches_m: Sequence[float],
     contest_diameter_m: float = 9.0,
+    ax: Axes | None = None,
 ) -> Figure:
     """The smallest pitch, and where its critical contact happens, against the disc's size.
 
@@ -543,58 +515,67 @@ def plot_min_pitch_vs_diameter(
         :func:`dragon_lib.pitch.min_pitch` at ``turn_radius = d / 2`` for each.
     boundary_diameters_m, boundary_pitches_m : sequence of float
         :func:`dragon_lib.pitch.boundary_pitch` on a finer, increasing grid of
-        diameters, m (its :func:`envelope_from_outside` is drawn too).
+        diameters, m (its :func:`dragon_lib.pitch.envelope_from_outside` is drawn too).
     contest_diameter_m : float
         Marked by a vertical line, m.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in (:func:`draw_min_pitch_vs_diameter`); a new 9 x 4.8 inch figure if
+        omitted.
 
     Returns
     -------
     matplotlib.figure.Figure
         The boundary-only pitch (line ``"checking only at the boundary"``), its envelope
         from the outside (``"largest boundary-only pitch further out"``) and the smallest
-        pitch (dots ``"smallest pitch, whole path"``, labelled with the outer bench of the critical
-        contact), m, against the diameter, m.
+        pitch (dots ``"smallest pitch, whole path"``, labelled with the outer bench of the
+        critical contact), m, against the diameter, m.
 
     Notes
     -----
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    d = np.asarray(diameters_m, float)
-    pitch = np.array([m.pitch_m for m in results])
-    bd = np.asarray(boundary_diameters_m, float)
-    envelope, _ = envelope_from_outside(bd, boundary_pitches_m)
-    fig, ax = plt.subplots(figsize=(9, 4.8), layout="constrained")
-    ax.plot(
-        bd, boundary_pitches_m, "-", color="#1a7f37", lw=1.0, label="checking only at the boundary"
+    ax = _new_axes(ax, (9, 4.8))
+    draw_min_pitch_vs_diameter(
+        ax,
+        diameters_m,
+        results,
+        boundary_diameters_m=boundary_diameters_m,
+        boundary_pitches_m=boundary_pitches_m,
+        contest_diameter_m=contest_diameter_m,
     )
-    ax.plot(
-        bd,
-        envelope,
-        "-",
-        color="0.35",
-        lw=2.2,
-        alpha=0.6,
-        label="largest boundary-only pitch further out",
-    )
-    ax.plot(d, pitch, "o", color="#2e6fb7", ms=6, zorder=5, label="smallest pitch, whole path")
-    for x, y, m in zip(d, pitch, results, strict=True):
-        j = m.critical.benches[-1]
-        ax.annotate(f"{j}", (x, y), (3, 6), textcoords="offset points", fontsize=8, color="0.2")
-    ax.axvline(contest_diameter_m, color="0.4", lw=0.8, ls=":")
-    ax.set_xlabel("diameter of the U-turn disc (m)")
-    ax.set_ylabel("pitch (m)")
-    ax.grid(alpha=0.3)
-    ax.set_title("Smallest pitch (numbers: the outer bench touched)", fontsize=10)
-    ax.legend(fontsize=8.5, loc="upper right")
-    return fig
+    return ax.figure
 
 
 # --- one pitch, one moment: the figure behind the widget ------------------------------------
 
 
-def _closest(pitch: float, head_radius_m: float, dragon: Dragon):
-    value, i, j = clearance_along_path(pitch, [head_radius_m], dragon=dragon, margin_m=0.3)
-    return float(value[0]), ((int(i[0]), int(j[0])) if i[0] >= 0 else ())
+def draw_state_curve(
+    ax: Axes,
+    curve: tuple[np.ndarray, np.ndarray],
+    head_radius_m: float,
+    value_m: float,
+    *,
+    pitch: float,
+    turn_radius_m: float,
+) -> Axes:
+    """Separation (cm) against the head's radius (m), the moment marked by a line and a dot.
+
+    ``curve``: head radii and separations, m; the overlaps shaded; the dot at
+    ``(head_radius_m, value_m)`` red if the benches overlap, green if apart; the title
+    gives the pitch and the separation.
+    """
+    r, v = curve
+    v = np.asarray(v)
+    ax.plot(r, 100 * v, color=style.CLEARANCE, lw=1.4)
+    ax.fill_between(r, 100 * v, 0, where=v < 0, color=style.OVERLAP, alpha=0.18, lw=0)
+    ax.axvline(head_radius_m, color=style.MARK, lw=0.9, ls="--")
+    dot = style.OVERLAP if value_m < 0 else style.CLEAR
+    ax.plot(head_radius_m, 100 * value_m, "o", color=dot, ms=7, zorder=5)
+    _radius_axis(ax, turn_radius_m)
+    ax.set_xlabel("head's distance from the centre (m)")
+    ax.set_ylabel("smallest separation (cm)")
+    ax.set_title(f"Pitch {pitch:.4f} m: separation {100 * value_m:+.2f} cm", fontsize=style.TEXT_PT)
+    return ax
 
 
 def plot_pitch_state(
@@ -619,7 +600,7 @@ def plot_pitch_state(
         Radius of the U-turn disc, m.
     curve : (numpy.ndarray, numpy.ndarray), optional
         Head radii and separations, m, for the left panel (default: 150 radii from
-        ``turn_radius`` to ``turn_radius + 1.5`` by :func:`dragon_lib.pitch.clearance_along_path`).
+        ``turn_radius`` to ``turn_radius + 1.5`` by :func:`dragon_lib.pitch.clearance_curve`).
     dragon, start_turn
         The dragon, and the turn the head starts on.
     extent_m : float
@@ -628,10 +609,11 @@ def plot_pitch_state(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: separation (cm) against the head's radius, the moment marked by a vertical
-        line and a dot. Middle: the inner turns, the closest non-adjacent pair red and
-        blue, the disc dashed. Right: :func:`dragon_lib.collision_plots.plot_contact` of
-        that pair.
+        Left (:func:`draw_state_curve`): separation (cm) against the head's radius, the
+        moment marked by a vertical line and a dot. Middle (:func:`draw_inner_turns`): the
+        inner turns, the closest non-adjacent pair (:func:`dragon_lib.pitch.closest_pair`)
+        red and blue, the disc dashed. Right: :func:`dragon_lib.viz.stopping.plot_contact`
+        of that pair.
 
     Notes
     -----
@@ -639,39 +621,20 @@ def plot_pitch_state(
     behind the sliders of :func:`pitch_explorer`.
     """
     if curve is None:
-        r = np.linspace(turn_radius, turn_radius + 1.5, 150)
-        curve = (r, clearance_along_path(pitch, r, dragon=dragon)[0])
-    value, pair = _closest(pitch, head_radius_m, dragon)
+        curve = clearance_curve(pitch, turn_radius, turn_radius + 1.5, n=150, dragon=dragon)
+    value, pair = closest_pair(pitch, head_radius_m, dragon=dragon)
     motion = motion_at_radius(pitch, head_radius_m, dragon=dragon, start_turn=start_turn)
     fig, axes = plt.subplots(
         1, 3, figsize=(15, 5.4), width_ratios=(1.1, 1, 1), layout="constrained"
     )
-    ax = axes[0]
-    r, v = curve
-    ax.plot(r, 100 * np.asarray(v), color="#2e6fb7", lw=1.4)
-    ax.fill_between(
-        r, 100 * np.asarray(v), 0, where=np.asarray(v) < 0, color=style.OVERLAP, alpha=0.18, lw=0
-    )
-    ax.axvline(head_radius_m, color="0.4", lw=0.9, ls="--")
-    ax.plot(
-        head_radius_m,
-        100 * value,
-        "o",
-        color=style.OVERLAP if value < 0 else "#1a7f37",
-        ms=7,
-        zorder=5,
-    )
-    _radius_axis(ax, turn_radius)
-    ax.set_xlabel("head's distance from the centre (m)")
-    ax.set_ylabel("smallest separation (cm)")
-    ax.set_title(f"Pitch {pitch:.4f} m: separation {100 * value:+.2f} cm", fontsize=10)
-    _draw_inner_turns(axes[1], motion, 0, pair, turn_radius_m=turn_radius, extent_m=extent_m)
-    axes[1].set_title(f"Head {head_radius_m:.4f} m from the centre", fontsize=10)
+    draw_state_curve(axes[0], curve, head_radius_m, value, pitch=pitch, turn_radius_m=turn_radius)
+    draw_inner_turns(axes[1], motion, 0, pair, turn_radius_m=turn_radius, extent_m=extent_m)
+    axes[1].set_title(f"Head {head_radius_m:.4f} m from the centre", fontsize=style.TEXT_PT)
     if pair:
         plot_contact(motion, 0, pair=pair, ax=axes[2])
     else:
         axes[2].set_axis_off()
-        axes[2].set_title("no two benches within 30 cm", fontsize=10)
+        axes[2].set_title("no two benches within 30 cm", fontsize=style.TEXT_PT)
     return fig
 
 
@@ -705,63 +668,86 @@ def pitch_explorer(
     Returns
     -------
     ipywidgets.interactive
-        ``.kwargs_widgets``: the pitch slider, then the radius slider (starting at the
-        boundary). Each pitch's clearance curve is computed once (about 0.4 s) and
-        kept; the redraw runs once at construction.
+        :func:`dragon_lib.viz.widgets.explorer`; ``.kwargs_widgets``: the pitch slider
+        (``pitch``), then the radius slider (``head_radius``, starting at the boundary).
+        Each pitch's clearance curve (:func:`dragon_lib.pitch.clearance_curve`, 150 radii
+        over the radius slider's range) is computed once (about 0.4 s) and kept; the
+        redraw runs once at construction.
 
     Notes
     -----
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``), after the static
-    figure of the same function.
+    figure of the same function, and in chapter "For the classroom".
     """
-    import ipywidgets as widgets
-    from IPython.display import display
+    controls = {
+        "pitch": float_slider("pitch (m)", pitch, *pitch_range, pitch_step, readout_format=".4f"),
+        "head_radius": float_slider(
+            "head's distance from the centre (m)",
+            turn_radius,
+            turn_radius,
+            turn_radius + radius_span_m,
+            radius_step_m,
+            readout_format=".3f",
+        ),
+    }
+    curves: dict[float, tuple[np.ndarray, np.ndarray]] = {}
 
-    layout = widgets.Layout(width="560px")
-    style = {"description_width": "initial"}
-    pitch_slider = widgets.FloatSlider(
-        value=float(pitch),
-        min=float(pitch_range[0]),
-        max=float(pitch_range[1]),
-        step=float(pitch_step),
-        description="pitch (m)",
-        readout_format=".4f",
-        continuous_update=False,
-        style=style,
-        layout=layout,
-    )
-    radius_slider = widgets.FloatSlider(
-        value=float(turn_radius),
-        min=float(turn_radius),
-        max=float(turn_radius + radius_span_m),
-        step=float(radius_step_m),
-        description="head's distance from the centre (m)",
-        readout_format=".3f",
-        continuous_update=False,
-        style=style,
-        layout=layout,
-    )
-    r = np.linspace(turn_radius, turn_radius + radius_span_m, 150)
-    cache: dict[float, tuple[np.ndarray, np.ndarray]] = {}
-
-    def show(pitch: float, head_radius: float) -> None:
-        if pitch not in cache:
-            cache[pitch] = (r, clearance_along_path(pitch, r, dragon=dragon)[0])
-        fig = plot_pitch_state(
+    def figure(pitch: float, head_radius: float) -> Figure:
+        if pitch not in curves:
+            outer_m = turn_radius + radius_span_m
+            curves[pitch] = clearance_curve(pitch, turn_radius, outer_m, n=150, dragon=dragon)
+        return plot_pitch_state(
             pitch,
             head_radius,
             turn_radius=turn_radius,
-            curve=cache[pitch],
+            curve=curves[pitch],
             dragon=dragon,
             start_turn=start_turn,
         )
-        display(fig)
-        plt.close(fig)  # displayed once, by the widget's output area
 
-    return widgets.interactive(show, pitch=pitch_slider, head_radius=radius_slider)
+    return explorer(figure, controls)
 
 
 # --- the head passing the critical spot, animated ------------------------------------------
+
+
+def draw_passage_curve(ax: Axes, passage: CriticalPassage, k: int) -> Axes:
+    """Frame ``k``'s left panel: the clearance (cm) against the head's radius, a dot at the
+    frame's moment, the radius running from ``passage.from_radius_m`` in to the disc."""
+    ax.plot(passage.curve_r_m, 100 * passage.curve_value_m, color=style.CLEARANCE, lw=1.3)
+    r, v = passage.radii_m[k], passage.value_m[k]
+    ax.plot(r, 100 * v, "o", color=style.OVERLAP, ms=7, zorder=5)
+    ax.set_xlim(passage.from_radius_m, passage.turn_radius_m)
+    _radius_axis(ax, passage.turn_radius_m)
+    ax.set_xlabel("head's distance from the centre (m)")
+    ax.set_ylabel("smallest separation (cm)")
+    ax.set_title(
+        f"Pitch {passage.pitch_m:.6f} m: head {r:.3f} m from the centre", fontsize=style.TEXT_PT
+    )
+    return ax
+
+
+def draw_passage_pair(ax: Axes, passage: CriticalPassage, k: int, *, window_m: float) -> Axes:
+    """Frame ``k``'s right panel: :func:`dragon_lib.viz.stopping.plot_contact` of the closest
+    pair, in a window of half side ``window_m`` (m) centred on the head bench, the contact
+    starred in the critical frame; its title on two lines (time and pair, then clearance)."""
+    i, j = (int(x) for x in passage.benches[k])
+    if i < 0:  # no pair within 0.3 m: nothing to zoom on
+        return ax
+    critical = k == passage.critical_frame
+    plot_contact(
+        passage.motion,
+        k,
+        pair=(i, j),
+        contact_point=passage.contact_point if critical else None,
+        centre=passage.motion.xy[k, :2].mean(axis=0),  # the head bench's centre
+        half_width_m=window_m,
+        ax=ax,
+    )
+    ax.get_legend().remove()
+    # the time and the pair on one line, the clearance on the next: fits the panel
+    ax.set_title(ax.get_title().replace(", ", "\n", 1), fontsize=style.LABEL_PT)
+    return ax
 
 
 def animate_critical_passage(
@@ -792,30 +778,25 @@ def animate_critical_passage(
     window_m : float
         Half the side of the right panel's window, which follows the head bench, m.
     dpi, interval_ms, frame_format
-        As in :func:`dragon_lib.plotting.animate_coil_in`.
+        As in :func:`dragon_lib.viz.coiling.animate_coil_in`.
 
     Returns
     -------
     CoilInAnimation
-        Left: the clearance against the head's radius, a dot at the frame's moment.
-        Right: :func:`dragon_lib.collision_plots.plot_contact` of the closest pair, the
-        window centred on the head bench, its title on two lines (time and pair, then
-        the clearance). The figure is closed.
+        The frames of :func:`dragon_lib.pitch.critical_passage`. Left
+        (:func:`draw_passage_curve`): the clearance against the head's radius, a dot at
+        the frame's moment. Right (:func:`draw_passage_pair`):
+        :func:`dragon_lib.viz.stopping.plot_contact` of the closest pair, the window
+        centred on the head bench, its title on two lines (time and pair, then the
+        clearance). The figure is closed.
 
     Notes
     -----
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    p, big_r = answer.pitch_m, answer.turn_radius_m
-    r0 = big_r + 0.7 if from_radius_m is None else float(from_radius_m)
-    radii = np.sort(np.r_[np.linspace(r0, big_r, int(frames) - 1), answer.critical.head_radius_m])[
-        ::-1
-    ]
-    value, gi, gj = clearance_along_path(p, radii, dragon=dragon, margin_m=0.3)
-    motion = motion_at_radius(p, radii, dragon=dragon, start_turn=start_turn)
-    r_curve = np.linspace(big_r, r0, 200)
-    v_curve = clearance_along_path(p, r_curve, dragon=dragon)[0]
-    critical = int(np.argmin(np.abs(radii - answer.critical.head_radius_m)))
+    passage = critical_passage(
+        answer, from_radius_m=from_radius_m, frames=frames, dragon=dragon, start_turn=start_turn
+    )
     fig, (ax, view) = plt.subplots(
         1, 2, figsize=(10, 4.6), dpi=dpi, width_ratios=(1.15, 1), layout="constrained"
     )
@@ -823,31 +804,11 @@ def animate_critical_passage(
     def draw(k: int):
         ax.clear()
         view.clear()
-        ax.plot(r_curve, 100 * v_curve, color="#2e6fb7", lw=1.3)
-        ax.plot(radii[k], 100 * value[k], "o", color=style.OVERLAP, ms=7, zorder=5)
-        ax.set_xlim(r0, big_r)
-        _radius_axis(ax, big_r)
-        ax.set_xlabel("head's distance from the centre (m)")
-        ax.set_ylabel("smallest separation (cm)")
-        ax.set_title(f"Pitch {p:.6f} m: head {radii[k]:.3f} m from the centre", fontsize=10)
-        if gi[k] >= 0:
-            centre = motion.xy[k, :2].mean(axis=0)
-            point = answer.critical.contact_point if k == critical else None
-            plot_contact(
-                motion,
-                k,
-                pair=(int(gi[k]), int(gj[k])),
-                contact_point=point,
-                centre=centre,
-                half_width_m=window_m,
-                ax=view,
-            )
-            view.get_legend().remove()
-            # the time and the pair on one line, the clearance on the next: fits the panel
-            view.set_title(view.get_title().replace(", ", "\n", 1), fontsize=9.5)
+        draw_passage_curve(ax, passage, k)
+        draw_passage_pair(view, passage, k, window_m=window_m)
         return ()
 
     draw(0)
     fig.canvas.draw()  # lay the panels out once, then keep that layout for every frame
     fig.set_layout_engine("none")
-    return closed_animation(fig, draw, range(radii.size), interval_ms, frame_format)
+    return closed_animation(fig, draw, range(passage.radii_m.size), interval_ms, frame_format)

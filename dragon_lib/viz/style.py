@@ -12,26 +12,51 @@ __all__ = [
     "ARC_1",
     "ARC_2",
     "ARCS",
+    "BENCH_AHEAD",
     "BODY",
+    "BOUNDARY_ONLY",
     "BROKEN",
+    "CLEAR",
+    "CLEARANCE",
     "COIL_IN",
     "COIL_OUT",
+    "COMPUTED",
+    "CURVE",
     "DISC",
     "EDGE",
+    "ENVELOPE",
     "FAINT",
+    "GUIDE",
     "HEAD",
     "HIGH",
     "INK",
     "JUNCTIONS",
     "LATER",
     "LOW",
+    "MARK",
     "NEAREST",
     "NEIGHBOUR",
     "OVERLAP",
     "PAIR",
+    "PAPER",
     "PATH",
     "PIECES",
+    "PITCH_CMAP",
+    "PRINTED",
+    "RATIO_CMAP",
+    "RECONSTRUCTED",
+    "SERIES_CMAP",
+    "SPEED_CMAP",
+    "START_CIRCLE",
+    "WARNING",
+    "COLUMN_IN",
+    "LABEL_PT",
+    "PLAN_IN",
+    "SMALL_PT",
+    "TEXT_PT",
+    "TITLE_PT",
     "WIDGET_WIDTH",
+    "ZERO_LINE",
     "figsize",
 ]
 
@@ -64,7 +89,43 @@ NEAREST = HEAD  # the root the chain takes: red
 LATER = PAIR[1]  # the roots it does not take: blue
 LOW, HIGH = PAIR[1], ARC_1  # a bisection's lower and upper ends: blue, orange
 
+# --- the bench drawn dimensioned (chapter 2)
+BENCH_AHEAD = "#f3d88a"  # the front bench of two pinned together: light gold
+
+# --- the seed paper beside the computation (chapter 4)
+PRINTED = "#d62728"  # a value printed in the seed paper: red (matplotlib's tab:red)
+COMPUTED = "#1f77b4"  # the value dragon_lib computes: blue (tab:blue)
+RECONSTRUCTED = "k"  # the reading of the paper's method that fits its tables: black
+START_CIRCLE = "#9467bd"  # the circle the head starts on: purple (tab:purple)
+
+# --- speeds along the body (chapter 9, and any curve of a value)
+CURVE = "k"  # a figure's main curve, tangent arrows and marker outlines: black
+GUIDE = "0.55"  # reference lines and curves (a ratio of 1, a fine grid): mid grey
+PAPER = "white"  # hollow markers' faces, the boxes behind labels
+RATIO_CMAP = "RdBu_r"  # ratios about 1: white at 1, red above, blue below
+SPEED_CMAP = "viridis"  # handles coloured by speed
+SERIES_CMAP = "viridis"  # one colour per member of a series or family (scan steps, ratios, radii)
+
+# --- clearances (chapters 5, 6 and 8)
+CLEARANCE = PAIR[1]  # a clearance or separation curve (against time, radius or pitch): blue
+CLEAR = COIL_OUT  # benches apart: a clearance drawn between them, a pitch with no contact: green
+
+# --- the U-turn, entered deeper (chapter 8)
+WARNING = "#b00020"  # a warning written on a figure (a state no continuous motion reaches): red
+
+# --- the smallest pitch (chapter 6)
+BOUNDARY_ONLY = COIL_OUT  # the check at the boundary only (the wrong short cut): green
+ENVELOPE = "0.35"  # the boundary-only pitch's envelope from the outside: dark grey
+PITCH_CMAP = "coolwarm"  # one colour per pitch: the smaller ones blue, the larger ones red
+ZERO_LINE = "0.3"  # the zero of a signed separation, arrows and numbers pointing at data
+MARK = "0.4"  # a value marked by a dashed or dotted line (the moment shown, a size, a cap)
+
 # --- sizes
+SMALL_PT = 8.5  # labels in dense figures: bench numbers, tick-side notes, legends of many lines
+LABEL_PT = 9.0  # annotations and labels beside the data
+TEXT_PT = 10.0  # text boxes and the main annotations of a panel
+TITLE_PT = 12.0  # a figure's own title lines
+PLAN_IN = 7.0  # side of a square plan view of the dragon, inches
 COLUMN_IN = 9.0  # width of a figure that fills the book's text column, inches
 WIDGET_WIDTH = "560px"  # width of a widget's slider
 

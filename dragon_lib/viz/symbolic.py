@@ -1,25 +1,30 @@
 r"""Figures for the chapter "Deriving the formulas" (``book/03_formulas.md``).
 
-Each ``plot_*`` function returns a matplotlib ``Figure`` (never shown or saved here) that
-illustrates one formula of ``dragon_lib.symbolic`` on the spiral :math:`r = b\theta`:
+Each figure illustrates one formula of :mod:`dragon_lib.symbolic` on the spiral
+:math:`r = b\theta`; every number it draws comes from the model (this module only draws):
 
 * :func:`plot_arc_length_newton` — inverting the arc length
   :math:`s(\theta) = \tfrac{b}{2}(\theta\sqrt{1+\theta^2} + \operatorname{asinh}\theta)`
   by Newton's method from :math:`\sqrt{2s/b}`, which lies right of the root because
-  :math:`s(\theta) \ge b\theta^2/2`;
+  :math:`s(\theta) \ge b\theta^2/2` (iterates from :func:`dragon_lib.symbolic.arc_length_newton`);
 * :func:`plot_chord_roots` — the distance from a handle at :math:`\theta_1` to the point
-  of the spiral at :math:`\theta_1 + \Delta`, whose crossings of the handle spacing
-  :math:`d` are the roots of the chord constraint
+  of the spiral at :math:`\theta_1 + \Delta` (:func:`dragon_lib.chain.spiral_chord`), whose
+  crossings of the handle spacing :math:`d` are the roots of the chord constraint
   :math:`F = b^2(\Delta^2 + 4\theta_1(\theta_1+\Delta)\sin^2\tfrac{\Delta}{2}) - d^2`
-  (:func:`chord_roots` lists them);
+  (:func:`dragon_lib.chain.chord_roots` lists them);
 * :func:`plot_cancellation` — the relative error of the squared chord written naively,
   :math:`b^2(\theta_1^2 + \theta_2^2 - 2\theta_1\theta_2\cos\Delta)`, and in the stable
-  form above (:func:`cancellation_errors` computes them against mpmath);
+  form above (:func:`dragon_lib.symbolic.cancellation_errors` computes them against mpmath);
 * :func:`plot_constraint_branches` — :math:`F/d^2` against :math:`\Delta` for several
   :math:`\theta_1`: increasing on :math:`[0, \pi]`, and near the centre a first root
   beyond half a turn;
 * :func:`plot_speed_ratios` — the speed ratio across each bench and its running product
-  down the chain, the handle speeds over the head's.
+  down the chain (:func:`dragon_lib.kinematics.spiral_path_rates`), the handle speeds over
+  the head's.
+
+Each figure is made of ``draw_*(ax, ...)`` panels that draw on a given Axes and return it;
+a single-panel ``plot_*`` takes ``ax=None`` (a new figure) and returns the Figure, never
+shown or saved here.
 """
 
 from __future__ import annotations
@@ -28,17 +33,23 @@ import math
 from collections.abc import Sequence
 
 import matplotlib.pyplot as plt
-import mpmath
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
-from scipy.optimize import brentq
 
-from ..symbolic import spiral_functions
+from ..chain import chord_roots, spiral_chord
+from ..kinematics import spiral_path_rates
+from ..symbolic import arc_length_newton, cancellation_errors, spiral_functions
 from . import style
 
 __all__ = [
-    "cancellation_errors",
-    "chord_roots",
+    "draw_arc_length_newton",
+    "draw_cancellation",
+    "draw_candidate_handles",
+    "draw_chord_distance",
+    "draw_constraint_branches",
+    "draw_speed_products",
+    "draw_speed_ratios",
     "plot_arc_length_newton",
     "plot_cancellation",
     "plot_chord_roots",
@@ -47,77 +58,34 @@ __all__ = [
 ]
 
 
-def _chord(theta1: float | np.ndarray, delta: np.ndarray, b: float) -> np.ndarray:
-    """Distance between the spiral's points at ``theta1`` and ``theta1 + delta``, m."""
-    f = spiral_functions()
-    return np.sqrt(np.maximum(f.F(theta1, delta, b, 0.0), 0.0))
+def _colours(n: int) -> np.ndarray:
+    return plt.get_cmap(style.SERIES_CMAP)(np.linspace(0.0, 0.85, n))
 
 
-def chord_roots(theta1: float, b: float, d: float, delta_max: float) -> np.ndarray:
-    """Every angle step ``delta`` in ``(0, delta_max]`` at which the chord equals ``d``.
+def _single(ax: Axes | None, height_in: float, width_in: float) -> tuple[Figure, Axes]:
+    """``ax``'s figure and ``ax``, or a new figure of that size and its one Axes."""
+    if ax is not None:
+        return ax.figure, ax
+    return plt.subplots(figsize=style.figsize(height_in, width_in), layout="constrained")
 
-    Sign changes of the chord constraint ``F(theta1, delta)`` on a grid of step at most
-    1e-4 rad, each refined by ``scipy.optimize.brentq``. A double root (the chord just
-    touching ``d``) may be missed; this is an illustration, not the solver
-    (``dragon_lib.chain`` is).
 
-    Parameters
-    ----------
-    theta1 : float
-        Polar angle of the handle ahead, rad (>= 0).
-    b : float
-        Spiral coefficient ``pitch / (2 pi)``, m/rad.
-    d : float
-        Handle spacing, m (> 0).
-    delta_max : float
-        Largest angle step searched, rad.
+# --- the arc length, inverted by Newton's method --------------------------------------------
 
-    Returns
-    -------
-    numpy.ndarray
-        The roots in increasing order, rad; the first is the nearest handle position.
+
+def draw_arc_length_newton(ax: Axes, s_target_m: float, b: float, n_steps: int = 4) -> Axes:
+    """``s(theta)``, its lower bound, the target and the Newton iterates, on ``ax``.
+
+    The iterates are :func:`dragon_lib.symbolic.arc_length_newton` (the line labelled
+    ``"Newton iterates"``, x data the iterates, rad), each step drawn as its tangent line;
+    returns ``ax``.
     """
     f = spiral_functions()
-    n = max(int(math.ceil(delta_max / 1e-4)), 16)
-    grid = np.linspace(0.0, delta_max, n + 1)
-    value = f.F(theta1, grid, b, d)
-    change = np.nonzero(np.sign(value[:-1]) * np.sign(value[1:]) < 0)[0]
-    roots = [
-        brentq(lambda x: float(f.F(theta1, x, b, d)), grid[i], grid[i + 1], xtol=1e-15)
-        for i in change
-    ]
-    roots += [grid[i] for i in np.nonzero(value[1:] == 0)[0] + 1]  # exact hits on the grid
-    return np.sort(np.asarray(roots, dtype=float))
-
-
-def plot_arc_length_newton(s_target_m: float, b: float, n_steps: int = 4) -> Figure:
-    """Newton's method for ``s(theta) = s_target`` started from ``sqrt(2 s_target / b)``.
-
-    Parameters
-    ----------
-    s_target_m : float
-        Arc length from the centre, m (> 0).
-    b : float
-        Spiral coefficient ``pitch / (2 pi)``, m/rad.
-    n_steps : int
-        Newton steps drawn.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        One axes: ``s(theta)``, the lower bound ``b theta^2 / 2``, the target level and
-        the Newton iterates (the line labelled ``"Newton iterates"``, x data = iterates,
-        rad), each step drawn as its tangent line.
-    """
-    f = spiral_functions()
-    iterates = [math.sqrt(2.0 * s_target_m / b)]
-    for _ in range(n_steps):
-        th = iterates[-1]
-        iterates.append(th - (float(f.s(th, b)) - s_target_m) / float(f.ds_dtheta(th, b)))
+    iterates = arc_length_newton(s_target_m, b, n_steps)
     theta = np.linspace(0.0, 1.15 * iterates[0], 400)
-    fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
-    ax.plot(theta, f.s(theta, b), color="k", label=r"$s(\theta)$")
-    ax.plot(theta, 0.5 * b * theta**2, color="0.5", ls="--", label=r"$b\theta^2/2 \leq s(\theta)$")
+    ax.plot(theta, f.s(theta, b), color=style.CURVE, label=r"$s(\theta)$")
+    ax.plot(
+        theta, 0.5 * b * theta**2, color=style.GUIDE, ls="--", label=r"$b\theta^2/2 \leq s(\theta)$"
+    )
     ax.axhline(s_target_m, color=style.LATER, lw=0.8, label=r"target $s$")
     for th, nxt in zip(iterates[:-1], iterates[1:], strict=True):
         ax.plot([th, th], [s_target_m, float(f.s(th, b))], color=style.NEAREST, lw=0.8, ls=":")
@@ -135,14 +103,114 @@ def plot_arc_length_newton(s_target_m: float, b: float, n_steps: int = 4) -> Fig
         (iterates[0], s_target_m),
         xytext=(8, -16),
         textcoords="offset points",
-        fontsize=9,
+        fontsize=style.LABEL_PT,
     )
     ax.set_xlabel(r"polar angle $\theta$ (rad)")
     ax.set_ylabel("arc length from the centre (m)")
     ax.set_xlim(0.0, theta[-1])
     ax.set_ylim(0.0, 1.6 * s_target_m)
-    ax.legend(loc="upper left", fontsize=9)
+    ax.legend(loc="upper left", fontsize=style.LABEL_PT)
+    return ax
+
+
+def plot_arc_length_newton(
+    s_target_m: float, b: float, n_steps: int = 4, *, ax: Axes | None = None
+) -> Figure:
+    """Newton's method for ``s(theta) = s_target`` started from ``sqrt(2 s_target / b)``.
+
+    Parameters
+    ----------
+    s_target_m : float
+        Arc length from the centre, m (> 0).
+    b : float
+        Spiral coefficient ``pitch / (2 pi)``, m/rad.
+    n_steps : int
+        Newton steps drawn.
+    ax : matplotlib.axes.Axes, optional
+        Draw there (default: a new figure).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes (:func:`draw_arc_length_newton`): ``s(theta)``, the lower bound
+        ``b theta^2 / 2``, the target level and the Newton iterates (the line labelled
+        ``"Newton iterates"``, x data = iterates, rad), each step drawn as its tangent line.
+    """
+    fig, ax = _single(ax, 4.2, 6.4)
+    draw_arc_length_newton(ax, s_target_m, b, n_steps)
     return fig
+
+
+# --- the roots of the chord constraint ------------------------------------------------------
+
+
+def draw_candidate_handles(
+    ax: Axes, theta1: float, b: float, d: float, roots: np.ndarray, delta_max: float
+) -> Axes:
+    """The spiral near the handle at ``theta1`` and a chord to every root, on ``ax``.
+
+    ``roots`` are angle steps behind the handle, rad (:func:`dragon_lib.chain.chord_roots`):
+    the first (nearest) in the nearest-root colour, the later ones thinner; the view is
+    ``1.6 d`` (m) around the handle. Returns ``ax``.
+    """
+    th = np.linspace(max(theta1 - 1.0, 0.0), theta1 + delta_max + 1.0, 4000)
+    ax.plot(b * th * np.cos(th), b * th * np.sin(th), color=style.PATH, lw=0.8)
+    head = np.array([b * theta1 * math.cos(theta1), b * theta1 * math.sin(theta1)])
+    for k, root in enumerate(roots):
+        th2 = theta1 + root
+        pt = np.array([b * th2 * math.cos(th2), b * th2 * math.sin(th2)])
+        colour = style.NEAREST if k == 0 else style.LATER
+        ax.plot(*zip(head, pt, strict=True), color=colour, lw=1.6 if k == 0 else 0.7)
+        ax.plot(*pt, "o", color=colour, ms=4)
+    ax.plot(*head, "o", color=style.CURVE, ms=5)
+    ax.annotate(
+        "handle ahead", head, xytext=(-78, -4), textcoords="offset points", fontsize=style.LABEL_PT
+    )
+    half = 1.6 * d  # zoom on the handle and its candidates
+    ax.set_xlim(head[0] - half, head[0] + half)
+    ax.set_ylim(head[1] - half, head[1] + half)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("candidate rear handles", fontsize=style.TEXT_PT)
+    return ax
+
+
+def draw_chord_distance(
+    ax: Axes, theta1: float, b: float, d: float, roots: np.ndarray, turns: float
+) -> Axes:
+    """The distance from the handle at ``theta1`` to the point ``delta`` behind it, m.
+
+    Against ``delta / (2 pi)`` up to ``turns`` (label ``"distance"``, from
+    :func:`dragon_lib.chain.spiral_chord`), the spacing ``d`` dashed (``"spacing d"``) and
+    the ``roots`` (rad) marked (``"nearest root"``, ``"later roots"``); returns ``ax``.
+    """
+    delta = np.linspace(0.0, 2.0 * math.pi * turns, 4000)
+    x = delta / (2.0 * math.pi)
+    ax.plot(x, spiral_chord(theta1, delta, b), color=style.CURVE, lw=1.0, label="distance")
+    ax.axhline(d, color=style.GUIDE, ls="--", lw=1.0, label="spacing d")
+    ax.plot(
+        roots[:1] / (2 * math.pi),
+        [d] * min(1, roots.size),
+        "o",
+        color=style.NEAREST,
+        ms=7,
+        label="nearest root",
+    )
+    ax.plot(
+        roots[1:] / (2 * math.pi),
+        [d] * max(roots.size - 1, 0),
+        "o",
+        color=style.LATER,
+        ms=5,
+        label="later roots",
+    )
+    ax.set_xlabel(r"angle behind the handle $\Delta / 2\pi$ (turns)")
+    ax.set_ylabel("distance to the handle (m)")
+    ax.set_xlim(0.0, turns)
+    ax.set_ylim(0.0, 2.5 * d)
+    ax.legend(loc="upper right", fontsize=style.LABEL_PT, framealpha=0.95)
+    return ax
 
 
 def plot_chord_roots(theta1: float, b: float, d: float, turns: float = 6.0) -> Figure:
@@ -162,134 +230,36 @@ def plot_chord_roots(theta1: float, b: float, d: float, turns: float = 6.0) -> F
     Returns
     -------
     matplotlib.figure.Figure
-        Two axes. Left: the spiral, the handle and the candidate rear handles (the roots
-        of :func:`chord_roots`), the nearest in red. Right: the distance, m, against
+        Two axes. Left (:func:`draw_candidate_handles`): the spiral, the handle and the
+        candidate rear handles (the roots of :func:`dragon_lib.chain.chord_roots`), the
+        nearest in red. Right (:func:`draw_chord_distance`): the distance, m, against
         ``delta / (2 pi)``, the spacing ``d`` as a horizontal line (label ``"spacing d"``)
         and the roots marked (labels ``"nearest root"``, ``"later roots"``).
     """
     delta_max = 2.0 * math.pi * turns
     roots = chord_roots(theta1, b, d, delta_max)
-    delta = np.linspace(0.0, delta_max, 4000)
     fig, (ax_xy, ax_d) = plt.subplots(
-        1, 2, figsize=(10.0, 4.4), layout="constrained", width_ratios=[1.0, 1.5]
+        1, 2, figsize=style.figsize(4.4, 10.0), layout="constrained", width_ratios=[1.0, 1.5]
     )
-
-    th = np.linspace(max(theta1 - 1.0, 0.0), theta1 + delta_max + 1.0, 4000)
-    ax_xy.plot(b * th * np.cos(th), b * th * np.sin(th), color=style.PATH, lw=0.8)
-    head = np.array([b * theta1 * math.cos(theta1), b * theta1 * math.sin(theta1)])
-    for k, root in enumerate(roots):
-        th2 = theta1 + root
-        pt = np.array([b * th2 * math.cos(th2), b * th2 * math.sin(th2)])
-        colour = style.NEAREST if k == 0 else style.LATER
-        ax_xy.plot(*zip(head, pt, strict=True), color=colour, lw=1.6 if k == 0 else 0.7)
-        ax_xy.plot(*pt, "o", color=colour, ms=4)
-    ax_xy.plot(*head, "ko", ms=5)
-    ax_xy.annotate("handle ahead", head, xytext=(-78, -4), textcoords="offset points", fontsize=9)
-    half = 1.6 * d  # zoom on the handle and its candidates
-    ax_xy.set_xlim(head[0] - half, head[0] + half)
-    ax_xy.set_ylim(head[1] - half, head[1] + half)
-    ax_xy.set_aspect("equal")
-    ax_xy.set_xlabel("x (m)")
-    ax_xy.set_ylabel("y (m)")
-    ax_xy.set_title("candidate rear handles", fontsize=10)
-
-    x = delta / (2.0 * math.pi)
-    ax_d.plot(x, _chord(theta1, delta, b), color="k", lw=1.0, label="distance")
-    ax_d.axhline(d, color="0.4", ls="--", lw=1.0, label="spacing d")
-    ax_d.plot(
-        roots[:1] / (2 * math.pi),
-        [d] * min(1, roots.size),
-        "o",
-        color=style.NEAREST,
-        ms=7,
-        label="nearest root",
-    )
-    ax_d.plot(
-        roots[1:] / (2 * math.pi),
-        [d] * max(roots.size - 1, 0),
-        "o",
-        color=style.LATER,
-        ms=5,
-        label="later roots",
-    )
-    ax_d.set_xlabel(r"angle behind the handle $\Delta / 2\pi$ (turns)")
-    ax_d.set_ylabel("distance to the handle (m)")
-    ax_d.set_xlim(0.0, turns)
-    ax_d.set_ylim(0.0, 2.5 * d)
-    ax_d.legend(loc="upper right", fontsize=9, framealpha=0.95)
+    draw_candidate_handles(ax_xy, theta1, b, d, roots, delta_max)
+    draw_chord_distance(ax_d, theta1, b, d, roots, turns)
     return fig
 
 
-def cancellation_errors(
-    theta1: float, b: float, deltas: Sequence[float] | np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Relative errors, in float64, of the squared chord in its naive and stable forms.
-
-    Naive: ``b^2 (theta1^2 + theta2^2 - 2 theta1 theta2 cos(delta))``, ``theta2 =
-    theta1 + delta``; stable: ``b^2 (delta^2 + 4 theta1 theta2 sin^2(delta / 2))``. The
-    reference is the stable form evaluated by mpmath at 50 digits with the same
-    (float64) inputs, so only the formula's own rounding is measured.
-
-    Parameters
-    ----------
-    theta1 : float
-        Polar angle of the handle ahead, rad.
-    b : float
-        Spiral coefficient ``pitch / (2 pi)``, m/rad.
-    deltas : sequence of float
-        Angle steps, rad (> 0).
-
-    Returns
-    -------
-    naive, stable : numpy.ndarray
-        Relative errors ``|value - exact| / exact`` of the two forms, one per ``delta``.
-    """
-    deltas = np.asarray(deltas, dtype=float)
-    theta2 = theta1 + deltas
-    naive = b * b * (theta1**2 + theta2**2 - 2.0 * theta1 * theta2 * np.cos(deltas))
-    stable = spiral_functions().F(theta1, deltas, b, 0.0)
-    with mpmath.workdps(50):
-        exact = np.array(
-            [
-                float(
-                    mpmath.mpf(b) ** 2
-                    * (
-                        mpmath.mpf(dl) ** 2
-                        + 4
-                        * mpmath.mpf(theta1)
-                        * (mpmath.mpf(theta1) + mpmath.mpf(dl))
-                        * mpmath.sin(mpmath.mpf(dl) / 2) ** 2
-                    )
-                )
-                for dl in deltas
-            ]
-        )
-    return np.abs(naive - exact) / exact, np.abs(stable - exact) / exact
+# --- cancellation ---------------------------------------------------------------------------
 
 
-def plot_cancellation(theta1: float, b: float, deltas: Sequence[float] | np.ndarray) -> Figure:
-    """Relative error of the naive and stable squared chord against ``delta`` (log-log).
+def draw_cancellation(
+    ax: Axes, theta1: float, b: float, deltas: Sequence[float] | np.ndarray
+) -> Axes:
+    """Relative errors of the naive and the stable squared chord against ``delta``, log-log.
 
-    Parameters
-    ----------
-    theta1 : float
-        Polar angle of the handle ahead, rad.
-    b : float
-        Spiral coefficient ``pitch / (2 pi)``, m/rad.
-    deltas : sequence of float
-        Angle steps, rad (> 0).
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        One log-log axes with the lines ``"naive"`` and ``"stable"`` (relative errors of
-        :func:`cancellation_errors`, floored at 1e-18 so that exact values show) and the
-        machine epsilon.
+    Lines ``"naive: ..."`` and ``"stable: ..."`` (the errors of
+    :func:`dragon_lib.symbolic.cancellation_errors`, floored at 1e-18 so that exact values
+    show) and the machine epsilon; returns ``ax``.
     """
     deltas = np.asarray(deltas, dtype=float)
     naive, stable = cancellation_errors(theta1, b, deltas)
-    eps = np.finfo(float).eps
-    fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
     ax.loglog(
         deltas,
         np.maximum(naive, 1e-18),
@@ -306,16 +276,87 @@ def plot_cancellation(theta1: float, b: float, deltas: Sequence[float] | np.ndar
         ms=3,
         label=r"stable: $\Delta^2+4\theta_1\theta_2\sin^2(\Delta/2)$",
     )
-    ax.axhline(eps, color="0.4", ls="--", lw=0.8, label="machine epsilon")
+    ax.axhline(np.finfo(float).eps, color=style.GUIDE, ls="--", lw=0.8, label="machine epsilon")
     ax.set_xlabel(r"angle step $\Delta$ (rad)")
     ax.set_ylabel("relative error of the squared chord")
     ax.set_ylim(1e-18, 10.0)
-    ax.legend(loc="upper right", fontsize=9)
+    ax.legend(loc="upper right", fontsize=style.LABEL_PT)
+    return ax
+
+
+def plot_cancellation(
+    theta1: float, b: float, deltas: Sequence[float] | np.ndarray, *, ax: Axes | None = None
+) -> Figure:
+    """Relative error of the naive and stable squared chord against ``delta`` (log-log).
+
+    Parameters
+    ----------
+    theta1 : float
+        Polar angle of the handle ahead, rad.
+    b : float
+        Spiral coefficient ``pitch / (2 pi)``, m/rad.
+    deltas : sequence of float
+        Angle steps, rad (> 0).
+    ax : matplotlib.axes.Axes, optional
+        Draw there (default: a new figure).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One log-log axes (:func:`draw_cancellation`) with the lines ``"naive"`` and
+        ``"stable"`` (relative errors of :func:`dragon_lib.symbolic.cancellation_errors`,
+        floored at 1e-18 so that exact values show) and the machine epsilon.
+    """
+    fig, ax = _single(ax, 4.2, 6.4)
+    draw_cancellation(ax, theta1, b, deltas)
     return fig
 
 
+# --- the branches of the constraint ---------------------------------------------------------
+
+
+def draw_constraint_branches(
+    ax: Axes, thetas1: Sequence[float], b: float, d: float, turns: float = 2.0
+) -> Axes:
+    """``F / d^2`` against ``delta / pi`` for each ``theta1``, its first root marked.
+
+    One curve per ``theta1`` (labelled with it and with whether ``F(pi) >= 0``), the first
+    root of :func:`dragon_lib.chain.chord_roots` as a dot, the line ``delta = pi`` and the
+    zero level; returns ``ax``.
+    """
+    f = spiral_functions()
+    delta = np.linspace(0.0, 2.0 * math.pi * turns, 3000)
+    for th1, colour in zip(thetas1, _colours(len(thetas1)), strict=True):
+        f_pi = float(f.F(th1, math.pi, b, d))
+        tag = r"$F(\pi) \geq 0$" if f_pi >= 0 else r"$F(\pi) < 0$"
+        ax.plot(
+            delta / math.pi,
+            f.F(th1, delta, b, d) / d**2,
+            color=colour,
+            label=rf"$\theta_1 = {th1:.3g}$, {tag}",
+        )
+        roots = chord_roots(th1, b, d, delta[-1])
+        if roots.size:
+            ax.plot(roots[0] / math.pi, 0.0, "o", color=colour, ms=6)
+    ax.axhline(0.0, color=style.GUIDE, lw=0.6)
+    ax.axvline(1.0, color=style.GUIDE, ls="--", lw=0.8)
+    ax.annotate(
+        r"$\Delta = \pi$",
+        (1.0, 1.0),
+        xytext=(4, 0),
+        textcoords="offset points",
+        fontsize=style.LABEL_PT,
+    )
+    ax.set_xlabel(r"angle step $\Delta / \pi$")
+    ax.set_ylabel(r"$F / d^2$ (dimensionless)")
+    ax.set_xlim(0.0, 2.0 * turns)
+    ax.set_ylim(-1.2, 3.0)
+    ax.legend(loc="upper left", fontsize=style.LABEL_PT)
+    return ax
+
+
 def plot_constraint_branches(
-    thetas1: Sequence[float], b: float, d: float, turns: float = 2.0
+    thetas1: Sequence[float], b: float, d: float, turns: float = 2.0, *, ax: Axes | None = None
 ) -> Figure:
     """The chord constraint ``F / d^2`` against ``delta`` for several handles ahead.
 
@@ -329,41 +370,52 @@ def plot_constraint_branches(
         Handle spacing, m.
     turns : float
         ``delta`` runs from 0 to ``2 pi turns``.
+    ax : matplotlib.axes.Axes, optional
+        Draw there (default: a new figure).
 
     Returns
     -------
     matplotlib.figure.Figure
-        One axes: a curve per ``theta1`` (labelled with it and with whether
-        ``F(pi) >= 0``), the first root of each marked, the line ``delta = pi`` and the
-        zero level.
+        One axes (:func:`draw_constraint_branches`): a curve per ``theta1`` (labelled with
+        it and with whether ``F(pi) >= 0``), the first root of each marked, the line
+        ``delta = pi`` and the zero level.
     """
-    f = spiral_functions()
-    delta = np.linspace(0.0, 2.0 * math.pi * turns, 3000)
-    fig, ax = plt.subplots(figsize=(6.8, 4.4), layout="constrained")
-    colours = plt.get_cmap("viridis")(np.linspace(0.0, 0.85, len(thetas1)))
-    for th1, colour in zip(thetas1, colours, strict=True):
-        f_pi = float(f.F(th1, math.pi, b, d))
-        tag = r"$F(\pi) \geq 0$" if f_pi >= 0 else r"$F(\pi) < 0$"
-        ax.plot(
-            delta / math.pi,
-            f.F(th1, delta, b, d) / d**2,
-            color=colour,
-            label=rf"$\theta_1 = {th1:.3g}$, {tag}",
-        )
-        roots = chord_roots(th1, b, d, delta[-1])
-        if roots.size:
-            ax.plot(roots[0] / math.pi, 0.0, "o", color=colour, ms=6)
-    ax.axhline(0.0, color="k", lw=0.6)
-    ax.axvline(1.0, color="0.4", ls="--", lw=0.8)
-    ax.annotate(
-        r"$\Delta = \pi$", (1.0, 1.0), xytext=(4, 0), textcoords="offset points", fontsize=9
-    )
-    ax.set_xlabel(r"angle step $\Delta / \pi$")
-    ax.set_ylabel(r"$F / d^2$ (dimensionless)")
-    ax.set_xlim(0.0, 2.0 * turns)
-    ax.set_ylim(-1.2, 3.0)
-    ax.legend(loc="upper left", fontsize=9)
+    fig, ax = _single(ax, 4.4, 6.8)
+    draw_constraint_branches(ax, thetas1, b, d, turns)
     return fig
+
+
+# --- speeds down the chain ------------------------------------------------------------------
+
+
+def draw_speed_ratios(ax: Axes, theta: np.ndarray, labels: Sequence[str]) -> Axes:
+    """The speed ratio across each bench (``speed_ratio(theta_i, theta_{i+1})``), one line
+    per moment (row of ``theta``, rad) labelled ``labels[k]``, against the bench; returns
+    ``ax``."""
+    theta = np.atleast_2d(np.asarray(theta, dtype=float))
+    ratio = spiral_functions().speed_ratio(theta[:, :-1], theta[:, 1:])
+    bench = np.arange(1, ratio.shape[1] + 1)
+    for k, (label, colour) in enumerate(zip(labels, _colours(theta.shape[0]), strict=True)):
+        ax.plot(bench, ratio[k], color=colour, lw=1.0, label=label)
+    ax.axhline(1.0, color=style.GUIDE, lw=0.6)
+    ax.set_xlabel("bench (1 = head)")
+    ax.set_ylabel(r"$v_{i+1} / v_i$ across the bench")
+    return ax
+
+
+def draw_speed_products(ax: Axes, theta: np.ndarray, labels: Sequence[str]) -> Axes:
+    """Each handle's speed over the head's (the running product of the ratios,
+    :func:`dragon_lib.kinematics.spiral_path_rates` at a head rate of 1), one line per
+    moment labelled ``labels[k]``, against the handle; returns ``ax``."""
+    theta = np.atleast_2d(np.asarray(theta, dtype=float))
+    product = spiral_path_rates(theta, 1.0)
+    handle = np.arange(product.shape[1])
+    for k, (label, colour) in enumerate(zip(labels, _colours(theta.shape[0]), strict=True)):
+        ax.plot(handle, product[k], color=colour, lw=1.2, label=label)
+    ax.set_xlabel("handle (0 = head's front handle)")
+    ax.set_ylabel("handle speed / head speed")
+    ax.legend(loc="lower left", fontsize=style.LABEL_PT)
+    return ax
 
 
 def plot_speed_ratios(theta: np.ndarray, labels: Sequence[str]) -> Figure:
@@ -379,24 +431,20 @@ def plot_speed_ratios(theta: np.ndarray, labels: Sequence[str]) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        Two axes against the bench (handle) index. Left: the ratio
-        ``speed_ratio(theta_i, theta_{i+1})``, one line per moment. Right: the running
-        product, each handle's speed over the head's.
+        Two axes against the bench (handle) index. Left (:func:`draw_speed_ratios`): the
+        ratio ``speed_ratio(theta_i, theta_{i+1})``, one line per moment. Right
+        (:func:`draw_speed_products`): the running product, each handle's speed over the
+        head's.
+
+    Raises
+    ------
+    ValueError
+        If ``labels`` does not hold one label per moment.
     """
     theta = np.atleast_2d(np.asarray(theta, dtype=float))
     if len(labels) != theta.shape[0]:
         raise ValueError(f"got {len(labels)} labels for {theta.shape[0]} moments")
-    ratio = spiral_functions().speed_ratio(theta[:, :-1], theta[:, 1:])
-    product = np.concatenate([np.ones((theta.shape[0], 1)), np.cumprod(ratio, axis=1)], axis=1)
-    fig, (ax_r, ax_p) = plt.subplots(1, 2, figsize=(10.0, 4.0), layout="constrained")
-    colours = plt.get_cmap("viridis")(np.linspace(0.0, 0.85, theta.shape[0]))
-    for k, (label, colour) in enumerate(zip(labels, colours, strict=True)):
-        ax_r.plot(np.arange(1, ratio.shape[1] + 1), ratio[k], color=colour, lw=1.0, label=label)
-        ax_p.plot(np.arange(product.shape[1]), product[k], color=colour, lw=1.2, label=label)
-    ax_r.axhline(1.0, color="0.5", lw=0.6)
-    ax_r.set_xlabel("bench (1 = head)")
-    ax_r.set_ylabel(r"$v_{i+1} / v_i$ across the bench")
-    ax_p.set_xlabel("handle (0 = head's front handle)")
-    ax_p.set_ylabel("handle speed / head speed")
-    ax_p.legend(loc="lower left", fontsize=9)
+    fig, (ax_r, ax_p) = plt.subplots(1, 2, figsize=style.figsize(4.0, 10.0), layout="constrained")
+    draw_speed_ratios(ax_r, theta, labels)
+    draw_speed_products(ax_p, theta, labels)
     return fig

@@ -1,20 +1,29 @@
-"""The figures and widget of chapter "How fast can the head go" (dragon_lib.speed_plots):
-the speed factors against an independent computation and finite differences, the
-straddling benches at the peak, and the figures drawing the computed values."""
+"""The figures and widget of chapter "How fast can the head go" (dragon_lib.viz.head_speed):
+each figure draws the values dragon_lib.head_speed computes, its panels draw on a given
+Axes, and the explorer rescales the motion exactly. The computations themselves are tested
+in tests/test_head_speed.py."""
 
 import matplotlib
 
 matplotlib.use("Agg")
 
+import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from hypothesis import given  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.container import BarContainer  # noqa: E402
 
-from dragon_lib import CONTEST_DRAGON, Dragon, max_head_speed, u_turn  # noqa: E402
-from dragon_lib.head_speed import HeadSpeed
+from dragon_lib import CONTEST_DRAGON, max_head_speed, u_turn  # noqa: E402
+from dragon_lib.head_speed import (  # noqa: E402
+    JUNCTION_NAMES,
+    JUNCTIONS,
+    HeadSpeed,
+    bench_angles_deg,
+    bench_factors,
+    head_arc_m,
+    junction_factors,
+    straddling_benches,
+)
 from dragon_lib.paths import UTurnPath  # noqa: E402
 from dragon_lib.viz import head_speed as spp  # noqa: E402
 from dragon_lib.viz import style  # noqa: E402
@@ -36,81 +45,6 @@ def _by_label(ax):
     return {ln.get_label(): ln for ln in ax.get_lines()}
 
 
-# --- quantities along the body --------------------------------------------------------------
-
-
-def test_junctions_are_where_the_pieces_meet():
-    joins = spp.junction_arcs_m(PATH)
-    np.testing.assert_allclose(joins, [0.0, PATH.arc_lengths[0], PATH.length], atol=1e-12)
-    pts = PATH.position(PATH.q_at(joins))
-    np.testing.assert_allclose(pts[0], PATH.points["A"], atol=1e-12)
-    np.testing.assert_allclose(pts[1], PATH.points["T"], atol=1e-9)
-    np.testing.assert_allclose(pts[2], PATH.points["B"], atol=1e-9)
-
-
-@given(s=st.floats(-60.0, 120.0), v=st.floats(0.3, 3.0))
-def test_factors_are_cosine_ratios_and_multiply_to_the_speeds(s, v):
-    m = u_turn([s / v], head_speed=v, dragon=Dragon(n_benches=40))
-    f = spp.bench_factors(m)[0]
-    front, rear = spp.bench_angles_deg(m)
-    # independently: the tangents by finite differences of the path, the benches by xy
-    q = m.theta[0]
-    h = 1e-7
-    tangent = PATH.position(q + h) - PATH.position(q - h)
-    tangent /= np.linalg.norm(tangent, axis=-1, keepdims=True)
-    e = m.xy[0, :-1] - m.xy[0, 1:]
-    e /= np.linalg.norm(e, axis=-1, keepdims=True)
-    expected = np.sum(tangent[:-1] * e, -1) / np.sum(tangent[1:] * e, -1)
-    np.testing.assert_allclose(f, expected, rtol=1e-6)
-    np.testing.assert_allclose(f, np.cos(np.radians(front[0])) / np.cos(np.radians(rear[0])))
-    np.testing.assert_allclose(v * np.cumprod(f), m.speed[0, 1:], rtol=1e-12)
-    assert np.all((front >= 0) & (front < 90) & (rear >= 0) & (rear < 90))
-
-
-def test_factor_is_one_with_both_handles_on_one_arc():
-    m = u_turn(np.arange(0.0, 60.0, 0.37))
-    s = PATH.arc_length(m.theta)
-    lo, mid, hi = spp.junction_arcs_m(PATH)
-    one_arc = ((s[:, :-1] < mid) & (s[:, 1:] > lo)) | ((s[:, :-1] < hi) & (s[:, 1:] > mid))
-    assert one_arc.sum() > 300
-    np.testing.assert_allclose(spp.bench_factors(m)[one_arc], 1.0, atol=1e-12)
-
-
-def test_straddling_benches_against_the_arc_lengths():
-    m = u_turn([-50.0, 5.0, 14.48, 100.0])
-    across = spp.straddling_benches(m)
-    assert across.shape == (4, 3)
-    np.testing.assert_array_equal(across[0], [-1, -1, -1])  # all on the coil-in spiral
-    np.testing.assert_array_equal(across[1, 1:], [-1, -1])  # the head on arc 1
-    s = PATH.arc_length(m.theta)
-    for i, row in enumerate(across):
-        for j, k in zip(spp.junction_arcs_m(PATH), row, strict=True):
-            if k >= 0:
-                assert s[i, k] > j >= s[i, k + 1]
-            else:
-                assert not np.any((s[i, :-1] > j) & (s[i, 1:] <= j))
-
-
-def test_the_peak_as_the_chapter_explains_it(answer, peak):
-    assert answer.speed_m_s == pytest.approx(1.246266358, abs=1e-9)
-    across = spp.straddling_benches(peak)[0]
-    np.testing.assert_array_equal(across, [7, 2, 0])  # A: body 7, T: body 2, B: head bench
-    f = spp.bench_factors(peak)[0]
-    assert f[0] * f[2] == pytest.approx(answer.peak_ratio, rel=1e-12)
-    np.testing.assert_allclose(f[[1, 3, 4, 5, 6]], 1.0, atol=1e-12)
-    assert f[0] > 1.5 and 1.0 < f[2] < 1.05 and f[7] < 1.0
-    front, rear = spp.bench_angles_deg(peak)
-    assert rear[0, 0] > front[0, 0] + 15  # the rear handle meets the path far more steeply
-    # the speeds by finite differences of positions: handles 3..7 at the limit
-    h = 1e-5
-    ahead = u_turn([answer.t_s + h], head_speed=answer.speed_m_s).xy[0]
-    behind = u_turn([answer.t_s - h], head_speed=answer.speed_m_s).xy[0]
-    fd = np.linalg.norm(ahead - behind, axis=-1) / (2 * h)
-    np.testing.assert_allclose(fd, peak.speed[0], atol=1e-6)
-    np.testing.assert_allclose(fd[3:8], 2.0, atol=1e-6)
-    assert peak.speed.max() == pytest.approx(2.0, abs=1e-9)
-
-
 # --- figures --------------------------------------------------------------------------------
 
 
@@ -128,9 +62,9 @@ def test_ratio_map_shows_the_ratios(answer):
     assert stars[0].get_xdata()[0] == answer.head_arc_m
     assert stars[0].get_ydata()[0] == answer.peak_ratio
     traced = _by_label(fig.axes[3])
-    k = spp.straddling_benches(m)[:, 2].astype(float)
+    k = straddling_benches(m)[:, 2].astype(float)
     k[k < 0] = np.nan
-    np.testing.assert_allclose(traced[spp.JUNCTION_NAMES["B"]].get_ydata(), k + 0.5)
+    np.testing.assert_allclose(traced[JUNCTION_NAMES["B"]].get_ydata(), k + 0.5)
 
 
 def test_ratio_profiles_are_speed_over_head_speed(answer):
@@ -143,13 +77,23 @@ def test_ratio_profiles_are_speed_over_head_speed(answer):
     assert lines["largest ratio"].get_ydata()[0] == answer.peak_ratio
 
 
+def test_ratio_profiles_on_a_given_axes(answer):
+    m = u_turn(np.array([-50.0, answer.head_arc_m]))
+    fig, (ax, bx) = plt.subplots(1, 2)
+    assert spp.plot_ratio_profiles(m, [0, 1], ax=bx) is fig
+    lines = _by_label(bx)
+    np.testing.assert_allclose(lines["head at s = -50.00 m"].get_ydata(), m.speed[0])
+    assert not ax.get_lines() and "largest ratio" not in lines
+    plt.close(fig)
+
+
 def test_speed_state_at_the_peak(peak):
     fig = spp.plot_speed_state(peak, 0, limit_m_s=2.0, arrows_bench=0)
     ax, bx = fig.axes[0], fig.axes[1]  # then the colour bar
     benches = next(c for c in ax.collections if isinstance(c, PolyCollection))
     assert benches.get_gid() == "benches" and len(benches.get_paths()) == 223
     colours = benches.get_facecolors()
-    for name, k in zip(spp.JUNCTIONS, (7, 2, 0), strict=True):
+    for name, k in zip(JUNCTIONS, (7, 2, 0), strict=True):
         np.testing.assert_allclose(colours[k], matplotlib.colors.to_rgba(style.JUNCTIONS[name]))
     speed = next(ln for ln in bx.get_lines() if ln.get_gid() == "speed")
     np.testing.assert_array_equal(speed.get_ydata(), peak.speed[0])
@@ -159,7 +103,7 @@ def test_speed_state_at_the_peak(peak):
     np.testing.assert_array_equal(fastest.get_xdata(), [3, 4, 5, 6, 7])
     assert "body 3 to body 7" in fastest.get_label()
     angles = [t.get_text() for t in ax.texts if t.get_text().endswith("°")]
-    front, rear = spp.bench_angles_deg(peak)
+    front, rear = bench_angles_deg(peak)
     assert angles == [f"{front[0, 0]:.1f}°", f"{rear[0, 0]:.1f}°"]
 
 
@@ -168,7 +112,7 @@ def test_bench_factors_figure(peak):
     ax, bx = fig.axes
     bars = next(c for c in ax.containers if isinstance(c, BarContainer))
     heights = [b.get_height() for b in bars]
-    np.testing.assert_allclose(heights, spp.bench_factors(peak)[0, :10])
+    np.testing.assert_allclose(heights, bench_factors(peak)[0, :10])
     product = next(ln for ln in bx.get_lines() if ln.get_gid() == "product")
     np.testing.assert_allclose(product.get_ydata(), peak.speed[0] / peak.speed[0, 0], rtol=1e-12)
 
@@ -177,11 +121,11 @@ def test_junction_factors_figure(answer):
     m = u_turn(np.arange(12.0, 17.0, 0.05))
     fig = spp.plot_junction_factors(m, answer)
     lines = _by_label(fig.axes[0])
-    f = spp.bench_factors(m)
+    f = bench_factors(m)
     np.testing.assert_allclose(lines["head bench"].get_ydata(), f[:, 0])
     np.testing.assert_allclose(lines["largest ratio"].get_ydata(), m.speed.max(axis=1))
     b = next(v for k, v in lines.items() if k.startswith("B:")).get_ydata()
-    across = spp.straddling_benches(m)[:, 2]
+    across = straddling_benches(m)[:, 2]
     np.testing.assert_array_equal(np.isnan(b), across < 0)
     on = across >= 0
     np.testing.assert_allclose(b[on], f[np.flatnonzero(on), across[on]])
@@ -217,13 +161,72 @@ def test_speed_vs_ratio_figure():
     assert bx.get_lines()[1].get_ydata()[0] == pytest.approx(CONTEST_DRAGON.spacings_m[0])
 
 
+def test_panels_draw_on_the_given_axes(peak):
+    m = u_turn(np.arange(12.0, 17.0, 0.25))
+    fig, axes = plt.subplots(2, 4)
+    panels = [
+        spp.draw_largest_ratio(axes[0, 0], m),
+        spp.draw_ratio_heat_map(axes[0, 1], m),
+        spp.draw_straddling_traces(axes[0, 2], m),
+        spp.draw_junction_factors(axes[0, 3], m),
+        spp.draw_dragon_in_s_curve(axes[1, 0], peak, 0),
+        spp.draw_handle_speeds(axes[1, 1], peak, 0, limit_m_s=2.0),
+        spp.draw_bench_factor_bars(axes[1, 2], peak, 0),
+        spp.draw_factor_product(axes[1, 3], peak, 0),
+    ]
+    assert panels == list(axes.flat)
+    assert len(fig.axes) == 8  # no panel adds an Axes of its own
+    image = axes[0, 1].get_images()[0]
+    assert image.get_cmap().name == style.RATIO_CMAP
+    np.testing.assert_allclose(image.get_array(), (m.speed / m.speed[:, :1]).T, rtol=1e-12)
+    plt.close(fig)
+
+
+def test_junction_factors_on_a_given_axes(answer):
+    m = u_turn(np.arange(12.0, 17.0, 0.05))
+    fig, (ax, bx) = plt.subplots(1, 2)
+    assert spp.plot_junction_factors(m, answer, ax=bx) is fig
+    lines = _by_label(bx)
+    for name, value in zip(JUNCTIONS, junction_factors(m).T, strict=True):
+        line = next(v for k, v in lines.items() if k.startswith(f"{name}:"))
+        np.testing.assert_array_equal(line.get_ydata(), value)
+        assert line.get_color() == style.JUNCTIONS[name]
+    assert not ax.get_lines()
+    plt.close(fig)
+
+
+def test_s_curve_colours_come_from_the_palette():
+    fig, ax = plt.subplots()
+    assert spp.draw_s_curve(ax, PATH) is ax
+    arcs = {ln.get_label(): ln.get_color() for ln in ax.get_lines() if "arc" in ln.get_label()}
+    assert list(arcs.values()) == [style.ARC_1, style.ARC_2]
+    (disc,) = ax.patches
+    assert disc.get_edgecolor() == matplotlib.colors.to_rgba(style.DISC)
+    diamonds = [ln for ln in ax.get_lines() if ln.get_marker() == "D"]
+    assert [d.get_markerfacecolor() for d in diamonds] == [style.JUNCTIONS[j] for j in JUNCTIONS]
+    for d, name in zip(diamonds, JUNCTIONS, strict=True):
+        np.testing.assert_allclose(np.r_[d.get_xdata(), d.get_ydata()], PATH.points[name])
+    plt.close(fig)
+
+
+def test_bad_panel_arguments(peak):
+    fig, ax = plt.subplots()
+    with pytest.raises(ValueError, match="front_benches = 0 is invalid"):
+        spp.draw_bench_factor_bars(ax, peak, 0, front_benches=0)
+    with pytest.raises(ValueError, match="bench = 223 is invalid"):
+        spp.draw_tangent_arrows(ax, peak, 0, 223)
+    with pytest.raises(ValueError, match="window_m = -1 m is invalid"):
+        spp.draw_dragon_in_s_curve(ax, peak, 0, window_m=-1)
+    plt.close(fig)
+
+
 def test_speed_explorer():
     pytest.importorskip("ipywidgets")
     m = u_turn(np.arange(10.0, 16.0, 0.5))
     explorer = spp.speed_explorer(m)
     slider = explorer.kwargs_widgets[0]
     assert (slider.min, slider.max, slider.step) == pytest.approx((10.0, 15.5, 0.5))
-    assert slider.value == pytest.approx(float(spp.head_arc_m(m)[np.argmax(m.speed.max(axis=1))]))
+    assert slider.value == pytest.approx(float(head_arc_m(m)[np.argmax(m.speed.max(axis=1))]))
     speed = explorer.kwargs_widgets[1]
     assert speed.description == "head speed (m/s)" and speed.value == pytest.approx(1.0)
 

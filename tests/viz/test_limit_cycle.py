@@ -1,6 +1,6 @@
-"""The figures, tables and widget of chapter "The paper's limit cycle"
-(dragon_lib.limit_cycle_plots): lines at the computed trajectories, markers at the
-bisection results, the widget's controls."""
+"""The figures and widget of chapter "The paper's limit cycle" (dragon_lib.viz.limit_cycle):
+lines at the computed trajectories, markers at the bisection results, the widget's controls.
+The computations they draw are tested in tests/test_limit_cycle.py."""
 
 import math
 
@@ -12,7 +12,14 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from dragon_lib.limit_cycle import PAPER_MIN_PITCH_CM, LimitCycle, bisect_b  # noqa: E402
+from dragon_lib.limit_cycle import (  # noqa: E402
+    ALPHA_CHECKED_MAX,
+    PAPER_MIN_PITCH_CM,
+    LimitCycle,
+    bisect_b,
+    corrected_pitch,
+    pitch_sweep,
+)
 from dragon_lib.viz import limit_cycle as lcp  # noqa: E402
 
 MODEL = LimitCycle()
@@ -21,30 +28,6 @@ INWARD = MODEL.with_(reading="inward")
 
 def _lines(ax):
     return {ln.get_label(): ln for ln in ax.get_lines()}
-
-
-def test_corrected_pitch_is_the_inward_corrected_bisection():
-    direct = bisect_b(INWARD, rule="corrected")
-    via = lcp.corrected_pitch(MODEL)  # the published model: its reading is replaced
-    assert via.b == direct.b and via.pitch_m == pytest.approx(2 * math.pi * direct.b)
-    # without the control term: the plain spiral from 10 m to 4.5 m in 20 turns
-    assert lcp.corrected_pitch(MODEL, lam=0.0).pitch_m == pytest.approx(5.5 / 20, abs=1e-8)
-
-
-def test_pitch_sweep_follows_lambda_and_the_setup():
-    pitch = lcp.pitch_sweep(MODEL, "lam", [0.0, 0.05, 0.1], tol=1e-7)
-    assert pitch[0] == pytest.approx(0.275, abs=1e-6)
-    assert np.all(np.diff(pitch) > 0) and pitch[2] > 2 * math.pi * 0.1  # just past 2 pi lam
-    by_r0 = lcp.pitch_sweep(MODEL.with_(lam=0.0), "r0", [8.0, 12.0], tol=1e-9)
-    np.testing.assert_allclose(by_r0, 2 * math.pi * (np.array([8.0, 12.0]) - 4.5) / (40 * math.pi))
-
-
-def test_bisection_table_holds_the_history():
-    result = bisect_b(MODEL, rule="published")
-    table = lcp.bisection_table(result, rows=5)
-    assert table.rows == tuple(f"step {k}" for k in range(1, 6))
-    np.testing.assert_array_equal(table.values, np.array(result.history[:5]))
-    assert "0.125000" in str(table)  # b_mid of step 2 (bracket [0, 0.25])
 
 
 def test_trajectories_are_drawn_at_the_computed_spirals():
@@ -93,7 +76,7 @@ def test_bisection_figure_shows_each_step():
 
 def test_final_radius_figure_marks_the_bisection_results():
     alphas = [1.0, 2.0]
-    results = [lcp.corrected_pitch(MODEL, alpha=a) for a in alphas]
+    results = [corrected_pitch(MODEL, alpha=a) for a in alphas]
     bs = np.linspace(0.01, 0.09, 9)
     fig = lcp.plot_final_radius(MODEL, bs, alphas, results)
     ax, zoom = fig.axes
@@ -113,10 +96,10 @@ def test_final_radius_figure_marks_the_bisection_results():
 
 def test_pitch_dependence_draws_the_sweeps_and_the_reference_pitches():
     lams = [0.0, 0.05]
-    by_alpha = {2.0: lcp.pitch_sweep(MODEL, "lam", lams, tol=1e-6)}
+    by_alpha = {2.0: pitch_sweep(MODEL, "lam", lams, tol=1e-6)}
     r0s, turns = [8.0, 12.0], [10.0, 20.0]
-    by_r0 = lcp.pitch_sweep(MODEL, "r0", r0s, tol=1e-6)
-    by_turns = lcp.pitch_sweep(MODEL, "theta_max", 2 * math.pi * np.array(turns), tol=1e-6)
+    by_r0 = pitch_sweep(MODEL, "r0", r0s, tol=1e-6)
+    by_turns = pitch_sweep(MODEL, "theta_max", 2 * math.pi * np.array(turns), tol=1e-6)
     fig = lcp.plot_pitch_dependence(
         lams, by_alpha, r0s, by_r0, turns, by_turns, collision_pitch_m=0.4503373930, model=MODEL
     )
@@ -140,7 +123,7 @@ def test_trajectory_text_reports_end_and_stall():
         lcp.trajectory_text(INWARD, 0.08)
     )
     assert "stalls" not in lcp.trajectory_text(MODEL, 0.03)  # as printed it never stalls
-    b_star = lcp.corrected_pitch(MODEL).b
+    b_star = corrected_pitch(MODEL).b
     assert "on the boundary of the disc" in lcp.trajectory_text(INWARD, b_star)
 
 
@@ -161,10 +144,43 @@ def test_explorer_has_the_controls_and_redraws(capsys):
     sliders = [w for w in explorer.kwargs_widgets if isinstance(w, widgets.FloatSlider)]
     assert len(sliders) == 5
     assert controls["b (m/rad)"].value == 0.04 and controls["λ (m/rad)"].value == 0.06
-    assert controls["α (1/m)"].max == lcp.ALPHA_CHECKED_MAX
+    assert controls["α (1/m)"].max == ALPHA_CHECKED_MAX
     assert controls["θ_max / 2π (turns)"].value == pytest.approx(20.0)
     assert controls["reading"].value == "inward"
     assert isinstance(controls["reading"], widgets.Dropdown)
     controls["r0 (m)"].value = 12.0
     controls["reading"].value = "published"
     assert explorer.kwargs["r0"] == 12.0 and explorer.kwargs["reading"] == "published"
+
+
+def test_panels_draw_on_the_given_axes():
+    import matplotlib.pyplot as plt
+
+    from dragon_lib.limit_cycle import final_radius_curve, plain_pitch
+    from dragon_lib.viz import style
+
+    fig, axes = plt.subplots(2, 3)
+    ax = axes.flat
+    assert lcp.draw_radius_curves(ax[0], INWARD, [0.03], n=101) is ax[0]
+    assert lcp.draw_spirals(ax[1], INWARD, [0.03], n=101) is ax[1]
+    disc = ax[1].patches[0]  # the U-turn disc, in its one colour
+    assert disc.get_radius() == 4.5
+    assert matplotlib.colors.same_color(disc.get_edgecolor()[:3], style.DISC)
+    result = bisect_b(INWARD, rule="corrected", tol=1e-4)
+    assert lcp.draw_bisection_bracket(ax[2], result) is ax[2]
+    assert lcp.draw_bisection_radius(ax[3], result) is ax[3]
+    curves = [final_radius_curve(INWARD, [0.04, 0.06])]
+    assert lcp.draw_final_radius(ax[4], INWARD, [2.0], curves, zoom=True) is ax[4]
+    drawn = lcp.draw_pitch_against(ax[5], [8.0], [0.3], [plain_pitch(MODEL, r0=8.0)], "r0")
+    assert drawn is ax[5]
+    assert _lines(ax[5])["λ = 0"].get_ydata()[0] == plain_pitch(MODEL, r0=8.0)
+    assert lcp.draw_reference_pitches(ax[5], 0.45) is ax[5]
+    plt.close(fig)
+
+
+def test_explorer_redraws_the_static_figure_and_prints_the_text(capsys):
+    pytest.importorskip("ipywidgets")
+    explorer = lcp.trajectory_explorer(INWARD, b=0.03)
+    assert lcp.trajectory_text(INWARD, 0.03) in capsys.readouterr().out  # the first view
+    explorer.kwargs_widgets[0].value = 0.08  # b
+    assert lcp.trajectory_text(INWARD, 0.08) in capsys.readouterr().out

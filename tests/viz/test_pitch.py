@@ -1,22 +1,31 @@
-"""The figures, animation and widget of chapter "The smallest pitch"
-(dragon_lib.pitch_plots): they draw the computed values, where they should."""
+"""The figures, animation and widget of chapter "The smallest pitch" (dragon_lib.viz.pitch):
+they draw the values dragon_lib.pitch computes, where they should."""
 
 import matplotlib
 
 matplotlib.use("Agg")
 
+import inspect  # noqa: E402
+import re  # noqa: E402
+
+import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-from dragon_lib import CONTEST_DRAGON, coil_in  # noqa: E402
+from dragon_lib import CONTEST_DRAGON  # noqa: E402
 from dragon_lib.collision import bench_outlines  # noqa: E402
-from dragon_lib.paths import Spiral  # noqa: E402
-from dragon_lib.pitch import clearance_along_path, min_pitch, path_clearance  # noqa: E402
+from dragon_lib.pitch import (  # noqa: E402
+    clearance_along_path,
+    clearance_curves,
+    critical_passage,
+    min_pitch,
+    path_clearance,
+)
 from dragon_lib.viz import pitch as pp  # noqa: E402
 from dragon_lib.viz import style  # noqa: E402
-from dragon_lib.viz.animation import CoilInAnimation
+from dragon_lib.viz.animation import CoilInAnimation  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 
@@ -30,47 +39,12 @@ def _by_label(ax):
     return {ln.get_label(): ln for ln in ax.get_lines()}
 
 
-# --- states and curves ----------------------------------------------------------------------
-
-
-@pytest.mark.parametrize("pitch", [0.43, 0.55])
-def test_motion_at_radius_puts_the_head_there(pitch):
-    radii = np.array([16 * pitch, 6.0, 4.5])
-    m = pp.motion_at_radius(pitch, radii)
-    np.testing.assert_allclose(np.hypot(*m.xy[:, 0].T), radii, atol=1e-9)
-    assert m.t[0] == pytest.approx(0.0, abs=1e-9) and np.all(np.diff(m.t) > 0)
-    # the same chain as coil_in at those times, and the arc covered equals the time (1 m/s)
-    spiral = Spiral(pitch)
-    arc = spiral.arc_length(m.theta[0, 0]) - spiral.arc_length(m.theta[:, 0])
-    np.testing.assert_allclose(arc, m.t, atol=1e-9)
-    np.testing.assert_allclose(coil_in(m.t, pitch).xy, m.xy)
-
-
-def test_motion_at_the_critical_radius_is_the_critical_state(answer):
-    c = answer.critical
-    m = pp.motion_at_radius(answer.pitch_m, [c.head_radius_m])
-    np.testing.assert_allclose(m.xy[0], c.xy, atol=1e-9)
-
-
-def test_clearance_curves_are_clearance_along_path():
-    curves = pp.clearance_curves([0.44, 0.47], n_path=20, n_zoom=15)
-    assert curves.zoom_value_m.shape == (2, 15)
-    assert curves.path_r_m[1][0] == 4.5 and curves.path_r_m[1][-1] == pytest.approx(16 * 0.47)
-    np.testing.assert_allclose(
-        curves.zoom_value_m[0], clearance_along_path(0.44, curves.zoom_r_m)[0]
-    )
-    np.testing.assert_allclose(
-        curves.path_value_m[1], clearance_along_path(0.47, curves.path_r_m[1])[0]
-    )
-    assert curves.zoom_r_m[-1] == pytest.approx(5.5)
-
-
 # --- the figures ----------------------------------------------------------------------------
 
 
 def test_clearance_curves_figure(answer):
     p = answer.pitch_m
-    curves = pp.clearance_curves([0.43, p], n_path=30, n_zoom=120)
+    curves = clearance_curves([0.43, p], n_path=30, n_zoom=120)
     fig = pp.plot_clearance_curves(curves, answer_pitch=p)
     ax, zoom = fig.axes
     lines = _by_label(zoom)
@@ -159,16 +133,6 @@ def test_boundary_shortcut_shows_overlap_then_clear():
     assert not [ln for ln in b.get_lines() if ln.get_marker() == "*"]
 
 
-def test_envelope_from_outside():
-    d = np.array([6.0, 6.5, 7.0, 7.5, 8.0])
-    q = np.array([0.50, 0.47, 0.49, 0.44, 0.45])
-    envelope, where = pp.envelope_from_outside(d, q)
-    np.testing.assert_array_equal(envelope, [0.50, 0.49, 0.49, 0.45, 0.45])
-    np.testing.assert_array_equal(where, [6.0, 7.0, 7.0, 8.0, 8.0])
-    with pytest.raises(ValueError, match="increase"):
-        pp.envelope_from_outside(d[::-1], q)
-
-
 def test_min_pitch_vs_diameter_figure(answer):
     bd = np.array([8.9, 9.0, 9.1, 9.2])
     bq = np.array([0.43, 0.42, 0.445, 0.44])
@@ -200,6 +164,64 @@ def test_pitch_state_figure():
     assert any(isinstance(p, Circle) and p.get_radius() == 4.5 for p in turns.patches)
     names = CONTEST_DRAGON.bench_name
     assert f"{names(int(i[0]))} and {names(int(j[0]))}" in zoom.get_title()
+
+
+def test_single_panel_figures_draw_on_a_given_axes(answer):
+    fig, (left, right) = plt.subplots(1, 2)
+    out = pp.plot_separation_vs_pitch(
+        [0.40, 0.45],
+        [-0.05, 0.05],
+        [-0.02, 0.07],
+        answer_pitch=0.4503,
+        boundary_pitch_m=0.42,
+        ax=left,
+    )
+    assert out is fig and "whole path g(p)" in _by_label(left)
+    out = pp.plot_min_pitch_vs_diameter(
+        [9.0], [answer], boundary_diameters_m=[8.9, 9.0], boundary_pitches_m=[0.43, 0.42], ax=right
+    )
+    assert out is fig and "smallest pitch, whole path" in _by_label(right)
+    plt.close(fig)
+
+
+def test_panels_return_their_axes(answer):
+    curves = clearance_curves([0.43, answer.pitch_m], n_path=10, n_zoom=20)
+    fig, axes = plt.subplots(1, 4)
+    assert pp.draw_path_clearance(axes[0], curves, answer_pitch=answer.pitch_m) is axes[0]
+    assert pp.draw_zoom_clearance(axes[1], curves) is axes[1]
+    assert not [ln for ln in axes[1].get_lines() if ln.get_marker() == "*"]  # no answer: no star
+    r = np.linspace(4.5, 4.8, 10)
+    curve = (r, clearance_along_path(0.44, r)[0])
+    drawn = pp.draw_state_curve(axes[2], curve, 4.6, -0.01, pitch=0.44, turn_radius_m=4.5)
+    (dot,) = [ln for ln in drawn.get_lines() if ln.get_marker() == "o"]
+    assert dot.get_color() == style.OVERLAP and dot.get_ydata()[0] == pytest.approx(-1.0)
+    pp.draw_state_curve(axes[3], curve, 4.6, 0.01, pitch=0.44, turn_radius_m=4.5)
+    (dot,) = [ln for ln in axes[3].get_lines() if ln.get_marker() == "o"]
+    assert dot.get_color() == style.CLEAR
+    plt.close(fig)
+
+
+def test_passage_panels_draw_the_frames(answer):
+    passage = critical_passage(answer, frames=4, from_radius_m=4.7)
+    fig, (ax, view) = plt.subplots(1, 2)
+    for k in range(4):
+        ax.clear()
+        view.clear()
+        pp.draw_passage_curve(ax, passage, k)
+        pp.draw_passage_pair(view, passage, k, window_m=1.9)
+        (dot,) = [ln for ln in ax.get_lines() if ln.get_marker() == "o"]
+        assert dot.get_ydata()[0] == pytest.approx(100 * passage.value_m[k])
+        assert f"head {passage.radii_m[k]:.3f} m" in ax.get_title()
+        stars = [ln for ln in view.get_lines() if ln.get_marker() == "*"]
+        assert bool(stars) == (k == passage.critical_frame)
+    assert ax.get_xlim() == (4.7, 4.5)
+    plt.close(fig)
+
+
+def test_colours_come_from_style():
+    source = inspect.getsource(pp)
+    assert not re.findall(r"[\"'](#[0-9a-fA-F]{3,8}|0\.\d+|white|black|k)[\"']", source)
+    assert "plt.cm." not in source
 
 
 # --- the animation and the widget -----------------------------------------------------------

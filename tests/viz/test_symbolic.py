@@ -1,4 +1,6 @@
-"""The figure functions of chapter "Deriving the formulas" (dragon_lib.formula_plots)."""
+"""The figure functions of chapter "Deriving the formulas" (dragon_lib.viz.symbolic): each
+draws the numbers of the model functions it shows (tested in tests/test_chain.py and
+tests/test_symbolic.py)."""
 
 import math
 
@@ -8,12 +10,11 @@ matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from hypothesis import given  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON, Spiral, coil_in  # noqa: E402
-from dragon_lib.chain import spiral_chain  # noqa: E402
+from dragon_lib.chain import chord_roots  # noqa: E402
+from dragon_lib.symbolic import arc_length_newton, cancellation_errors  # noqa: E402
 from dragon_lib.viz import symbolic as fp  # noqa: E402
 
 B = Spiral(0.55).b
@@ -24,33 +25,6 @@ D_HEAD, D_BODY = CONTEST_DRAGON.spacings_m[:2]
 def _line(ax, label):
     (line,) = [ln for ln in ax.get_lines() if ln.get_label() == label]
     return line
-
-
-def _chord(theta1, theta2, b):
-    p1 = b * theta1 * np.array([math.cos(theta1), math.sin(theta1)])
-    p2 = b * theta2 * np.array([math.cos(theta2), math.sin(theta2)])
-    return float(np.linalg.norm(p2 - p1))
-
-
-def test_chord_roots_are_at_the_spacing_and_the_first_is_the_chains():
-    roots = fp.chord_roots(THETA0, B, D_HEAD, 12 * math.pi)
-    assert np.all(np.diff(roots) > 0) and roots[0] > 0
-    for delta in roots:
-        assert _chord(THETA0, THETA0 + delta, B) == pytest.approx(D_HEAD, abs=1e-12)
-    # one nearest root plus two near each of the first floor(d / p) turns
-    assert roots.size == 1 + 2 * int(D_HEAD // 0.55)
-    chain_step = spiral_chain(np.array([THETA0]), B, np.array([D_HEAD]))[0][0, 1] - THETA0
-    assert roots[0] == pytest.approx(chain_step, abs=1e-12)
-
-
-@given(st.floats(0.0, 150.0), st.floats(0.1, 3.0), st.floats(0.2, 2.0))
-def test_nearest_root_matches_the_chain_solver(theta1, d, pitch):
-    b = Spiral(pitch).b
-    # by r2 - r1 >= d, i.e. delta >= d / b, the point is surely farther than d
-    roots = fp.chord_roots(theta1, b, d, d / b + 2 * math.pi)
-    chain_step = spiral_chain(np.array([theta1]), b, np.array([d]))[0][0, 1] - theta1
-    assert roots.size >= 1
-    assert roots[0] == pytest.approx(chain_step, abs=1e-9)
 
 
 def test_newton_figure_iterates_decrease_to_the_root():
@@ -64,6 +38,18 @@ def test_newton_figure_iterates_decrease_to_the_root():
     root = float(Spiral(0.55).theta_at(s_target))
     assert np.all(iterates >= root - 1e-15)
     assert iterates[-1] == pytest.approx(root, abs=1e-12)
+    np.testing.assert_array_equal(iterates, arc_length_newton(s_target, B, 4))  # the model's
+
+
+def test_single_panel_figures_draw_on_a_given_axes():
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3)
+    assert fp.plot_arc_length_newton(0.05, B, ax=axes[0]) is fig
+    assert fp.plot_cancellation(THETA0, B, [1e-4, 1e-2], ax=axes[1]) is fig
+    assert fp.plot_constraint_branches([30.0], B, D_BODY, ax=axes[2]) is fig
+    assert all(len(ax.get_lines()) >= 3 for ax in axes)
+    plt.close(fig)
 
 
 def test_chord_roots_figure_marks_the_roots_at_the_spacing():
@@ -73,7 +59,7 @@ def test_chord_roots_figure_marks_the_roots_at_the_spacing():
     assert _line(ax, "spacing d").get_ydata()[0] == pytest.approx(D_HEAD)
     nearest = np.asarray(_line(ax, "nearest root").get_xdata())
     later = np.asarray(_line(ax, "later roots").get_xdata())
-    roots = fp.chord_roots(THETA0, B, D_HEAD, 12 * math.pi) / (2 * math.pi)
+    roots = chord_roots(THETA0, B, D_HEAD, 12 * math.pi) / (2 * math.pi)
     np.testing.assert_allclose(np.concatenate([nearest, later]), roots)
     assert nearest.size == 1 and np.all(later > nearest[0])
     # the plotted distance curve crosses the spacing where the roots are
@@ -83,14 +69,9 @@ def test_chord_roots_figure_marks_the_roots_at_the_spacing():
     assert crossings == roots.size
 
 
-def test_cancellation_errors_naive_loses_digits_stable_does_not():
+def test_cancellation_figure_draws_the_errors():
     deltas = np.logspace(-8, 0, 9)
-    naive, stable = fp.cancellation_errors(THETA0, B, deltas)
-    eps = np.finfo(float).eps
-    assert np.all(stable <= 4 * eps)
-    assert naive[0] > 1e-3  # at delta = 1e-8 nearly every digit is gone
-    assert naive[4] > 1e3 * eps  # at delta = 1e-4 more than 3 digits are lost
-    assert naive[-1] <= 4 * eps
+    naive, stable = cancellation_errors(THETA0, B, deltas)
     fig = fp.plot_cancellation(THETA0, B, deltas)
     ax = fig.axes[0]
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"

@@ -1,22 +1,24 @@
-"""The figures, animation and widget of chapter "The U-turn" (dragon_lib.uturn_plots):
-they draw the computed values, where they should."""
+"""The figures, animation and widget of chapter "The U-turn" (dragon_lib.viz.uturn): they
+draw the computed values (dragon_lib.uturn, tested in tests/test_uturn.py), where they
+should, and are composed of draw_* panels that draw on the Axes they are given."""
 
 import matplotlib
 
 matplotlib.use("Agg")
 
+import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON  # noqa: E402
+from dragon_lib import uturn as model  # noqa: E402
 from dragon_lib.collision import bench_boxes, bench_outlines, min_separation  # noqa: E402
-from dragon_lib.head_speed import max_head_speed
 from dragon_lib.paths import UTurnPath  # noqa: E402
-from dragon_lib.uturn import UTurnClearance, u_turn
+from dragon_lib.uturn import HEAD_BENCH, UTurnClearance, chain_jump, sampled_separation, u_turn  # noqa: E402
 from dragon_lib.viz import style  # noqa: E402
 from dragon_lib.viz import uturn as up  # noqa: E402
-from dragon_lib.viz.animation import CoilInAnimation
+from dragon_lib.viz.animation import CoilInAnimation  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 
@@ -105,69 +107,9 @@ def test_ratio_family_lengths_are_flat():
 # --- entering deeper --------------------------------------------------------------------------
 
 
-def test_sampled_separation_matches_a_direct_computation():
-    sep = up.sampled_separation(4.0, before_m=2.0, after_m=20.0, step_m=0.5)
-    path = UTurnPath(turn_radius_m=4.0)
-    s = np.arange(-2.0, path.length + 20.0 + 0.25, 0.5)
-    m = u_turn(s, turn_radius=4.0)
-    g, i, j = min_separation(bench_boxes(m.xy), 0.5)
-    k = int(np.argmin(g))
-    assert sep.value_m == g[k] and sep.head_arc_m == s[k] and sep.benches == (i[k], j[k])
-    assert sep.window_m == (s[0], s[-1]) and sep.step_m == 0.5
-
-
-def test_chain_jump_at_a_tight_turn_and_not_at_the_contest():
-    assert up.chain_jump(4.5) is None
-    jump = up.chain_jump(4.2)
-    assert jump.handle == 1  # the head bench's rear handle
-    (s0, s1), (a0, a1) = jump.head_arc_m, jump.handle_arc_m
-    assert s1 - s0 == pytest.approx(0.002)
-    assert a1 - a0 > 0.5  # a leap of more than half a metre in 2 mm of the head's travel
-    # the two states are genuine: the rear handle on the path, a spacing behind the head
-    path = UTurnPath(turn_radius_m=4.2)
-    m = u_turn([s0, s1], turn_radius=4.2, dragon=up.HEAD_BENCH)
-    np.testing.assert_allclose(path.arc_length(m.theta[:, 1]), [a0, a1])
-    np.testing.assert_allclose(np.linalg.norm(m.xy[:, 0] - m.xy[:, 1], axis=1), 2.86, atol=1e-9)
-
-
-def test_chain_break_radius_is_the_exact_touching_radius():
-    r_star = up.chain_break_radius(4.2, 4.3)
-    assert r_star == pytest.approx(4.269997, abs=2e-6)  # the reviewer's independent value
-    # at R*, the circle of 2.86 m about the head touches arc 2 exactly at T
-    path = UTurnPath(turn_radius_m=r_star)
-    pts, r2 = path.points, path.radii[1]
-    x = pts["T"] + 2.86 * (pts["C2"] - pts["T"]) / r2
-    q = 2 * path.turn_angle + np.linspace(0.0, 1.0, 200_001)
-    assert np.linalg.norm(path.position(q) - x, axis=1).min() < 1e-5
-    # below R* a handle leaps, above it none does: on a fine grid away from R*, and by
-    # the exact condition close to it
-    assert up.chain_jump(r_star - 2e-3, step_m=5e-4) is not None
-    assert up.chain_jump(r_star + 2e-3, step_m=5e-4) is None
-    assert up.chain_breaks(r_star - 1e-5) and not up.chain_breaks(r_star + 1e-5)
-    with pytest.raises(ValueError, match="valid: the chain breaks at lo"):
-        up.chain_break_radius(4.4, 4.5)
-
-
-def test_chain_breaks_at_the_known_limits():
-    assert not up.chain_breaks(4.5)  # the contest
-    assert up.chain_breaks(4.5, ratio=2.17) and not up.chain_breaks(4.5, ratio=2.15)
-    assert up.chain_breaks(4.5, ratio=4.0) and up.chain_breaks(3.0)
-    assert up.chain_break_radius(2.5, 4.5, ratio=1.0) == pytest.approx(2.834249, abs=2e-6)
-
-
-def test_head_peak_ratios_are_the_front_of_the_dragon():
-    (ratio,) = up.head_peak_ratios([4.5])
-    # the first three handles of the whole dragon, sampled densely, never exceed it
-    s = np.arange(-4.5, 30.0, 0.01)
-    m = u_turn(s)
-    assert m.speed[:, :3].max() <= ratio + 1e-9
-    assert m.speed[:, :3].max() > ratio - 1e-3
-    assert ratio < max_head_speed().peak_ratio  # body benches further back peak higher
-
-
 def test_deeper_entry_figure_plots_what_it_is_given():
     radii = [3.5, 4.5]
-    seps = [up.sampled_separation(r, before_m=0.0, after_m=5.0, step_m=1.0) for r in radii]
+    seps = [sampled_separation(r, before_m=0.0, after_m=5.0, step_m=1.0) for r in radii]
     certified = UTurnClearance(0.28, 30.0, (0, 16), 0.17, (-100.0, 383.0))
     fig = up.plot_deeper_entry(
         seps,
@@ -199,9 +141,9 @@ def test_chain_break_figure():
     ax, view = fig.axes
     lines = _by_label(ax)
     assert set(lines) >= {"R = 4.5 m", "R = 4.2 m"}
-    jump = up.chain_jump(4.2)
+    jump = chain_jump(4.2)
     (reach,) = [p for p in view.patches if p.get_gid() == "reach"]
-    m = u_turn([jump.head_arc_m[1]], turn_radius=4.2, dragon=up.HEAD_BENCH)
+    m = u_turn([jump.head_arc_m[1]], turn_radius=4.2, dragon=HEAD_BENCH)
     np.testing.assert_allclose(reach.center, m.xy[0, 0])
     assert reach.get_radius() == pytest.approx(2.86)
     assert f"{jump.handle_arc_m[1] - jump.handle_arc_m[0]:.2f} m" in view.get_title()
@@ -283,3 +225,73 @@ def test_explorer_builds_and_redraws():
     radius.value = 5.0  # redraws: no error
     ratio.value = 1.0
     assert explorer.kwargs == {"ratio": 1.0, "turn_radius": 5.0, "t_s": 5.0}
+
+
+# --- the rooms: figures draw, the model computes; figures are made of panels ----------------
+
+
+MOVED = (
+    "HEAD_BENCH",
+    "ChainJump",
+    "SampledSeparation",
+    "chain_break_radius",
+    "chain_breaks",
+    "chain_jump",
+    "head_peak_ratios",
+    "sampled_separation",
+)
+
+
+def test_the_computations_live_in_the_model():
+    source = open(up.__file__, encoding="utf-8").read()
+    assert "brentq" not in source and "scipy" not in source
+    for name in MOVED:
+        assert name in model.__all__ and name not in up.__all__
+        assert f"def {name}(" not in source and f"class {name}(" not in source
+        assert f"{name} = " not in source
+
+
+def test_panels_draw_on_the_axes_they_are_given():
+    fig, axes = plt.subplots(2, 4)
+    path = UTurnPath()
+    axes = axes.ravel()
+    assert up.draw_construction(axes[0], path) is axes[0]
+    assert up.plot_construction(path, ax=axes[1]) is fig
+    assert up.draw_ratio_family(axes[2], (1.0, 2.0)) is axes[2]
+    assert up.draw_arc_lengths(axes[3], k_range=(0.5, 4.0)) is axes[3]
+    assert up.draw_entry_length(axes[4], (4.0, 4.6)) is axes[4]
+    assert up.draw_entry_peaks(axes[5], ([4.3, 4.5], [2.0, 1.5])) is axes[5]
+    assert up.plot_u_turn_moment(2.0, 4.5, 5.0, ax=axes[6]) is fig
+    assert up.draw_path(axes[7], path, arrows=False) is axes[7]
+    assert len(fig.axes) == 8  # nothing else was created
+    # the construction panel draws what plot_construction draws
+    alone = up.plot_construction(path).axes[0]
+    for a, b in zip(axes[0].get_lines(), alone.get_lines(), strict=True):
+        np.testing.assert_array_equal(a.get_xydata(), b.get_xydata())
+    assert axes[0].get_title() == alone.get_title()
+
+
+def test_handle_tracks_panel_draws_the_model_track():
+    fig, ax = plt.subplots()
+    up.draw_handle_tracks(ax, 4.2, 1, compare=(4.5,))
+    lines = _by_label(ax)
+    for r in (4.5, 4.2):
+        s, arc = model.handle_track(r, 1)
+        np.testing.assert_array_equal(lines[f"R = {r:g} m"].get_xydata(), np.c_[s, arc])
+    assert matplotlib.colors.same_color(lines["R = 4.2 m"].get_color(), style.HEAD)
+
+
+def test_benches_and_pair_panels():
+    fig, ax = plt.subplots()
+    m = u_turn([30.15])
+    corners = bench_outlines(m.xy[0])
+    benches = up.draw_benches(ax, corners, lw=0.3)
+    assert benches in ax.collections and len(benches.get_paths()) == CONTEST_DRAGON.n_benches
+    np.testing.assert_allclose(
+        benches.get_facecolors()[0, :3], matplotlib.colors.to_rgb(style.HEAD)
+    )
+    up.draw_pair(ax, m.xy[0], (0, 16))
+    (pair,) = [c for c in ax.collections if len(c.get_paths()) == 2]
+    np.testing.assert_allclose(
+        np.array([p.vertices[:4] for p in pair.get_paths()]), corners[[0, 16]]
+    )
