@@ -1,4 +1,4 @@
-r"""Questions 4 and 5: the U-turn along an S-curve, and the largest head speed.
+r"""Question 4: the U-turn along an S-curve, every handle through it, where the chain leaps.
 
 The path (:class:`dragon_lib.paths.UTurnPath`): the coil-in spiral of pitch 1.7 m, an arc
 of radius :math:`r_1`, an arc of radius :math:`r_2 = r_1/k` turning the other way, and the
@@ -8,11 +8,8 @@ start of the S-curve; every other handle follows from the chain constraint on th
 (:func:`dragon_lib.chain.path_chain`) and every speed from the rigid-bench constraint
 (:func:`dragon_lib.kinematics.path_rates`).
 
-Each handle's speed is the head's times a ratio that depends only on where the head is
-(the constraints are scale-free in time), so the largest head speed keeping every handle
-at or below a limit is the limit over the largest ratio, taken over the whole motion:
-:func:`max_head_speed` finds it by a dense scan of the head's position and a local
-maximisation around the best samples.
+The scans of the whole motion that question 5 (:mod:`dragon_lib.head_speed`) and the
+clearance check share are here too: blocks of head positions, watched for leaps.
 
 Entering the S-curve deeper than the contest's 4.5 m (a smaller entry radius :math:`R`)
 shortens it but tightens the arcs. :func:`sampled_separation`, :func:`head_peak_ratios`
@@ -20,8 +17,7 @@ and :func:`handle_track` measure what that costs; :func:`chain_breaks` (exact),
 :func:`chain_jump` (on a grid) and :func:`chain_break_radius` (the root :math:`R^*`) say
 where the chain stops having a continuous motion at all.
 
-Explained in chapters "The U-turn" (``book/08_u_turn.md``) and "How fast can the head go"
-(``book/09_head_speed.md``).
+Explained in chapter "The U-turn" (``book/08_u_turn.md``).
 """
 
 from __future__ import annotations
