@@ -39,18 +39,24 @@ from .contest import (
     U_TURN_PITCH_M,
     U_TURN_TIMES_S,
     check_digits,
-    check_output_dir,
-    check_output_dir_early,
     key_handle_names,
-    unwritable_file,
     write_motion_workbook,
     write_state_workbook,
 )
+from .dragon import CONTEST_DRAGON
 from .head_speed import HeadSpeed, max_head_speed
+from .paths import UTurnPath
 from .pitch import MinPitch, boundary_pitch, min_pitch
 from .stopping import CollisionStop, collision_stop
-from .uturn import u_turn
-from .validation import check_positive, check_with
+from .uturn import check_reachable, u_turn
+from .validation import (
+    check_output_dir,
+    check_output_dir_early,
+    check_output_files,
+    check_positive,
+    check_with,
+    unwritable_file,
+)
 
 __all__ = ["Answers", "STEPS", "answers", "check_q1_window", "solve", "write_answer_files"]
 
@@ -335,6 +341,7 @@ def write_answer_files(
     start_turn: float = START_TURN,
     u_turn_pitch: float = U_TURN_PITCH_M,
     ratio: float = RATIO,
+    turn_radius: float = TURN_RADIUS_M,
     *,
     digits: int = 6,
     duration_s: float = 300.0,
@@ -352,8 +359,8 @@ def write_answer_files(
     ----------
     directory : path
         Where to write; checked (and its usual failures reported) before the long steps.
-    pitch, head_speed, start_turn, u_turn_pitch, ratio
-        As for :func:`solve` (m, m/s, turns, m, -).
+    pitch, head_speed, start_turn, u_turn_pitch, ratio, turn_radius
+        As for :func:`solve` (m, m/s, turns, m, -, m).
     digits : int
         Decimals written, 0 to 15.
     duration_s : float
@@ -373,12 +380,16 @@ def write_answer_files(
     Raises
     ------
     ValueError
-        For a parameter out of its range or an unwritable directory or file (a file
-        that fails to save leaves nothing behind).
+        For a parameter out of its range, an S-curve too tight for the chain to follow
+        (a handle would leap: ``result4.xlsx`` would hold no dance), or an unwritable
+        directory or file; all checked before anything is written (and a file that
+        fails to save leaves nothing behind).
     """
     digits = check_digits(digits)
     check_positive("u_turn_pitch", u_turn_pitch, "m")
     check_positive("ratio", ratio, "")
+    check_positive("turn_radius", turn_radius, "m")
+    check_reachable(UTurnPath(u_turn_pitch, turn_radius, ratio), CONTEST_DRAGON)
     t_end = centre_time(pitch, head_speed, start_turn)
     duration_s = check_with(
         "duration",
@@ -388,13 +399,14 @@ def write_answer_files(
         "s",
     )
     check_output_dir_early(directory)
+    check_output_files(directory, ANSWER_FILES)
     times = np.arange(0.0, math.floor(duration_s) + 1.0)
     with progress(f"result1: every handle, 0 to {times[-1]:g} s", 1, 6):
         motion = coil_in(times, pitch, head_speed=head_speed, start_turn=start_turn)
     with progress("result2: when coiling in must stop", 2, 6):
         stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
     with progress("result4: every handle, -100 to 100 s of the U-turn", 3, 6):
-        turn = u_turn(Q4_TIMES_S, u_turn_pitch, ratio=ratio)
+        turn = u_turn(Q4_TIMES_S, u_turn_pitch, ratio=ratio, turn_radius=turn_radius)
     folder = check_output_dir(directory)  # created only once there is something to write
     writers = {
         "result1.xlsx": lambda path: write_motion_workbook(motion, path, digits),

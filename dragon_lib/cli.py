@@ -149,6 +149,16 @@ def _parser() -> argparse.ArgumentParser:
             help=f"the head starts on this turn of the spiral, on the +x axis (default {START_TURN:g})",
         )
 
+    def turn_radius_option(p: argparse.ArgumentParser, used_by: str) -> None:
+        p.add_argument(
+            "--turn-radius",
+            type=float,
+            default=TURN_RADIUS_M,
+            metavar="M",
+            help=f"radius of the U-turn disc for {used_by}, m (default {TURN_RADIUS_M:g}: "
+            f"the {2 * TURN_RADIUS_M:g} m disc)",
+        )
+
     def u_turn_options(p: argparse.ArgumentParser) -> None:
         p.add_argument(
             "--u-turn-pitch",
@@ -176,14 +186,7 @@ def _parser() -> argparse.ArgumentParser:
         "handles at -100, -50, 0, 50, 100 s of the U-turn; Q5, the largest head speed.",
     )
     common(p_answers)
-    p_answers.add_argument(
-        "--turn-radius",
-        type=float,
-        default=TURN_RADIUS_M,
-        metavar="M",
-        help=f"radius of the U-turn disc for Q3, Q4 and Q5, m (default {TURN_RADIUS_M:g}: "
-        f"the {2 * TURN_RADIUS_M:g} m disc)",
-    )
+    turn_radius_option(p_answers, "Q3, Q4 and Q5")
     u_turn_options(p_answers)
     p_answers.add_argument(
         "--speed-limit",
@@ -207,6 +210,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     p_export.add_argument("directory", metavar="DIR", help="output directory (created if missing)")
     common(p_export)
+    turn_radius_option(p_export, "result4.xlsx")
     u_turn_options(p_export)
     p_export.add_argument(
         "--digits", type=int, default=6, metavar="N", help="decimals written (default 6)"
@@ -351,6 +355,7 @@ def _export(args: argparse.Namespace) -> None:
         args.start_turn,
         args.u_turn_pitch,
         args.ratio,
+        args.turn_radius,
         digits=args.digits,
         duration_s=args.duration,
         progress=progress,

@@ -25,7 +25,15 @@ from .dragon import CONTEST_DRAGON, Dragon, handle_name
 from .kinematics import spiral_path_rates, spiral_velocities
 from .paths import Spiral, UTurnPath
 from .tables import rounded
-from .validation import MAX_TURNS, check_integer, check_positive, check_start_turn, invalid
+from .validation import (
+    MAX_TURNS,
+    check_array,
+    check_integer,
+    check_pitch,
+    check_positive,
+    check_start_turn,
+    invalid,
+)
 
 __all__ = [
     "MAX_TURNS",
@@ -91,7 +99,7 @@ def centre_time(
     pitch: float = PITCH_M, head_speed: float = HEAD_SPEED_M_S, start_turn: float = START_TURN
 ) -> float:
     """The moment the head's front handle would reach the spiral's centre, s."""
-    spiral = Spiral(check_positive("pitch", pitch, "m"))
+    spiral = Spiral(check_pitch(pitch))
     head_speed = check_positive("head_speed", head_speed, "m/s")
     start_turn = check_start_turn(start_turn)
     return float(spiral.arc_length(2 * math.pi * start_turn)) / head_speed
@@ -142,17 +150,14 @@ def coil_in(
     ((2, 224, 2), (2, 224))
     """
     t_end = centre_time(pitch, head_speed, start_turn)
-    t = np.atleast_1d(np.asarray(times, dtype=float))
-    if t.ndim != 1:
-        raise ValueError(f"times has shape {t.shape}; valid: a scalar or a 1-d array")
-    bad = ~np.isfinite(t) | (t > t_end)
-    if bad.any():
-        raise invalid(
-            "times",
-            float(t[bad][0]),
-            f"t <= {t_end!r} s (finite), the moment the head reaches the spiral's centre",
-            "s",
-        )
+    t = check_array(
+        "times",
+        times,
+        "s",
+        f"t <= {t_end!r} s (finite), the moment the head reaches the spiral's centre",
+        lambda t: t <= t_end,
+        ndim=1,
+    )
     spiral = Spiral(float(pitch))
     s0 = spiral.arc_length(2 * math.pi * start_turn)
     # the tail trails the head by at most the sum of its spacings along the spiral

@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .tables import Table, rounded
+from .validation import check_integer, check_output_dir
 
 if TYPE_CHECKING:  # pragma: no cover
     from .coiling import Motion
@@ -55,10 +56,7 @@ __all__ = [
     "write_motion_workbook",
     "write_state_workbook",
     "check_digits",
-    "check_output_dir",
-    "check_output_dir_early",
     "write_atomically",
-    "unwritable_file",
 ]
 
 # --- the contest's parameters (the dragon's own are the defaults of dragon.Dragon)
@@ -147,50 +145,7 @@ def speed_labels(dragon: Dragon) -> list[str]:
 
 def check_digits(digits: int) -> int:
     """Validate the number of decimals written (0 to 15)."""
-    if (
-        isinstance(digits, bool)
-        or not isinstance(digits, (int, np.integer))
-        or not 0 <= digits <= 15
-    ):
-        raise ValueError(f"digits = {digits!r} is invalid; valid range: integer 0 <= digits <= 15")
-    return int(digits)
-
-
-def check_output_dir(directory: str | os.PathLike) -> Path:
-    """Create ``directory`` if needed and make sure files can be written in it."""
-    path = Path(directory)
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise ValueError(
-            f"output directory = '{path}' is invalid: {error.strerror}; "
-            "valid: a directory that exists or can be created, and is writable"
-        ) from None
-    if not os.access(path, os.W_OK | os.X_OK):
-        raise ValueError(
-            f"output directory = '{path}' is invalid: not writable; "
-            "valid: a directory that exists or can be created, and is writable"
-        )
-    return path
-
-
-def check_output_dir_early(directory: str | os.PathLike) -> None:
-    """Fail now, creating nothing, if ``check_output_dir(directory)`` would fail later.
-
-    The directory is created only once there is something to write; this finds the
-    usual failures (a path under a file, an unwritable parent) before the long steps,
-    with ``check_output_dir``'s own message: in each case its ``mkdir`` fails at once.
-    """
-    path = Path(directory)
-    existing = path
-    try:
-        while not existing.exists() and existing.parent != existing:
-            existing = existing.parent
-        usable = existing.is_dir() and os.access(existing, os.W_OK | os.X_OK)
-    except OSError:  # e.g. a parent that cannot be searched: mkdir fails too
-        usable = False
-    if existing == path or not usable:
-        check_output_dir(path)  # creates nothing: the path exists, or mkdir fails
+    return check_integer("digits", digits, low=0, high=15)
 
 
 def _number_format(digits: int) -> str:
@@ -293,11 +248,3 @@ def write_atomically(path: Path, save: Callable[..., Any], **options) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-
-
-def unwritable_file(path: Path, error: OSError) -> ValueError:
-    """The one-line error for an output file that cannot be written."""
-    return ValueError(
-        f"output file = '{path}' cannot be written: {error.strerror or error}; "
-        "valid: a writable file path (not a directory)"
-    )

@@ -45,10 +45,10 @@ from .paths import UTurnPath
 from .uturn import (
     _BLOCK,
     _arc_range,
-    _check_reachable,
     _path,
     _scan_blocks,
     _state,
+    check_reachable,
     tail_exit_arc_m,
     u_turn,
 )
@@ -200,7 +200,7 @@ def max_head_speed(
         lambda s: first <= s < path.length,
         "m",
     )
-    _check_reachable(path, dragon)
+    check_reachable(path, dragon)
     # The scan, in blocks, until the tail's rear handle has passed the S-curve's end.
     arcs, best, which = [], [], []
     for s, _, _, rates in _scan_blocks(path, dragon, start_arc_m, scan_step_m, _BLOCK):

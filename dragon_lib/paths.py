@@ -21,7 +21,7 @@ import numpy as np
 
 from .contest import PITCH_M, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
 from .symbolic import spiral_functions
-from .validation import check_positive
+from .validation import check_array, check_pitch, check_positive
 
 __all__ = ["Spiral", "UTurnPath"]
 
@@ -39,7 +39,7 @@ class Spiral:
     pitch_m: float = PITCH_M
 
     def __post_init__(self) -> None:
-        check_positive("pitch", self.pitch_m, "m")
+        check_pitch(self.pitch_m)
 
     @property
     def b(self) -> float:
@@ -71,14 +71,13 @@ class Spiral:
         ValueError
             If an arc length is negative or not finite (a point past the centre).
         """
-        s_target = np.asarray(arc_length_m, dtype=float)
-        bad = ~np.isfinite(s_target) | (s_target < 0)
-        if bad.any():
-            value = s_target[bad].flat[0]
-            raise ValueError(
-                f"arc_length = {value!r} m is invalid; valid range: 0 <= arc_length "
-                "(finite): the spiral ends at its centre"
-            )
+        s_target = check_array(
+            "arc_length",
+            arc_length_m,
+            "m",
+            "0 <= arc_length (finite): the spiral ends at its centre",
+            lambda s: s >= 0,
+        )
         f = spiral_functions()
         b = self.b
         theta = np.sqrt(2.0 * s_target / b)  # to the right of the root, see module doc
@@ -129,8 +128,9 @@ class UTurnPath:
     ratio: float = RATIO
 
     def __post_init__(self) -> None:
-        for name, unit in (("pitch_m", "m"), ("turn_radius_m", "m"), ("ratio", "")):
-            check_positive(name, getattr(self, name), unit)
+        check_pitch(self.pitch_m, "pitch_m")
+        check_positive("turn_radius_m", self.turn_radius_m, "m")
+        check_positive("ratio", self.ratio)
 
     # --- the S-curve's construction (from the sympy derivation)
     @property
@@ -255,9 +255,7 @@ class UTurnPath:
         ValueError
             For a non-finite arc length, or one past the coil-in spiral's centre.
         """
-        s = np.asarray(arc_length_m, dtype=float)
-        if not np.all(np.isfinite(s)):
-            raise ValueError(f"arc_length = {arc_length_m!r} m is invalid; valid: finite values")
+        s = check_array("arc_length", arc_length_m, "m", "arc_length finite")
         (r1, r2, phi), _, _, sigma_a, spiral = self._geometry
         total = (r1 + r2) * phi
         q = np.empty(s.shape)

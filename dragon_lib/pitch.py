@@ -90,8 +90,10 @@ from .kinematics import spiral_path_rates, spiral_velocities
 from .paths import Spiral
 from .validation import (
     MAX_TURNS,
+    check_array,
     check_integer,
     check_number,
+    check_pitch,
     check_positive,
     check_start_turn,
     check_with,
@@ -128,7 +130,7 @@ _TOL_M = 1e-4  # steps are not halved further once they cannot beat the best by 
 
 def _check_path(pitch, turn_radius, start_turn) -> tuple[float, float, float]:
     """A pitch, a disc radius and a start turn with the head starting outside the disc."""
-    pitch = check_positive("pitch", pitch, "m")
+    pitch = check_pitch(pitch)
     turn_radius = check_positive("turn_radius", turn_radius, "m")
     start_turn = check_start_turn(start_turn)
     start_m = start_turn * pitch
@@ -145,12 +147,9 @@ def _check_path(pitch, turn_radius, start_turn) -> tuple[float, float, float]:
 
 def _check_radii(head_radius_m) -> np.ndarray:
     """``head_radius_m`` as a 1-d float array of finite radii > 0, m; else a ValueError."""
-    r = np.atleast_1d(np.asarray(head_radius_m, dtype=float))
-    if r.ndim != 1:
-        raise invalid("head_radius_m", head_radius_m, "a radius or a 1-d array of radii", "m")
-    for one in r:
-        check_positive("head_radius_m", one, "m")
-    return r
+    return check_array(
+        "head_radius_m", head_radius_m, "m", "head_radius_m > 0 (finite)", lambda r: r > 0, ndim=1
+    )
 
 
 # --------------------------------------------------------------- the chain behind a handle
@@ -600,7 +599,7 @@ def rate_bounds(
     -----
     Quoted in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    spiral = Spiral(check_positive("pitch", pitch, "m"))
+    spiral = Spiral(check_pitch(pitch))
     r = check_positive("head_radius_m", head_radius_m, "m")
     bench = check_integer("bench", bench, low=2, high=dragon.n_benches - 1)
     st = _benches(spiral, None, dragon.spacings_m[: bench + 1], dragon, theta=[r / spiral.b])
@@ -643,7 +642,7 @@ def clearance_along_path(
     -----
     The curves of chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    spiral = Spiral(check_positive("pitch", pitch, "m"))
+    spiral = Spiral(check_pitch(pitch))
     r = _check_radii(head_radius_m)
     _, xy = spiral_chain(r / spiral.b, spiral.b, dragon.spacings_m)
     return min_separation(bench_boxes(xy, dragon), margin_m)
@@ -761,7 +760,7 @@ def motion_at_radius(
     -----
     The states drawn in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    spiral = Spiral(check_positive("pitch", pitch, "m"))
+    spiral = Spiral(check_pitch(pitch))
     start_turn = check_start_turn(start_turn)
     r = _check_radii(head_radius_m)
     start = spiral.arc_length(2 * np.pi * start_turn)

@@ -66,6 +66,7 @@ __all__ = [
 
 _MARGIN_M = 0.05  # broad phase of the scan (must exceed _DIP_M): farther pairs are left out
 _CHUNK = 64  # moments per chunk of the coarse scan
+_MAX_MOMENTS = 200_000  # coarse scan moments at most (the contest's scan has 443)
 _FINE = 32  # sub-intervals of the fine scan inside the bracketing step
 _DIP_M = 0.03  # sampled valleys of the separation shallower than this are looked into
 
@@ -193,6 +194,16 @@ def collision_stop(
         lambda t: t < t_end,
         "s",
     )
+    moments = (t_end - float(t_start)) / scan_step_s
+    if moments > _MAX_MOMENTS:  # e.g. a crawling head: say so rather than fill the memory
+        raise invalid(
+            "(head_speed, scan_step_s)",
+            (head_speed, scan_step_s),
+            f"at most {_MAX_MOMENTS} scan moments from t_start to the centre (here "
+            f"{moments:.3g}): scan_step_s >= {(t_end - float(t_start)) / _MAX_MOMENTS:.3g} s, "
+            "or a faster head",
+            "",
+        )
     args = (pitch, dragon, head_speed, start_turn)
     grid = np.append(np.arange(t_start, t_end, scan_step_s), t_end)
     previous = None

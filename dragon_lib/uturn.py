@@ -37,7 +37,7 @@ from .contest import HEAD_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
 from .dragon import CONTEST_DRAGON, Dragon
 from .kinematics import path_rates
 from .paths import UTurnPath
-from .validation import MAX_TURNS, check_integer, check_number, check_positive, invalid
+from .validation import MAX_TURNS, check_integer, check_number, check_pitch, check_positive, invalid
 
 __all__ = [
     "HEAD_BENCH",
@@ -48,6 +48,7 @@ __all__ = [
     "chain_breaks",
     "chain_jump",
     "chain_leaps",
+    "check_reachable",
     "handle_track",
     "head_peak_ratios",
     "sampled_separation",
@@ -62,7 +63,7 @@ _SAFETY = 1.25  # margin on a rate bound taken at the samples
 
 def _path(pitch, ratio, turn_radius) -> UTurnPath:
     return UTurnPath(
-        check_positive("pitch", pitch, "m"),
+        check_pitch(pitch),
         check_positive("turn_radius", turn_radius, "m"),
         check_positive("ratio", ratio, ""),
     )
@@ -142,8 +143,9 @@ def _unreachable(path: UTurnPath, why: str) -> ValueError:
     )
 
 
-def _check_reachable(path: UTurnPath, dragon: Dragon) -> None:
-    """Raise the one-form ValueError if some handle must leap on ``path`` (:func:`chain_leaps`)."""
+def check_reachable(path: UTurnPath, dragon: Dragon) -> None:
+    """Raise the one-form ValueError if some handle must leap on ``path`` (:func:`chain_leaps`):
+    the S-curve is too tight for the chain to follow it continuously."""
     if chain_leaps(path, dragon):
         r2 = path.radii[1]
         raise _unreachable(
@@ -360,7 +362,7 @@ def u_turn_clearance(
     """
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     path = _path(pitch, ratio, turn_radius)
-    _check_reachable(path, dragon)
+    check_reachable(path, dragon)
     rho = np.hypot(0.5 * dragon.spacings_m + dragon.hole_offset_m, 0.5 * dragon.width_m)
     found = (math.inf, math.nan, (-1, -1))
     lower = math.inf

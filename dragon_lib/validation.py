@@ -16,23 +16,41 @@ The model modules, the figures and the command line all call these; none writes 
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
 from numbers import Integral, Real
+from pathlib import Path
+
+import numpy as np
 
 __all__ = [
+    "MAX_PITCH_M",
     "MAX_TURNS",
+    "check_array",
     "check_choice",
+    "check_choices",
+    "check_output_dir",
+    "check_output_dir_early",
+    "check_output_files",
+    "check_pitch",
     "check_integer",
     "check_number",
     "check_positive",
     "check_start_turn",
     "check_with",
     "invalid",
+    "unwritable_file",
 ]
 
 MAX_TURNS = 1000
 """Farthest turn a handle may be on. Polar angles are floats: beyond about a thousand
 turns their rounding (``eps * theta``) moves a handle by more than 1e-9 m."""
+
+
+MAX_PITCH_M = 100.0
+"""Largest spiral pitch, m. Far beyond any dance (the contest's are 0.55 and 1.7 m); much
+larger pitches put the chain so far out that float rounding of the polar angle moves a
+handle by more than 1e-9 m (at 1e6 m the spacings are off by 1e-7 m; at 1e50, by metres)."""
 
 
 def _shown(value: object, unit: str) -> str:
@@ -119,6 +137,11 @@ def check_positive(name: str, value: object, unit: str = "") -> float:
     return check_number(name, value, unit, low=0.0, low_open=True)
 
 
+def check_pitch(value: object, name: str = "pitch") -> float:
+    """A spiral pitch, m, as a float if in ``(0, MAX_PITCH_M]``; else a ValueError."""
+    return check_number(name, value, "m", low=0.0, high=MAX_PITCH_M, low_open=True)
+
+
 def check_integer(name: str, value: object, *, low: int, high: int | None = None) -> int:
     """``value`` as an int if it is an integer (not a bool) in ``[low, high]``; else a ValueError."""
     valid = f"integer {name} >= {low}" if high is None else f"integer {low} <= {name} <= {high}"
@@ -149,3 +172,101 @@ def check_with(
     if not ok(number):
         raise invalid(name, value, valid, unit)
     return number
+
+
+def check_array(
+    name: str,
+    values: object,
+    unit: str,
+    valid: str,
+    ok: Callable[[np.ndarray], np.ndarray] | None = None,
+    *,
+    ndim: int | None = None,
+) -> np.ndarray:
+    """``values`` as a float array if every element is finite and ``ok``; else a ValueError.
+
+    The message names the first bad element: ``"times = nan s is invalid; valid range:
+    t <= 442.59 s"``; a wrong number of dimensions (``ndim``, with 0-d arrays taken as 1-d)
+    gives ``"times.shape = (1, 2) is invalid; valid range: () or (n,) ..."``.
+    """
+    array = np.asarray(values, dtype=float)
+    if ndim is not None:
+        array = np.atleast_1d(array)
+        if array.ndim != ndim:
+            shape = "() or (n,): a scalar or a 1-d array" if ndim == 1 else f"{ndim} dimensions"
+            raise invalid(f"{name}.shape", array.shape, shape)
+    bad = ~np.isfinite(array)
+    if ok is not None:
+        bad |= ~np.asarray(ok(np.where(bad, 0.0, array)), dtype=bool)
+    if bad.any():
+        raise invalid(name, float(array[bad].flat[0]), valid, unit)
+    return array
+
+
+def check_choices(name: str, values: object, choices: Sequence[object]) -> list:
+    """``values`` (one or a sequence) as a list if each is one of ``choices``; else a ValueError."""
+    chosen = [values] if isinstance(values, str) else list(values)  # type: ignore[call-overload]
+    if not chosen or any(v not in choices for v in chosen):
+        raise ValueError(
+            f"{name} = {chosen!r} is invalid; valid: one or more of {', '.join(map(str, choices))}"
+        )
+    return chosen
+
+
+# --------------------------------------------------------------------- output paths
+
+
+def check_output_dir(directory: str | os.PathLike) -> Path:
+    """Create ``directory`` if needed and make sure files can be written in it."""
+    path = Path(directory)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ValueError(
+            f"output directory = '{path}' is invalid: {error.strerror}; "
+            "valid: a directory that exists or can be created, and is writable"
+        ) from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise ValueError(
+            f"output directory = '{path}' is invalid: not writable; "
+            "valid: a directory that exists or can be created, and is writable"
+        )
+    return path
+
+
+def check_output_dir_early(directory: str | os.PathLike) -> None:
+    """Fail now, creating nothing, if ``check_output_dir(directory)`` would fail later.
+
+    The directory is created only once there is something to write; this finds the
+    usual failures (a path under a file, an unwritable parent) before the long steps,
+    with ``check_output_dir``'s own message: in each case its ``mkdir`` fails at once.
+    """
+    path = Path(directory)
+    existing = path
+    try:
+        while not existing.exists() and existing.parent != existing:
+            existing = existing.parent
+        usable = existing.is_dir() and os.access(existing, os.W_OK | os.X_OK)
+    except OSError:  # e.g. a parent that cannot be searched: mkdir fails too
+        usable = False
+    if existing == path or not usable:
+        check_output_dir(path)  # creates nothing: the path exists, or mkdir fails
+
+
+def check_output_files(directory: str | os.PathLike, names: Sequence[str]) -> None:
+    """Fail now, writing nothing, if one of the files ``directory/name`` could not be
+    written: a directory in its place, or an existing file that is not writable."""
+    for name in names:
+        path = Path(directory) / name
+        if path.is_dir():
+            raise unwritable_file(path, IsADirectoryError(21, "Is a directory"))
+        if path.exists() and not os.access(path, os.W_OK):
+            raise unwritable_file(path, PermissionError(13, "Permission denied"))
+
+
+def unwritable_file(path: str | os.PathLike, error: OSError) -> ValueError:
+    """The one-line error for an output file that cannot be written (``error`` the cause)."""
+    return ValueError(
+        f"output file = '{Path(path)}' cannot be written: {error.strerror or error}; "
+        "valid: a writable file path (not a directory)"
+    )

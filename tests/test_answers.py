@@ -64,3 +64,20 @@ def test_bad_settings_are_refused_before_any_computation(kwargs, message):
 
     with pytest.raises(ValueError, match=message):
         solve(**kwargs, progress=progress)
+
+
+def test_answer_files_refuse_an_s_curve_the_chain_cannot_follow(tmp_path):
+    from dragon_lib.answers import write_answer_files
+
+    with pytest.raises(ValueError, match=r"^\(turn_radius, ratio\) = \(4.5, 2.5\) is invalid"):
+        write_answer_files(tmp_path / "out", ratio=2.5)
+    assert not (tmp_path / "out").exists()  # nothing written, not even the folder
+
+
+def test_answer_files_check_every_target_before_writing(tmp_path):
+    from dragon_lib.answers import write_answer_files
+
+    (tmp_path / "result4.xlsx").mkdir()
+    with pytest.raises(ValueError, match=r"output file = '.*result4.xlsx' cannot be written"):
+        write_answer_files(tmp_path, duration_s=3)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["result4.xlsx"]

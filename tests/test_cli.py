@@ -87,7 +87,7 @@ def test_answers_text(capsys):
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["answers", "--pitch", "0"], "pitch = 0.0 m is invalid; valid range: pitch > 0"),
+        (["answers", "--pitch", "0"], "pitch = 0.0 m is invalid; valid range: 0 < pitch <= 100"),
         (["answers", "--pitch", "-0.55"], "pitch = -0.55 m is invalid"),
         (["answers", "--pitch", "nan"], "pitch = nan m is invalid"),
         (["answers", "--head-speed", "-1"], "head_speed = -1.0 m/s is invalid"),

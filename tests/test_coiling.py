@@ -150,14 +150,14 @@ def test_random_pitches_match_the_slow_solver(pitch, fraction):
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"pitch": 0.0}, "pitch = 0.0 m is invalid; valid range: pitch > 0 (finite)"),
-        ({"pitch": -0.55}, "pitch = -0.55 m is invalid; valid range: pitch > 0 (finite)"),
+        ({"pitch": 0.0}, "pitch = 0.0 m is invalid; valid range: 0 < pitch <= 100 (finite)"),
+        ({"pitch": -0.55}, "pitch = -0.55 m is invalid; valid range: 0 < pitch <= 100 (finite)"),
         ({"pitch": float("nan")}, "pitch = nan m is invalid"),
         ({"head_speed": 0}, "head_speed = 0 m/s is invalid"),
         ({"start_turn": -1}, "start_turn = -1 turns is invalid"),
         ({"times": [0, float("nan")]}, "times = nan s is invalid"),
         ({"times": [500.0]}, "times = 500.0 s is invalid; valid range: t <= 442.59"),
-        ({"times": [[0, 1]]}, "times has shape (1, 2)"),
+        ({"times": [[0, 1]]}, "times.shape = (1, 2) is invalid; valid range: () or (n,)"),
         (
             {"start_turn": 1001},
             "start_turn = 1001 turns is invalid; valid range: 0 < start_turn <= 1000",

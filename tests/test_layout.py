@@ -3,6 +3,7 @@ model, each rule and each contest value has one home, and the core install works
 
 import ast
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -46,8 +47,9 @@ def _imports(path: Path) -> list[tuple[str, int]]:
 
 @pytest.mark.parametrize("path", [p for p in MODEL if p.stem != "cli"], ids=lambda p: p.stem)
 def test_the_model_never_imports_drawing_or_viz(path):
-    """(The command line is the front door, not the model: it opens viz for ``figures``
-    only, inside that command; the core install tests below hold it to that.)"""
+    """(The command line is the front door, not the model: its parser reads the figure
+    names from ``viz.export``, which imports only the model at import time, and only the
+    ``figures`` command imports matplotlib; the core install tests below hold it to that.)"""
     bad = [
         f"{path.name}:{line} imports {name}"
         for name, line in _imports(path)
@@ -185,3 +187,21 @@ def test_the_core_install_says_what_figures_need(tmp_path):
     assert len(lines) == 1 and "figures needs matplotlib" in lines[0], proc.stderr
     assert "pip install 'dragon_lib[viz]'" in lines[0]
     assert not (tmp_path / "slides").exists()
+
+
+COLOUR_LITERAL = re.compile(
+    r"""["']\#[0-9a-fA-F]{3,8}["']|["']tab:\w+["']"""
+    r"""|\b(?:color|colour|mfc|mec|fc|ec|facecolor|edgecolor|cmap)\s*=\s*["'](?!none["'])[^"']+["']"""
+    r"""|["'](?:color|fc|ec|mfc|mec|facecolor|edgecolor)["']\s*:\s*["'](?!none["'])[^"']+["']"""
+)
+
+
+@pytest.mark.parametrize("path", [p for p in VIZ if p.stem != "style"], ids=lambda p: p.stem)
+def test_every_colour_comes_from_the_palette(path):
+    """The same thing has the same colour in every chapter: colours are viz.style's roles."""
+    found = [
+        f"{path.name}:{n}: {line.strip()}"
+        for n, line in enumerate(path.read_text().splitlines(), 1)
+        if COLOUR_LITERAL.search(line)
+    ]
+    assert not found, found

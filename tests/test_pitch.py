@@ -364,7 +364,10 @@ def test_critical_passage_frames(answer):
     [
         (lambda: motion_at_radius(-0.4, 5.0), r"pitch = -0.4 m is invalid; valid range"),
         (lambda: motion_at_radius(0.44, [5.0, -1.0]), r"head_radius_m = -1.0 m is invalid"),
-        (lambda: motion_at_radius(0.44, [[5.0]]), r"head_radius_m = .* is invalid; valid range"),
+        (
+            lambda: motion_at_radius(0.44, [[5.0]]),
+            r"head_radius_m.shape = \(1, 1\) is invalid; valid range",
+        ),
         (lambda: clearance_along_path(0.44, [np.nan]), r"head_radius_m = nan m is invalid"),
         (lambda: clearance_curves([0.2]), r"turn_radius = 4.5 m is invalid; valid range: 0 <"),
         (lambda: clearance_curves([0.44], n_zoom=1), r"n_zoom = 1 is invalid"),

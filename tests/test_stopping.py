@@ -97,6 +97,11 @@ def test_other_pitches_against_brute_force(pitch):
         ),
         ({"t_start": "0"}, "t_start = '0' s is invalid; valid range: t_start < 442.59"),
         ({"scan_step_s": True}, "scan_step_s = True s is invalid"),
+        ({"pitch": 1e50}, "pitch = 1e+50 m is invalid; valid range: 0 < pitch <= 100"),
+        (  # a crawling head: a clear error at once, not a scan of 4e11 moments
+            {"head_speed": 1e-9},
+            "(head_speed, scan_step_s) = (1e-09, 1.0) is invalid; valid range: at most 200000",
+        ),
     ],
 )
 def test_bad_input(kwargs, message):

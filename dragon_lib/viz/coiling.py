@@ -243,7 +243,7 @@ def animate_coil_in(
     draw_benches(ax, motion.xy[frames[0]], dragon, lw=0.3)
     benches = ax.collections[-1]
     ends_idx = [0, dragon.n_handles - 1]
-    (ends,) = ax.plot([], [], "o", ms=4, mfc="white", mec="k", zorder=4)
+    (ends,) = ax.plot([], [], "o", ms=4, mfc=style.PAPER, mec=style.CURVE, zorder=4)
     labels = [
         _handle_label(ax, handle_name(k, dragon), (0, 0), (0, 0), fontsize=style.LABEL_PT, pad=0.15)
         for k in ends_idx

@@ -43,7 +43,7 @@ __all__ = [
     "plot_collision_model",
 ]
 
-_LABEL_BOX = {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.9}
+_LABEL_BOX = {"boxstyle": "round,pad=0.15", "fc": style.PAPER, "ec": "none", "alpha": 0.9}
 
 
 def _board(ax: Axes, corners: np.ndarray, colour: str, **kw) -> None:
@@ -74,7 +74,7 @@ def draw_adjacent_pair(ax: Axes, dragon: Dragon = CONTEST_DRAGON) -> Axes:
     d = float(dragon.spacings_m[-1])
     _board(ax, pair.ahead, style.BENCH_AHEAD)
     _board(ax, pair.behind, style.BODY)
-    ax.plot(*pair.handles.T, "o", color="k", ms=3.5)
+    ax.plot(*pair.handles.T, "o", color=style.CURVE, ms=3.5)
     ax.annotate(
         "shared handle: boards stacked,\nthe pair is never tested",
         pair.handles[1],
@@ -82,7 +82,7 @@ def draw_adjacent_pair(ax: Axes, dragon: Dragon = CONTEST_DRAGON) -> Axes:
         fontsize=style.SMALL_PT,
         ha="center",
         va="top",
-        arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 0.8},
+        arrowprops={"arrowstyle": "->", "color": style.ZERO_LINE, "lw": 0.8},
     )
     ax.set_title("(a) adjacent benches", fontsize=style.TEXT_PT)
     return ax
@@ -152,7 +152,7 @@ def draw_broad_phase(ax: Axes, dragon: Dragon = CONTEST_DRAGON, *, margin_m: flo
         ax.plot(*centre, "+", color=colour)
     ca, cb = pair.centre_a, pair.centre_b
     e = (cb - ca) / np.linalg.norm(cb - ca)
-    arrows = {"arrowstyle": "<->", "color": "k", "lw": 1.0, "shrinkA": 0, "shrinkB": 0}
+    arrows = {"arrowstyle": "<->", "color": style.CURVE, "lw": 1.0, "shrinkA": 0, "shrinkB": 0}
     ax.annotate("", cb - rho * e, ca + rho * e, arrowprops=arrows)
     ax.annotate(
         f"circles {100 * pair.gap_m:.0f} cm apart\n> margin {100 * margin_m:.0f} cm:\npair skipped",
@@ -162,7 +162,7 @@ def draw_broad_phase(ax: Axes, dragon: Dragon = CONTEST_DRAGON, *, margin_m: flo
         ha="left",
         va="top",
         bbox=_LABEL_BOX,
-        arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.7},
+        arrowprops={"arrowstyle": "-", "color": style.ZERO_LINE, "lw": 0.7},
     )
     ax.set_title("(d) broad phase: bounding circles", fontsize=style.TEXT_PT)
     return ax

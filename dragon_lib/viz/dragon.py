@@ -71,16 +71,16 @@ def _dimension(ax: Axes, p0, p1, text: str, *, offset=(0.0, 0.0), **text_kw) -> 
     """A dimension line with arrows at both ends from ``p0`` to ``p1``, shifted by ``offset``."""
     p0, p1, off = np.asarray(p0, float), np.asarray(p1, float), np.asarray(offset, float)
     q0, q1 = p0 + off, p1 + off
-    arrows = {"arrowstyle": "<|-|>", "color": "0.2", "lw": 0.9, "shrinkA": 0, "shrinkB": 0}
+    arrows = {"arrowstyle": "<|-|>", "color": style.ZERO_LINE, "lw": 0.9, "shrinkA": 0, "shrinkB": 0}
     ax.annotate("", q0, q1, arrowprops=arrows | {"mutation_scale": 9})
     if off.any():  # extension lines from the object to the dimension line
         for p, q in ((p0, q0), (p1, q1)):
-            ax.plot(*np.stack([p + 0.15 * off, q + 0.25 * off]).T, color="0.55", lw=0.6)
+            ax.plot(*np.stack([p + 0.15 * off, q + 0.25 * off]).T, color=style.GUIDE, lw=0.6)
     kw = {
         "ha": "center",
         "va": "center",
         "fontsize": 9,
-        "bbox": {"fc": "white", "ec": "none", "pad": 1.0},
+        "bbox": {"fc": style.PAPER, "ec": "none", "pad": 1.0},
     }
     ax.text(*(0.5 * (q0 + q1)), text, **(kw | text_kw))
 
@@ -97,8 +97,8 @@ def _draw_board(
     )
     ax.add_patch(Polygon(corners, closed=True, fc=colour, ec=style.EDGE, lw=1.2, alpha=alpha))
     for p in (front, rear):
-        ax.add_patch(Circle(p, 50 * hole_diameter, fc="white", ec=style.EDGE, lw=0.9))
-        ax.plot(*p, marker="+", color="k", ms=7, mew=0.9)
+        ax.add_patch(Circle(p, 50 * hole_diameter, fc=style.PAPER, ec=style.EDGE, lw=0.9))
+        ax.plot(*p, marker="+", color=style.CURVE, ms=7, mew=0.9)
 
 
 def draw_bench(
@@ -143,9 +143,9 @@ def draw_bench(
         fontsize=style.SMALL_PT,
         ha="center",
         va="bottom",
-        arrowprops={"arrowstyle": "-", "color": "0.3", "lw": 0.7},
+        arrowprops={"arrowstyle": "-", "color": style.ZERO_LINE, "lw": 0.7},
     )
-    ink = "white" if colour == style.HEAD else "0.15"
+    ink = style.PAPER if colour == style.HEAD else style.CURVE
     ax.text(rear[0] + 7, 0, "rear handle", fontsize=style.SMALL_PT, va="center", color=ink)
     ax.text(
         front[0] - 7, 0, "front handle", fontsize=style.SMALL_PT, va="center", ha="right", color=ink
@@ -158,7 +158,7 @@ def draw_bench(
 
 def _pair_labels(ax: Axes, ahead, shared, behind, turn_rad: float, w: float, d: float) -> None:
     """The names of the three handles and two benches of the pinned pair, and the arrows."""
-    line = {"arrowstyle": "-", "color": "0.3", "lw": 0.7}
+    line = {"arrowstyle": "-", "color": style.ZERO_LINE, "lw": 0.7}
     for p, name in (
         (ahead, "handle k"),
         (shared, "handle k + 1\n(shared)"),
@@ -184,9 +184,9 @@ def _pair_labels(ax: Axes, ahead, shared, behind, turn_rad: float, w: float, d: 
         fontsize=style.SMALL_PT,
         ha="center",
         va="top",
-        arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 0.8},
+        arrowprops={"arrowstyle": "->", "color": style.ZERO_LINE, "lw": 0.8},
     )
-    arrow = {"arrowstyle": "-|>", "color": "0.3", "lw": 1.0}
+    arrow = {"arrowstyle": "-|>", "color": style.ZERO_LINE, "lw": 1.0}
     ax.annotate("", ahead + (60, 0), ahead + (20, 0), arrowprops=arrow)
     ax.text(*(ahead + (62, 0)), " direction\n of travel", va="center", fontsize=style.SMALL_PT)
 
@@ -211,7 +211,7 @@ def draw_pinned_pair(
     behind = shared - d * np.array([math.cos(turn), math.sin(turn)])
     _draw_board(ax, shared, behind, dragon, hole_diameter, style.BODY, alpha=0.85)
     _draw_board(ax, ahead, shared, dragon, hole_diameter, style.BENCH_AHEAD, alpha=0.85)
-    ax.plot(*shared, "o", ms=6, color="k")
+    ax.plot(*shared, "o", ms=6, color=style.CURVE)
     _pair_labels(ax, ahead, shared, behind, turn, w, d)
     ax.set_title(
         "Two benches pinned together by the handle they share", loc="left", fontsize=style.TEXT_PT
@@ -298,7 +298,9 @@ def _legend_handles() -> list:
     return [
         Patch(fc=style.HEAD, ec=style.EDGE, label="head bench"),
         Patch(fc=style.BODY, ec=style.EDGE, label="body and tail benches"),
-        Line2D([], [], ls="", marker="o", mfc="white", mec="k", label="labelled handles"),
+        Line2D(
+            [], [], ls="", marker="o", mfc=style.PAPER, mec=style.CURVE, label="labelled handles"
+        ),
     ]
 
 
@@ -317,8 +319,8 @@ def _handle_label(ax: Axes, text: str, point, offset_pt, *, fontsize: float, pad
         ha="center",
         va="center",
         zorder=5,
-        bbox={"boxstyle": f"round,pad={pad}", "fc": "white", "ec": "0.6", "alpha": 0.85},
-        arrowprops={"arrowstyle": "-", "color": "0.35", "lw": 0.7},
+        bbox={"boxstyle": f"round,pad={pad}", "fc": style.PAPER, "ec": style.GUIDE, "alpha": 0.85},
+        arrowprops={"arrowstyle": "-", "color": style.ZERO_LINE, "lw": 0.7},
     )
 
 
@@ -359,9 +361,9 @@ def draw_key_handles(
     Indices in ``highlight`` beyond the dragon's last handle are skipped; each name sits
     outward from the centre.
     """
-    ax.plot(*xy.T, ".", color="k", ms=1.8, zorder=3)
+    ax.plot(*xy.T, ".", color=style.CURVE, ms=1.8, zorder=3)
     keys = [k for k in highlight if 0 <= k < dragon.n_handles]
-    ax.plot(*xy[keys].T, "o", ms=5, mfc="white", mec="k", mew=1.0, zorder=4)
+    ax.plot(*xy[keys].T, "o", ms=5, mfc=style.PAPER, mec=style.CURVE, mew=1.0, zorder=4)
     for k in keys:
         offset = 22 * _outward(xy[k])
         _handle_label(ax, handle_name(k, dragon), xy[k], offset, fontsize=style.LABEL_PT, pad=0.2)

@@ -33,13 +33,19 @@ from typing import Any
 import numpy as np
 
 from ..coiling import coil_in
-from ..contest import check_output_dir, unwritable_file, write_atomically
+from ..contest import write_atomically
 from ..head_speed import max_head_speed
 from ..paths import UTurnPath
 from ..pitch import min_pitch
 from ..stopping import collision_stop
 from ..uturn import tail_exit_arc_m, u_turn
-from ..validation import check_integer
+from ..validation import (
+    check_choices,
+    check_integer,
+    check_output_dir,
+    check_output_files,
+    unwritable_file,
+)
 
 __all__ = [
     "ANIMATION_NAMES",
@@ -236,20 +242,10 @@ def _selection(
     only: str | Iterable[str] | None, animations: bool, formats: Sequence[str]
 ) -> list[_Item]:
     """The items to write, validated (``ValueError`` naming the parameter otherwise)."""
-    formats = list(formats)
-    bad = [f for f in formats if f not in STILL_FORMATS]
-    if bad or not formats:
-        raise ValueError(
-            f"formats = {formats!r} is invalid; valid: one or more of {', '.join(STILL_FORMATS)}"
-        )
+    check_choices("formats", formats, STILL_FORMATS)
     items = [*_FIGURES, *_ANIMATIONS]
     if only is not None:
-        only = [only] if isinstance(only, str) else list(only)
-        unknown = [name for name in only if name not in NAMES]
-        if unknown or not only:
-            raise ValueError(
-                f"only = {only!r} is invalid; valid: one or more of {', '.join(NAMES)}"
-            )
+        only = check_choices("only", only, NAMES)
         items = [item for item in items if item.name in only]
     if not animations:
         items = [item for item in items if item.fps is None]
@@ -333,11 +329,19 @@ def write_figures(
         check_integer("frames", frames, low=2)
     check_integer("dpi", dpi, low=1)
     directory = check_output_dir(directory)
+    video = animation_formats()
+    check_output_files(  # every target first, so that a bad one leaves nothing written
+        directory,
+        [
+            f"{item.name}.{fmt}"
+            for item in items
+            for fmt in (formats if item.fps is None else video)
+        ],
+    )
 
     import matplotlib.pyplot as plt
     from matplotlib.animation import FFMpegWriter, PillowWriter
 
-    video = animation_formats()
     data = _Data()
     written: list[Path] = []
     for index, item in enumerate(items, 1):

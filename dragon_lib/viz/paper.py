@@ -65,7 +65,7 @@ def draw_paper_points(ax: Axes, points: PaperPoints) -> Axes:
         label="reconstructed reading",
         **on_top,
     )
-    box = {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85}
+    box = {"boxstyle": "round,pad=0.15", "fc": style.PAPER, "ec": "none", "alpha": 0.85}
     for name, p, q in zip(points.names, points.printed, points.computed, strict=True):
         for point, colour, dy in ((p, style.PRINTED, 8), (q, style.COMPUTED, -16)):
             ax.annotate(

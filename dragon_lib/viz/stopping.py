@@ -80,7 +80,7 @@ def draw_separation_curve(
     """
     t, g = np.asarray(times_s, float), np.asarray(g_m, float)
     ax.plot(t, 100 * g, color=style.CLEARANCE, lw=1.3, label="smallest separation $g(t)$")
-    ax.axhline(0, color="0.3", lw=0.8)
+    ax.axhline(0, color=style.ZERO_LINE, lw=0.8)
     ax.axvspan(stop.t, t.max(), color=style.OVERLAP, alpha=0.12, lw=0, label="benches overlap")
     ax.axvline(stop.t, color=style.OVERLAP, lw=1.0, ls="--")
     ax.plot(stop.t, 0, "o", color=style.OVERLAP, ms=6, zorder=5, label="first contact")
@@ -142,7 +142,7 @@ def plot_separation_curve(
         textcoords="offset points",
         ha="right",
         fontsize=style.LABEL_PT,
-        arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 0.8},
+        arrowprops={"arrowstyle": "->", "color": style.ZERO_LINE, "lw": 0.8},
     )
     return fig
 
@@ -168,7 +168,7 @@ def _pair_colours(n_benches: int, pair: tuple[int, int]) -> tuple[list, list]:
         for nb in (k - 1, k + 1):
             if 0 <= nb < n_benches and nb not in pair:
                 colours[nb] = style.NEIGHBOUR
-                labelled.append((nb, "0.2"))
+                labelled.append((nb, style.ZERO_LINE))
     for k, strong in zip(pair, style.PAIR, strict=True):
         colours[k] = strong
         labelled.append((k, strong))
@@ -188,8 +188,8 @@ def _draw_chain(
     ax.add_collection(
         PolyCollection(corners, facecolors=colours, edgecolors=style.EDGE, linewidths=0.6, zorder=2)
     )
-    ax.plot(*xy.T, "o", color="k", ms=2.5, zorder=3)
-    box = {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85}
+    ax.plot(*xy.T, "o", color=style.CURVE, ms=2.5, zorder=3)
+    box = {"boxstyle": "round,pad=0.15", "fc": style.PAPER, "ec": "none", "alpha": 0.85}
     for k, colour in labelled:
         mid = 0.5 * (xy[k] + xy[k + 1])
         if np.all(np.abs(mid - centre) < 0.92 * half):
@@ -209,7 +209,16 @@ def _contact_legend(ax: Axes, dragon: Dragon, pair: tuple[int, int], star: bool)
     ]
     if star:
         handles.append(
-            Line2D([], [], ls="", marker="*", ms=12, mfc="white", mec="k", label="contact corner")
+            Line2D(
+                [],
+                [],
+                ls="",
+                marker="*",
+                ms=12,
+                mfc=style.PAPER,
+                mec=style.CURVE,
+                label="contact corner",
+            )
         )
     ax.legend(
         handles=handles,
@@ -256,7 +265,9 @@ def draw_contact(
         note = f"overlapping by {1e3 * -c:.1f} mm"
     ax.plot(*np.stack([p, q]).T, "-", color=style.INK if c > 0 else style.OVERLAP, lw=1.6, zorder=5)
     if contact_point is not None:
-        ax.plot(*contact_point, marker="*", ms=15, mfc="white", mec=style.INK, mew=1.3, zorder=7)
+        ax.plot(
+            *contact_point, marker="*", ms=15, mfc=style.PAPER, mec=style.INK, mew=1.3, zorder=7
+        )
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_aspect("equal")
@@ -332,7 +343,7 @@ _KINDS = {  # how each kind of stop_summary is drawn
     "contact": {"marker": "o", "color": style.OVERLAP, "ls": "", "label": "benches touch"},
     "free": {
         "marker": "s",
-        "mfc": "white",
+        "mfc": style.PAPER,
         "mec": style.CLEAR,
         "ls": "",
         "mew": 1.4,
@@ -340,7 +351,7 @@ _KINDS = {  # how each kind of stop_summary is drawn
     },
     "start": {
         "marker": "x",
-        "color": "k",
+        "color": style.CURVE,
         "ls": "",
         "ms": 8,
         "mew": 1.5,
@@ -350,7 +361,7 @@ _KINDS = {  # how each kind of stop_summary is drawn
 
 
 def _contest_line(ax: Axes, contest_pitch: float) -> None:
-    ax.axvline(contest_pitch, color="0.4", lw=0.8, ls=":")
+    ax.axvline(contest_pitch, color=style.MARK, lw=0.8, ls=":")
     ax.set_xlabel("pitch (m)")
     ax.grid(alpha=0.3)
 
@@ -378,7 +389,7 @@ def draw_stop_times(
         fine,
         [centre_time(p, head_speed, start_turn) for p in fine],
         "--",
-        color="0.6",
+        color=style.GUIDE,
         lw=1.0,
         label="head would reach the centre",
     )
@@ -393,7 +404,7 @@ def draw_stop_times(
         " contest",
         transform=ax.get_xaxis_transform(),
         fontsize=style.SMALL_PT,
-        color="0.3",
+        color=style.ZERO_LINE,
     )
     ax.set_ylabel("stop time (s)")
     ax.set_title("When coiling in must stop")
@@ -512,7 +523,7 @@ def _approach_artists(ax: Axes, motion: Motion, stop: CollisionStop):
     )
     ax.add_collection(benches)
     (trail,) = ax.plot([], [], color=style.HEAD, lw=1.0, alpha=0.8, zorder=3)
-    (mark,) = ax.plot([], [], marker="*", ms=13, mfc="white", mec="k", ls="", zorder=5)
+    (mark,) = ax.plot([], [], marker="*", ms=13, mfc=style.PAPER, mec=style.CURVE, ls="", zorder=5)
     ax.set_xlim(-extent, extent)
     ax.set_ylim(-extent, extent)
     ax.set_aspect("equal")
