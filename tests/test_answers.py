@@ -1,17 +1,30 @@
 """dragon_lib.answers: the five answers as data, against each question's own function."""
 
+import contextlib
 import json
 
 import pytest
 
 import dragon_lib
-from dragon_lib.answers import Answers, answers, solve
+from dragon_lib.answers import STEPS, Answers, solve
 from dragon_lib.contest import SUMMARY_TIMES_S
 from dragon_lib.stopping import collision_stop
 
 
-def test_answers_are_full_precision():
-    data = json.loads(json.dumps(answers()))  # what --json prints
+@pytest.fixture(scope="module")
+def solved_with_steps():
+    """One ``solve()`` for the module, with the progress steps it reported."""
+    steps = []
+
+    def progress(label, index, total):
+        steps.append((index, total, label))
+        return contextlib.nullcontext()
+
+    return solve(progress=progress), steps
+
+
+def test_answers_are_full_precision(solved_with_steps):
+    data = json.loads(json.dumps(solved_with_steps[0].to_json()))  # what --json prints
     motion = dragon_lib.coil_in(SUMMARY_TIMES_S)
     handles = data["q1"]["handles"]
     assert [h["index"] for h in handles] == [0, 1, 51, 101, 151, 201, 223]
@@ -34,19 +47,13 @@ def test_answers_are_full_precision():
     assert data["q4"]["handles"][3]["x_m"] == turn.xy[:, 101, 0].tolist()
 
 
-def test_solve_returns_the_results_and_the_settings():
-    progress_steps = []
-
-    def progress(label, index, total):
-        progress_steps.append((index, total, label))
-        return __import__("contextlib").nullcontext()
-
-    solved = solve(progress=progress)
+def test_solve_returns_the_results_and_the_settings(solved_with_steps):
+    solved, progress_steps = solved_with_steps
     assert isinstance(solved, Answers)
     assert [s[:2] for s in progress_steps] == [(i, 5) for i in range(1, 6)]
     assert (solved.pitch_m, solved.turn_radius_m, solved.ratio) == (0.55, 4.5, 2.0)
     assert solved.stop.t == collision_stop().t and solved.q5.limit_m_s == 2.0
-    assert solved.to_json() == answers()
+    assert [s[2] for s in progress_steps] == list(STEPS)
 
 
 @pytest.mark.parametrize(
