@@ -180,3 +180,45 @@ def test_classroom_page_gathers_the_widgets(browser):
     for wanted in ("t (s)", "pitch (m)", "head speed (m/s)", "ratio k", "entry radius R (m)"):
         assert any(label.startswith(wanted) for label in labels), f"no '{wanted}' slider: {labels}"
     assert all(w["figures"] >= 1 for w in seen["widgets"]), seen["widgets"]
+
+
+# Presses each widget's Play button, waits, and reports the slider's value before and after.
+PLAY = r"""
+(async () => {
+  const sleep = ms => new Promise(r => setTimeout(r, ms));
+  const start = Date.now();
+  while (!document.querySelector('.widget-play button') && Date.now() - start < 30000)
+    await sleep(100);
+  const out = [];
+  for (const play of document.querySelectorAll('.widget-play')) {
+    const box = play.closest('.widget-interact') || play.parentElement.parentElement;
+    const readout = () => box.querySelector('.widget-readout').textContent.trim();
+    const icon = () => { const i = play.querySelector('button i');
+                         return i ? i.className : null; };
+    const before = readout(), iconBefore = icon();
+    play.querySelector('button').click();
+    await sleep(1500);
+    const after = readout(), iconPlaying = icon();
+    play.querySelectorAll('button')[1].click();  // stop
+    await sleep(300);
+    out.push({before, after, iconBefore, iconPlaying, iconStopped: icon()});
+  }
+  return out;
+})()
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", ["book/04_coiling_in", "book/10_classroom"])
+def test_play_buttons_play(browser, page):
+    """A widget's Play steps its slider in the static page, with no exception, and its
+    icon turns to pause while it plays (the theme's Font Awesome script must leave it)."""
+    tab = browser.page()
+    tab.goto((HTML / (page + ".html")).as_uri())
+    played = tab.evaluate(PLAY, timeout=90)
+    assert played, f"{page}: no Play button"
+    assert tab.exceptions() == [], f"{page}: JavaScript exceptions when playing"
+    for p in played:
+        assert float(p["after"]) > float(p["before"]), f"{page}: Play did not move: {p}"
+        assert p["iconBefore"] == "fa fa-play" and p["iconPlaying"] == "fa fa-pause", p
+        assert p["iconStopped"] == "fa fa-play", p
