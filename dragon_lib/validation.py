@@ -111,16 +111,15 @@ def check_number(
         Naming ``name``, the value and the range, e.g. ``"ratio = 0 is invalid; valid
         range: ratio > 0 (finite)"``.
     """
-    parts = []
+    below, above = ("<" if low_open else "<="), ("<" if high_open else "<=")
     if low is not None and high is not None:
-        parts.append(
-            f"{low:g} {'<' if low_open else '<='} {name} {'<' if high_open else '<='} {high:g}"
-        )
+        valid = f"{low:g} {below} {name} {above} {high:g} (finite)"
     elif low is not None:
-        parts.append(f"{name} {'>' if low_open else '>='} {low:g}")
+        valid = f"{name} {'>' if low_open else '>='} {low:g} (finite)"
     elif high is not None:
-        parts.append(f"{name} {'<' if high_open else '<='} {high:g}")
-    valid = f"{parts[0]} (finite)" if parts else f"{name} finite"
+        valid = f"{name} {above} {high:g} (finite)"
+    else:
+        valid = f"{name} finite"
     number = _real(name, value, valid, unit)
     if low is not None and (number < low or (low_open and number == low)):
         raise invalid(name, value, valid, unit)

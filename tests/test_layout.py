@@ -190,7 +190,7 @@ def test_the_core_install_says_what_figures_need(tmp_path):
 
 
 COLOUR_LITERAL = re.compile(
-    r"""["']\#[0-9a-fA-F]{3,8}["']|["']tab:\w+["']"""
+    r"""["']\#[0-9a-fA-F]{3,8}["']|["']tab:\w+["']|\bcm\.[a-z]\w*\(|colormaps\[["']"""
     r"""|\b(?:color|colour|mfc|mec|fc|ec|facecolor|edgecolor|cmap)\s*=\s*["'](?!none["'])[^"']+["']"""
     r"""|["'](?:color|fc|ec|mfc|mec|facecolor|edgecolor)["']\s*:\s*["'](?!none["'])[^"']+["']"""
 )

@@ -125,7 +125,7 @@ def draw_speed_profile(ax: Axes, motion: Motion, indices: Sequence[int]) -> Axes
     """
     indices = [int(i) for i in indices]
     handle = np.arange(motion.dragon.n_handles)
-    colours = plt.cm.viridis(np.linspace(0.0, 0.9, len(indices)))
+    colours = plt.get_cmap(style.SERIES_CMAP)(np.linspace(0.0, 0.9, len(indices)))
     for i, colour in zip(indices, colours, strict=True):
         ax.plot(handle, motion.speed[i], color=colour, lw=1.6, label=f"t = {motion.t[i]:g} s")
     ticks = sorted({0, *(k for k in KEY_HANDLES[2:] if k < handle[-1]), int(handle[-1])})
@@ -172,8 +172,7 @@ def plot_speed_profile(
     """
     if indices is None:
         indices = _spread(len(motion.t), min(6, len(motion.t)))
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
+    ax = style.axes(ax, (8, 4.5))
     draw_speed_profile(ax, motion, indices)
     return ax.figure
 

@@ -43,8 +43,6 @@ __all__ = [
     "plot_collision_model",
 ]
 
-_LABEL_BOX = {"boxstyle": "round,pad=0.15", "fc": style.PAPER, "ec": "none", "alpha": 0.9}
-
 
 def _board(ax: Axes, corners: np.ndarray, colour: str, **kw) -> None:
     """One bench rectangle, filled ``colour`` and outlined."""
@@ -128,7 +126,7 @@ def draw_pair_clearance(
         fontsize=style.SMALL_PT,
         ha="center",
         color=colour,
-        bbox=_LABEL_BOX,
+        bbox=style.LABEL_BOX,
         arrowprops={"arrowstyle": "-", "color": colour, "lw": 0.7},
     )
     ax.set_title(f"{title}: c = {100 * c:+.0f} cm", fontsize=style.TEXT_PT)
@@ -161,7 +159,7 @@ def draw_broad_phase(ax: Axes, dragon: Dragon = CONTEST_DRAGON, *, margin_m: flo
         fontsize=style.SMALL_PT,
         ha="left",
         va="top",
-        bbox=_LABEL_BOX,
+        bbox=style.LABEL_BOX,
         arrowprops={"arrowstyle": "-", "color": style.ZERO_LINE, "lw": 0.7},
     )
     ax.set_title("(d) broad phase: bounding circles", fontsize=style.TEXT_PT)

@@ -71,7 +71,13 @@ def _dimension(ax: Axes, p0, p1, text: str, *, offset=(0.0, 0.0), **text_kw) -> 
     """A dimension line with arrows at both ends from ``p0`` to ``p1``, shifted by ``offset``."""
     p0, p1, off = np.asarray(p0, float), np.asarray(p1, float), np.asarray(offset, float)
     q0, q1 = p0 + off, p1 + off
-    arrows = {"arrowstyle": "<|-|>", "color": style.ZERO_LINE, "lw": 0.9, "shrinkA": 0, "shrinkB": 0}
+    arrows = {
+        "arrowstyle": "<|-|>",
+        "color": style.ZERO_LINE,
+        "lw": 0.9,
+        "shrinkA": 0,
+        "shrinkB": 0,
+    }
     ax.annotate("", q0, q1, arrowprops=arrows | {"mutation_scale": 9})
     if off.any():  # extension lines from the object to the dimension line
         for p, q in ((p0, q0), (p1, q1)):
@@ -441,7 +447,6 @@ def plot_dragon(
     every moment), so panels and frames can be compared. The panel is
     :func:`draw_dragon`. Used in chapter "Coiling in" (``book/04_coiling_in.md``).
     """
-    if ax is None:
-        _, ax = plt.subplots(figsize=(style.PLAN_IN, style.PLAN_IN), layout="constrained")
+    ax = style.axes(ax, (style.PLAN_IN, style.PLAN_IN))
     draw_dragon(ax, motion, index, show_spiral=show_spiral, highlight=highlight, legend=legend)
     return ax.figure

@@ -612,8 +612,7 @@ def plot_junction_factors(
         ``Line2D`` per junction (NaN while no bench straddles it), the head bench's own
         factor dashed, the largest ratio over the handles.
     """
-    if ax is None:
-        _, ax = plt.subplots(figsize=(11, 5), layout="constrained")
+    ax = style.axes(ax, (11, 5))
     return draw_junction_factors(ax, motion, answer).figure
 
 

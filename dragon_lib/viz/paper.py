@@ -9,7 +9,6 @@ Used in chapter "Coiling in" (``book/04_coiling_in.md``).
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
@@ -65,7 +64,7 @@ def draw_paper_points(ax: Axes, points: PaperPoints) -> Axes:
         label="reconstructed reading",
         **on_top,
     )
-    box = {"boxstyle": "round,pad=0.15", "fc": style.PAPER, "ec": "none", "alpha": 0.85}
+    box = style.LABEL_BOX
     for name, p, q in zip(points.names, points.printed, points.computed, strict=True):
         for point, colour, dy in ((p, style.PRINTED, 8), (q, style.COMPUTED, -16)):
             ax.annotate(
@@ -102,8 +101,7 @@ def plot_paper_positions(t_s: float = 300.0, *, ax: Axes | None = None) -> Figur
     Used in chapter "Coiling in" (``book/04_coiling_in.md``).
     """
     points = paper_points(t_s)
-    if ax is None:
-        _, ax = plt.subplots(figsize=(style.PLAN_IN, style.PLAN_IN), layout="constrained")
+    ax = style.axes(ax, (style.PLAN_IN, style.PLAN_IN))
     draw_dragon(ax, points.motion, 0, highlight=(), legend=False)
     draw_start_circle(ax, points.start_radius_m)
     draw_paper_points(ax, points)

@@ -78,13 +78,6 @@ __all__ = [
 _STAR = {"marker": "*", "ls": "none", "mfc": style.PAPER, "mec": style.INK, "mew": 1.3}
 
 
-def _new_axes(ax: Axes | None, figsize: tuple[float, float]) -> Axes:
-    """``ax``, or the axes of a new figure of ``figsize`` inches."""
-    if ax is None:
-        _, ax = plt.subplots(figsize=figsize, layout="constrained")
-    return ax
-
-
 def _radius_axis(ax: Axes, turn_radius_m: float) -> None:
     """Head radius decreasing to the right (the head coils in), the disc's boundary marked."""
     ax.axvline(turn_radius_m, color=style.DISC, lw=1.2, ls="-.")
@@ -304,7 +297,7 @@ def plot_separation_vs_pitch(
     -----
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    ax = _new_axes(ax, (8.5, 4.4))
+    ax = style.axes(ax, (8.5, 4.4))
     draw_separation_vs_pitch(
         ax,
         pitches,
@@ -534,7 +527,7 @@ def plot_min_pitch_vs_diameter(
     -----
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    ax = _new_axes(ax, (9, 4.8))
+    ax = style.axes(ax, (9, 4.8))
     draw_min_pitch_vs_diameter(
         ax,
         diameters_m,

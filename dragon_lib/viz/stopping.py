@@ -189,7 +189,7 @@ def _draw_chain(
         PolyCollection(corners, facecolors=colours, edgecolors=style.EDGE, linewidths=0.6, zorder=2)
     )
     ax.plot(*xy.T, "o", color=style.CURVE, ms=2.5, zorder=3)
-    box = {"boxstyle": "round,pad=0.15", "fc": style.PAPER, "ec": "none", "alpha": 0.85}
+    box = style.LABEL_BOX
     for k, colour in labelled:
         mid = 0.5 * (xy[k] + xy[k + 1])
         if np.all(np.abs(mid - centre) < 0.92 * half):
@@ -323,8 +323,7 @@ def plot_contact(
     and behind its time slider (:func:`contact_explorer`), and by the contact panels of
     ``viz.pitch`` and ``viz.uturn``.
     """
-    if ax is None:
-        _, ax = plt.subplots(figsize=(6.4, 6.8), layout="constrained")
+    ax = style.axes(ax, (6.4, 6.8))
     draw_contact(
         ax,
         motion,

@@ -8,7 +8,13 @@ style``) and write ``style.HEAD``: a reader sees at the call which role a colour
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+
 __all__ = [
+    "axes",
     "ARC_1",
     "ARC_2",
     "ARCS",
@@ -31,6 +37,7 @@ __all__ = [
     "HIGH",
     "INK",
     "JUNCTIONS",
+    "LABEL_BOX",
     "LATER",
     "LOW",
     "MARK",
@@ -120,6 +127,9 @@ PITCH_CMAP = "coolwarm"  # one colour per pitch: the smaller ones blue, the larg
 ZERO_LINE = "0.3"  # the zero of a signed separation, arrows and numbers pointing at data
 MARK = "0.4"  # a value marked by a dashed or dotted line (the moment shown, a size, a cap)
 
+LABEL_BOX = {"boxstyle": "round,pad=0.15", "fc": PAPER, "ec": "none", "alpha": 0.85}
+"""The white box behind a label drawn over data (``bbox=style.LABEL_BOX``)."""
+
 # --- sizes
 SMALL_PT = 8.5  # labels in dense figures: bench numbers, tick-side notes, legends of many lines
 LABEL_PT = 9.0  # annotations and labels beside the data
@@ -128,6 +138,16 @@ TITLE_PT = 12.0  # a figure's own title lines
 PLAN_IN = 7.0  # side of a square plan view of the dragon, inches
 COLUMN_IN = 9.0  # width of a figure that fills the book's text column, inches
 WIDGET_WIDTH = "560px"  # width of a widget's slider
+
+
+def axes(ax: Axes | None, figsize: tuple[float, float]) -> Axes:
+    """``ax``, or the one Axes of a new figure of ``figsize`` inches (constrained layout):
+    how a single-panel ``plot_*(..., ax=None)`` gets the Axes it draws on."""
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=figsize, layout="constrained")
+    return ax
 
 
 def figsize(height_in: float, width_in: float = COLUMN_IN) -> tuple[float, float]:

@@ -62,13 +62,6 @@ def _colours(n: int) -> np.ndarray:
     return plt.get_cmap(style.SERIES_CMAP)(np.linspace(0.0, 0.85, n))
 
 
-def _single(ax: Axes | None, height_in: float, width_in: float) -> tuple[Figure, Axes]:
-    """``ax``'s figure and ``ax``, or a new figure of that size and its one Axes."""
-    if ax is not None:
-        return ax.figure, ax
-    return plt.subplots(figsize=style.figsize(height_in, width_in), layout="constrained")
-
-
 # --- the arc length, inverted by Newton's method --------------------------------------------
 
 
@@ -136,7 +129,8 @@ def plot_arc_length_newton(
         ``b theta^2 / 2``, the target level and the Newton iterates (the line labelled
         ``"Newton iterates"``, x data = iterates, rad), each step drawn as its tangent line.
     """
-    fig, ax = _single(ax, 4.2, 6.4)
+    ax = style.axes(ax, style.figsize(4.2, 6.4))
+    fig = ax.figure
     draw_arc_length_newton(ax, s_target_m, b, n_steps)
     return fig
 
@@ -307,7 +301,8 @@ def plot_cancellation(
         ``"stable"`` (relative errors of :func:`dragon_lib.symbolic.cancellation_errors`,
         floored at 1e-18 so that exact values show) and the machine epsilon.
     """
-    fig, ax = _single(ax, 4.2, 6.4)
+    ax = style.axes(ax, style.figsize(4.2, 6.4))
+    fig = ax.figure
     draw_cancellation(ax, theta1, b, deltas)
     return fig
 
@@ -380,7 +375,8 @@ def plot_constraint_branches(
         it and with whether ``F(pi) >= 0``), the first root of each marked, the line
         ``delta = pi`` and the zero level.
     """
-    fig, ax = _single(ax, 4.4, 6.8)
+    ax = style.axes(ax, style.figsize(4.4, 6.8))
+    fig = ax.figure
     draw_constraint_branches(ax, thetas1, b, d, turns)
     return fig
 

@@ -191,7 +191,7 @@ def draw_points(ax: Axes, path: UTurnPath, *, labels: bool = True) -> Axes:
                 ax.plot(*np.stack([pts[centre], pts[end]]).T, color=style.GUIDE, lw=0.8, ls=":")
         ax.plot(0, 0, "+", color=style.CURVE, ms=8)
         ax.annotate("O", (0, 0), (-12, -12), textcoords="offset points", fontsize=style.TEXT_PT)
-    box = {"boxstyle": "round,pad=0.15", "fc": style.PAPER, "ec": "none", "alpha": 0.8}
+    box = style.LABEL_BOX
     for name, marker in _POINTS:
         colour = {"C1": style.PIECES["arc 1"], "C2": style.PIECES["arc 2"]}.get(name, style.CURVE)
         ax.plot(
@@ -300,8 +300,7 @@ def plot_construction(
     :func:`plot_u_turn_moment` and :func:`u_turn_explorer`. The panel:
     :func:`draw_construction`.
     """
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 7.4), layout="constrained")
+    ax = style.axes(ax, (7, 7.4))
     kw = {"space_radius_m": space_radius_m, "extent_m": extent_m, "labels": labels}
     draw_construction(ax, path, motion=motion, index=index, legend=legend, **kw)
     return ax.figure
@@ -792,8 +791,7 @@ def plot_u_turn_moment(
     Used in chapter "The U-turn" (``book/08_u_turn.md``), statically and behind the
     sliders of :func:`u_turn_explorer`. The panel: :func:`draw_u_turn_moment`.
     """
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 7.4), layout="constrained")
+    ax = style.axes(ax, (7, 7.4))
     kw = {"pitch": pitch, "dragon": dragon, "space_radius_m": space_radius_m}
     draw_u_turn_moment(ax, ratio, turn_radius, t_s, extent_m=extent_m, **kw)
     return ax.figure
