@@ -62,6 +62,8 @@ __all__ = [
     "SMALL_PT",
     "TEXT_PT",
     "TITLE_PT",
+    "WIDGET_DPI",
+    "WIDGET_IN",
     "WIDGET_WIDTH",
     "ZERO_LINE",
     "figsize",
@@ -135,9 +137,13 @@ SMALL_PT = 8.5  # labels in dense figures: bench numbers, tick-side notes, legen
 LABEL_PT = 9.0  # annotations and labels beside the data
 TEXT_PT = 10.0  # text boxes and the main annotations of a panel
 TITLE_PT = 12.0  # a figure's own title lines
-PLAN_IN = 7.0  # side of a square plan view of the dragon, inches
 COLUMN_IN = 9.0  # width of a figure that fills the book's text column, inches
-WIDGET_WIDTH = "560px"  # width of a widget's slider
+WIDGET_WIDTH = "560px"  # widest a widget's slider grows (it shrinks with the screen)
+WIDGET_DPI = 104  # widgets' figures are rendered at this: SMALL_PT (8.5 pt) is 12.3 px
+WIDGET_IN = 6.5  # the widest widget figure, inches: 676 px, inside the 684 px that a
+# widget has in a 1280 px window (measured), so it is shown at its own size and its text
+# stays >= 12 px
+PLAN_IN = WIDGET_IN  # side of a square plan view of the dragon, inches (a widget's too)
 
 
 def axes(ax: Axes | None, figsize: tuple[float, float]) -> Axes:

@@ -1,144 +1,501 @@
-"""The one explorer helper: controls, then a figure and printed lines for their values.
+"""The one explorer helper: a figure and printed lines for every state on a grid of controls.
 
-Every widget of the book is ``explorer(figure, controls, text=..., play=...)``: each control
-is an ipywidgets value widget (a slider, a dropdown); when one moves, the helper calls
-``figure(**values)`` and ``text(**values)`` with every control's value and shows the figure
-and the text beneath the controls. What it shows is exactly what the static figure of the
-same function shows: the widget computes nothing of its own.
+Every widget of the book is ``explorer(figure, grids, text=..., play=...)``. Each grid is
+the list of values one control can take (:func:`grid` for numbers, :func:`choice` for a
+list of named options); the critical values of the question (the stop time, p*, the break
+radius, v*) are added to the grid as marks, so that the answer itself is a state of the
+widget. At construction the helper calls ``figure(**values)`` and ``text(**values)`` for
+every combination of values, renders each figure once to a PNG and keeps the text, and
+puts them in nested ``ipywidgets.Stack`` widgets whose shown child is linked in the page
+(``jslink``) to the controls' ``index``. So the widget works wherever the page is opened,
+with no kernel: the built book from disk, offline, or a live notebook. What it shows is
+exactly what the static figure of the same function shows: the widget computes nothing
+of its own, and a state off the grid is not shown.
 
-``ipywidgets``, matplotlib's pyplot and IPython are imported inside the functions, so that
+``ipywidgets``, matplotlib's pyplot and PIL are imported inside the functions, so that
 importing a figure module does not start them.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import functools
+import hashlib
+import html
+import io
+import itertools
+import json
+import math
+import os
+import pickle
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..validation import check_choice, check_integer, check_number, check_positive
 from . import style
 
 if TYPE_CHECKING:  # pragma: no cover
-    import ipywidgets
     from matplotlib.figure import Figure
 
-__all__ = ["explorer", "float_slider", "play_for", "time_slider"]
+__all__ = [
+    "Explorer",
+    "Grid",
+    "choice",
+    "explorer",
+    "grid",
+    "palette_png",
+    "render_png",
+    "render_rgb",
+]
+
+MAX_STATES = 400
+"""The most states one explorer may pre-render (about 50 kB and 0.2 s each)."""
+
+CACHE_ENV = "DRAGON_WIDGET_CACHE"
+"""If this environment variable names a folder, explorers given a ``key`` keep their
+rendered states there and reuse them (the book's build sets it: a chapter and the
+classroom page show the same widgets, and the tests execute the chapters again)."""
 
 
-def float_slider(
+@dataclass(frozen=True)
+class Grid:
+    """The values one control of an explorer can take, in order.
+
+    Attributes
+    ----------
+    description : str
+        The control's label.
+    values : tuple
+        The values passed to the figure, in slider order (numbers or option values).
+    labels : tuple of str
+        What the control shows for each value (a mark's name follows its number).
+    start : int
+        The index of the first value shown.
+    note : str
+        How the grid is spaced, for the caption ("t every 5 s, and t*").
+    kind : {"slider", "dropdown"}
+        The control drawn.
+    """
+
+    description: str
+    values: tuple
+    labels: tuple[str, ...]
+    start: int
+    note: str
+    kind: str = "slider"
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+    def index(self, value: Any) -> int:
+        """The index of ``value`` (the nearest one for a number)."""
+        if self.kind == "dropdown":
+            return self.values.index(value)
+        return int(np.argmin(np.abs(np.asarray(self.values, dtype=float) - float(value))))
+
+
+def grid(
     description: str,
-    value: float,
     low: float,
     high: float,
     step: float,
     *,
-    readout_format: str = ".2f",
-    width: str = style.WIDGET_WIDTH,
-) -> ipywidgets.FloatSlider:
-    """A FloatSlider from ``low`` to ``high`` by ``step``, redrawing on release."""
-    import ipywidgets as widgets
+    start: float | None = None,
+    marks: Mapping[str, float] | None = None,
+    fmt: str = ".2f",
+    unit: str = "",
+    name: str | None = None,
+) -> Grid:
+    """A slider's grid: ``low`` to ``high`` every ``step``, with the ``marks`` added.
 
-    return widgets.FloatSlider(
-        value=float(value),
-        min=float(low),
-        max=float(high),
-        step=float(step),
-        description=description,
-        readout_format=readout_format,
-        continuous_update=False,
-        style={"description_width": "initial"},
-        layout=widgets.Layout(width=width),
-    )
+    Parameters
+    ----------
+    description : str
+        The slider's label.
+    low, high, step : float
+        The regular part of the grid (``high`` included when it falls on a step).
+    start : float, optional
+        The first value shown (the nearest grid value); default ``low``.
+    marks : mapping of str to float, optional
+        Critical values by name ("p*": 0.450337...), inserted into the grid; a regular
+        value closer than a hundredth of a step to a mark is replaced by the mark.
+    fmt : str
+        Format of the values in the slider's readout.
+    unit : str
+        The unit, for the caption ("s", "m").
+    name : str, optional
+        The quantity's name in the caption; default ``description``.
 
-
-def time_slider(
-    t: np.ndarray, description: str, *, width: str = "520px"
-) -> tuple[ipywidgets.ValueWidget, ipywidgets.Play | None]:
-    """A slider over the moments ``t`` and, when they are whole evenly spaced seconds, a Play.
-
-    Whole, evenly spaced times give an IntSlider and a Play button linked to it; any other
-    times a FloatSlider (at their median step) and None.
+    Raises
+    ------
+    ValueError
+        If ``step`` is not positive, ``high`` is below ``low`` or a mark lies outside
+        ``[low, high]``.
     """
+    step = check_positive("step", step)
+    low = check_number("low", low)
+    high = check_number("high", high, low=low)
+    n = int(math.floor((high - low) / step * (1 + 1e-12))) + 1
+    regular = low + step * np.arange(n)
+    values = {round(float(v), 12): "" for v in regular}
+    for label, mark in (marks or {}).items():
+        mark = check_number(f"marks[{label!r}]", mark, low=low, high=high)
+        near = [v for v in values if abs(v - mark) < step / 100 and not values[v]]
+        for v in near:
+            del values[v]
+        values[float(mark)] = label
+    ordered = sorted(values)
+    labels = tuple(
+        f"{format(v, fmt)} = {values[v]}" if values[v] else format(v, fmt) for v in ordered
+    )
+    first = low if start is None else check_number("start", start, low=low, high=high)
+    where = int(np.argmin(np.abs(np.asarray(ordered) - first)))
+    unit_text = f" {unit}" if unit else ""
+    note = f"{name or description} every {step:g}{unit_text}"
+    if marks:
+        note += " and at " + ", ".join(marks)
+    return Grid(description, tuple(ordered), labels, where, note)
+
+
+def choice(
+    description: str, options: Sequence[tuple[str, Any]], *, start: Any | None = None
+) -> Grid:
+    """A dropdown's grid: ``options`` as (label, value) pairs; ``start`` is a value."""
+    if not options:
+        raise ValueError(f"options must name at least one option; got {list(options)!r}")
+    labels = tuple(str(label) for label, _ in options)
+    values = tuple(value for _, value in options)
+    first = values[0] if start is None else check_choice("start", start, values)
+    return Grid(description, values, labels, values.index(first), "", kind="dropdown")
+
+
+def render_png(fig: Figure, *, dpi: float = style.WIDGET_DPI, colours: int = 64) -> bytes:
+    """``fig`` as a PNG of at most ``colours`` colours (a palette image: about a fifth of
+    a full-colour PNG of a line figure), rendered at ``dpi``.
+
+    The same for the same new figure; a figure drawn before may come out a few pixels
+    apart, since constrained layout moves the axes a little at every draw."""
+    return palette_png(render_rgb(fig, dpi=dpi), colours=colours)
+
+
+def render_rgb(fig: Figure, *, dpi: float = style.WIDGET_DPI):
+    """``fig`` drawn at ``dpi``, as a PIL RGB image."""
+    from PIL import Image
+
+    fig.set_dpi(dpi)
+    fig.canvas.draw()
+    return Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).convert("RGB")
+
+
+def palette_png(image, *, colours: int = 64) -> bytes:
+    """The PIL ``image`` as a PNG of at most ``colours`` colours (fast octree)."""
+    from PIL import Image
+
+    out = io.BytesIO()
+    image.quantize(colours, method=Image.Quantize.FASTOCTREE).save(out, "PNG")
+    return out.getvalue()
+
+
+class Explorer:
+    """An explorer: controls, then the figure and the text of the state they select.
+
+    Attributes
+    ----------
+    widget : ipywidgets.VBox
+        What a notebook shows (an ``Explorer`` displays as it).
+    grids : dict of str to Grid
+        Each control's grid, by the keyword its value is passed as.
+    kwargs_widgets : tuple
+        The controls (SelectionSlider or Dropdown), in order; their ``index`` selects the
+        state.
+    play : ipywidgets.Play or None
+        The Play button, linked to the ``index`` of the control named ``play``.
+    figure, text : callable
+        The functions the states were made with (``figure(**values)`` draws a new one).
+    links : tuple of ipywidgets.Link
+        The links the page follows (``jslink``): each control's ``index`` to the
+        ``selected_index`` of every stack at its level, and the Play's ``value`` to its
+        control's ``index``.
+    """
+
+    def __init__(self, widget, grids, controls, stacks, states, play, links, figure, text):
+        self.widget = widget
+        self.figure, self.text = figure, text
+        self.grids = grids
+        self.kwargs_widgets = tuple(controls)
+        self.play = play
+        self.links = tuple(links)
+        self._stacks = stacks  # level -> the Stack widgets at that depth
+        self._states = states  # index tuple -> (png, text)
+
+    def _ipython_display_(self) -> None:  # pragma: no cover - a notebook's display hook
+        from IPython.display import display
+
+        display(self.widget)
+
+    @property
+    def kwargs(self) -> dict[str, Any]:
+        """The value of every control, by keyword."""
+        return {
+            name: g.values[c.index]
+            for (name, g), c in zip(self.grids.items(), self.kwargs_widgets, strict=True)
+        }
+
+    @property
+    def n_states(self) -> int:
+        return len(self._states)
+
+    def state(self, **values: Any) -> tuple[bytes, str]:
+        """The PNG and the text kept for ``values`` (each the nearest grid value)."""
+        key = tuple(g.index(values[name]) for name, g in self.grids.items())
+        return self._states[key]
+
+    def shown(self) -> tuple[bytes, str]:
+        """The PNG and the text of the leaf the stacks show now."""
+        node = self._stacks[0][0]
+        while True:
+            node = node.children[node.selected_index]
+            if not _is_stack(node):
+                image, readout = node.children
+                return image.value, _readout_text(readout.value)
+
+    def size_bytes(self) -> int:
+        """The PNGs' and texts' bytes, what the page carries for this explorer."""
+        return sum(len(png) + len(text.encode()) for png, text in self._states.values())
+
+
+def _is_stack(node) -> bool:
     import ipywidgets as widgets
 
-    t = np.asarray(t, dtype=float)
-    steps = np.diff(t)
-    whole = np.all(t == np.round(t)) and (len(t) == 1 or np.all(steps == steps[0]))
-    if not whole:
-        step = float(np.median(steps)) if len(t) > 1 else 1.0
-        slider = float_slider(description, t[0], t.min(), t.max(), step, width=width)
-        slider.style = {}
-        return slider, None
-    step = int(steps[0]) if len(t) > 1 else 1
-    slider = widgets.IntSlider(
-        value=int(t[0]),
-        min=int(t[0]),
-        max=int(t[-1]),
-        step=step,
-        description=description,
-        continuous_update=False,
-        layout=widgets.Layout(width=width),
-    )
-    return slider, play_for(slider)
+    return isinstance(node, widgets.Stack)
 
 
-def play_for(slider: ipywidgets.IntSlider, interval_ms: int = 250) -> ipywidgets.Play:
-    """A Play button that steps ``slider`` through its values (linked in the page too)."""
-    import ipywidgets as widgets
+def _readout_html(text: str) -> str:
+    return f'<pre class="dragon-readout">{html.escape(text)}</pre>' if text else ""
 
-    play = widgets.Play(
-        value=slider.value,
-        min=slider.min,
-        max=slider.max,
-        step=slider.step,
-        interval=interval_ms,
-        description="play",
-    )
-    widgets.jslink((play, "value"), (slider, "value"))
-    return play
+
+def _readout_text(value: str) -> str:
+    if not value:
+        return ""
+    inner = value.removeprefix('<pre class="dragon-readout">').removesuffix("</pre>")
+    return html.unescape(inner)
 
 
 def explorer(
     figure: Callable[..., Figure],
-    controls: Mapping[str, ipywidgets.ValueWidget],
+    grids: Mapping[str, Grid],
     *,
     text: Callable[..., str] | None = None,
-    play: ipywidgets.Play | None = None,
-) -> ipywidgets.interactive:
-    """The book's one explorer: ``controls``, then ``figure(**values)`` and ``text(**values)``.
+    play: str | None = None,
+    interval_ms: int = 300,
+    name: str = "explorer",
+    dpi: float = style.WIDGET_DPI,
+    key: object = None,
+) -> Explorer:
+    """The book's one explorer: a control for each grid, then the state they select.
 
     Parameters
     ----------
     figure : callable
-        Called with every control's value by keyword; returns a matplotlib Figure, which
-        is shown once and closed.
-    controls : mapping of str to ipywidgets value widgets
-        The keyword each control's value is passed as, in display order.
+        Called with one value of every grid by keyword; returns a matplotlib Figure,
+        rendered once (:func:`render_png`) and closed.
+    grids : mapping of str to Grid
+        The keyword each control's value is passed as, in display order (:func:`grid`,
+        :func:`choice`).
     text : callable, optional
         Called with the same keywords; its string is printed under the figure.
-    play : ipywidgets.Play, optional
-        A Play button (already linked to one of the controls, see :func:`play_for`),
-        shown to the left of the first control.
+    play : str, optional
+        The keyword of a slider to give a Play button (it steps through the grid).
+    interval_ms : int
+        The Play button's time per step, ms.
+    name : str
+        A name for the page (the widget's CSS class ``dragon-explorer-<name>``), which the
+        browser tests use to find the widget.
+    dpi : float
+        Resolution of the rendered figures (``style.WIDGET_DPI``: 8.5 pt text is 12 px).
+    key : object, optional
+        Everything besides the grids that ``figure`` and ``text`` depend on (picklable).
+        With a key, and :data:`CACHE_ENV` naming a folder, the rendered states are kept
+        there under a digest of the key, the grids, ``name``, ``dpi``, the source of
+        ``dragon_lib`` and the versions of matplotlib and Pillow, and reused; two
+        processes rendering the same states wait for each other (a file lock).
 
     Returns
     -------
-    ipywidgets.interactive
-        Its ``.kwargs_widgets`` are the controls in order; the first view is drawn at
-        construction.
+    Explorer
+        Its ``widget`` holds the controls, the nested stacks of states and a caption
+        saying how each grid is spaced; ``state(**values)`` and ``shown()`` give the
+        PNG and text kept and shown.
+
+    Raises
+    ------
+    ValueError
+        If ``play`` names no slider, or the grids make more than :data:`MAX_STATES`
+        states.
     """
     import ipywidgets as widgets
     import matplotlib.pyplot as plt
-    from IPython.display import display
 
-    def show(**values: Any) -> None:
-        fig = figure(**values)
-        display(fig)
-        plt.close(fig)  # displayed once, by the widget's output area
-        if text is not None:
-            print(text(**values))
-
-    view = widgets.interactive(show, **controls)
+    grids = dict(grids)
+    if not grids:
+        raise ValueError("grids must name at least one control; got none")
+    sliders = [k for k, g in grids.items() if g.kind == "slider"]
     if play is not None:
-        view.children = (widgets.HBox([play, view.children[0]]), *view.children[1:])
-    return view
+        check_choice("play", play, sliders)
+    check_integer("interval_ms", interval_ms, low=20)
+    n_states = math.prod(len(g) for g in grids.values())
+    if n_states > MAX_STATES:
+        sizes = " x ".join(str(len(g)) for g in grids.values())
+        raise ValueError(
+            f"grids make {n_states} states ({sizes}); an explorer pre-renders at most "
+            f"{MAX_STATES}: make a grid coarser"
+        )
+
+    names = list(grids)
+
+    def render() -> dict[tuple[int, ...], tuple[bytes, str]]:
+        states = {}
+        for index in itertools.product(*(range(len(g)) for g in grids.values())):
+            values = {k: grids[k].values[i] for k, i in zip(names, index, strict=True)}
+            fig = figure(**values)
+            png = render_png(fig, dpi=dpi)
+            plt.close(fig)
+            states[index] = (png, text(**values) if text is not None else "")
+        return states
+
+    digest = None if key is None else _digest((name, key, grids, dpi, text is not None))
+    states = _cached(digest, render)
+
+    controls = [_control(g) for g in grids.values()]
+    stacks: list[list] = [[] for _ in names]
+
+    def build(prefix: tuple[int, ...]):
+        level = len(prefix)
+        if level == len(names):
+            png, words = states[prefix]
+            image = widgets.Image(value=png, format="png")  # its own size, or narrower
+            image.add_class("dragon-state")
+            return widgets.VBox([image, widgets.HTML(_readout_html(words))])
+        children = [build((*prefix, i)) for i in range(len(grids[names[level]]))]
+        stack = widgets.Stack(children, selected_index=grids[names[level]].start)
+        stacks[level].append(stack)
+        return stack
+
+    root = build(())
+    links = []
+    for control, level in zip(controls, stacks, strict=True):
+        for stack in level:
+            links.append(widgets.jslink((control, "index"), (stack, "selected_index")))
+            control.observe(_follow(stack), names="index")  # the same in Python
+
+    player = None
+    rows = []
+    for key, control in zip(names, controls, strict=True):
+        row = [control]
+        if key == play:
+            player = widgets.Play(
+                value=control.index,
+                min=0,
+                max=len(grids[key]) - 1,
+                step=1,
+                interval=interval_ms,
+                description="play",
+                layout=widgets.Layout(width="auto", flex="0 0 auto"),
+            )
+            links.append(widgets.jslink((player, "value"), (control, "index")))
+            player.observe(_follow(control, "index"), names="value")
+            row = [player, control]
+        rows.append(widgets.HBox(row, layout=widgets.Layout(flex_flow="row wrap")))
+    notes = "; ".join(g.note for g in grids.values() if g.note)
+    values = html.escape(json.dumps({k: list(g.values) for k, g in grids.items()}), quote=True)
+    caption = widgets.HTML(
+        f'<p class="dragon-grid-note" data-grids="{values}">{n_states} states computed when '
+        f"the page was built{': ' + html.escape(notes) if notes else ''}.</p>"
+    )
+    box = widgets.VBox([*rows, root, caption], layout=widgets.Layout(max_width="100%"))
+    box.add_class("dragon-explorer")
+    box.add_class(f"dragon-explorer-{name}")
+    return Explorer(box, grids, controls, stacks, states, player, links, figure, text)
+
+
+def _digest(inputs: object) -> str | None:
+    """A digest of ``inputs`` and of what renders them, or None if they do not pickle."""
+    import matplotlib
+    import PIL
+
+    try:
+        data = pickle.dumps(inputs, protocol=4)
+    except (pickle.PicklingError, TypeError, AttributeError):
+        return None
+    h = hashlib.sha256(data)
+    h.update(_source_digest().encode())
+    h.update(f"{matplotlib.__version__} {PIL.__version__}".encode())
+    return h.hexdigest()[:32]
+
+
+@functools.cache
+def _source_digest() -> str:
+    """A digest of every source file of ``dragon_lib``: a change anywhere renews the cache."""
+    h = hashlib.sha256()
+    package = Path(__file__).resolve().parents[1]
+    for path in sorted(package.rglob("*.py")):
+        h.update(path.relative_to(package).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _cached(digest: str | None, render: Callable[[], dict]) -> dict:
+    """``render()``, kept in the folder :data:`CACHE_ENV` names under ``digest``."""
+    folder = os.environ.get(CACHE_ENV)
+    if digest is None or not folder:
+        return render()
+    directory = Path(folder)
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / f"{digest}.pickle"
+    with open(directory / f"{digest}.lock", "w") as lock:
+        _lock(lock)
+        if path.exists():
+            with open(path, "rb") as f:
+                return pickle.load(f)
+        states = render()
+        partial = path.with_suffix(f".{os.getpid()}.tmp")
+        with open(partial, "wb") as f:
+            pickle.dump(states, f, protocol=4)
+        os.replace(partial, path)
+        return states
+
+
+def _lock(file) -> None:
+    """An exclusive lock on ``file`` until it is closed (none where fcntl is missing)."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows: no lock, at worst both render
+        return
+    fcntl.flock(file.fileno(), fcntl.LOCK_EX)
+
+
+def _control(g: Grid):
+    import ipywidgets as widgets
+
+    options = list(zip(g.labels, range(len(g)), strict=True))
+    layout = widgets.Layout(width="100%", max_width=style.WIDGET_WIDTH)
+    common = {
+        "options": options,
+        "index": g.start,
+        "description": g.description,
+        "style": {"description_width": "initial"},
+        "layout": layout,
+    }
+    if g.kind == "dropdown":
+        return widgets.Dropdown(**common)
+    return widgets.SelectionSlider(continuous_update=True, **common)
+
+
+def _follow(target, trait: str = "selected_index"):
+    def update(change) -> None:
+        setattr(target, trait, change["new"])
+
+    return update

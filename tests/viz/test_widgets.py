@@ -1,4 +1,8 @@
-"""The one explorer helper: each control's value reaches the figure and the text."""
+"""The one explorer helper: grids with their marks, one rendered state per combination,
+the stacks following the controls (in Python and through the page's links), the cache."""
+
+import io
+import itertools
 
 import matplotlib
 
@@ -7,61 +11,209 @@ matplotlib.use("Agg")
 import ipywidgets as widgets  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from PIL import Image  # noqa: E402
 
-from dragon_lib.viz.widgets import explorer, float_slider, play_for, time_slider  # noqa: E402
+from dragon_lib.viz import style  # noqa: E402
+from dragon_lib.viz import widgets as vw
+from dragon_lib.viz.widgets import choice, explorer, grid, render_png  # noqa: E402
+
+# --- grids ----------------------------------------------------------------------------------
+
+
+def test_grid_is_regular_with_its_marks_inserted():
+    g = grid("p (m)", 0.40, 0.50, 0.02, start=0.44, marks={"p*": 0.450337}, fmt=".3f", unit="m")
+    np.testing.assert_array_equal(g.values, [0.40, 0.42, 0.44, 0.450337, 0.46, 0.48, 0.50])
+    assert g.labels[3] == "0.450 = p*" and g.labels[0] == "0.400"
+    assert g.values[g.start] == 0.44 and g.index(0.449) == 3
+    assert g.note == "p (m) every 0.02 m and at p*"
+    assert g.kind == "slider" and len(g) == 7
+
+
+def test_a_mark_replaces_the_regular_value_it_falls_on():
+    g = grid("t (s)", -2.0, 1.0, 0.5, marks={"t*": 1e-9}, start=0.0)
+    assert len(g) == 7 and g.values[4] == 1e-9 and g.labels[4].endswith("= t*")
+    assert g.start == 4
+
+
+def test_grid_keeps_its_last_value_against_round_off():
+    g = grid("x", 0.0, 0.3, 0.1)
+    assert len(g) == 4 and g.values[-1] == pytest.approx(0.3, abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"step": 0.0}, r"^step = 0.0 is invalid"),
+        ({"high": -1.0}, r"^high = -1.0 is invalid"),
+        ({"marks": {"p*": 2.0}}, r"^marks\['p\*'\] = 2.0 is invalid"),
+        ({"start": 5.0}, r"^start = 5.0 is invalid"),
+    ],
+)
+def test_grid_rejects_bad_input(kwargs, message):
+    args = {"low": 0.0, "high": 1.0, "step": 0.25} | kwargs
+    with pytest.raises(ValueError, match=message):
+        grid("x", **args)
+
+
+def test_choice_is_a_dropdown_of_named_values():
+    g = choice("reading", [("inward", "in"), ("as printed", "out")], start="out")
+    assert g.values == ("in", "out") and g.labels == ("inward", "as printed")
+    assert g.start == 1 and g.kind == "dropdown" and g.index("in") == 0
+    with pytest.raises(ValueError, match="^start = 'x' is invalid"):
+        choice("reading", [("inward", "in")], start="x")
+    with pytest.raises(ValueError, match="^options must name at least one"):
+        choice("reading", [])
+
+
+# --- rendering ------------------------------------------------------------------------------
+
+
+def _figure(a, b="x"):
+    fig, ax = plt.subplots(figsize=(2.0, 1.5))
+    ax.set_title(f"{a} {b}", fontsize=style.SMALL_PT)
+    return fig
+
+
+def test_render_png_is_a_deterministic_palette_image_at_the_widget_dpi():
+    fig = _figure(1)
+    png = render_png(fig)
+    assert png == render_png(fig)
+    image = Image.open(io.BytesIO(png))
+    assert image.mode == "P" and image.size == (round(2.0 * 104), round(1.5 * 104))
+    assert style.WIDGET_DPI == 104 and style.SMALL_PT * style.WIDGET_DPI / 72 >= 12
+    assert style.WIDGET_IN * style.WIDGET_DPI <= 684  # a widget's width at 1280 px
+    plt.close(fig)
+
+
+# --- the explorer ---------------------------------------------------------------------------
 
 
 def _recording():
-    calls = {"figure": [], "text": []}
+    calls = []
 
     def figure(**values):
-        calls["figure"].append(values)
-        fig, ax = plt.subplots()
-        ax.set_title(repr(values))
-        return fig
+        calls.append(values)
+        return _figure(**values)
 
     def text(**values):
-        calls["text"].append(values)
-        return f"a = {values['a']:g}"
+        return f"a = {values['a']:g}, b = {values['b']}"
 
     return calls, figure, text
 
 
-def test_every_control_reaches_the_figure_and_the_text():
+def test_every_combination_is_rendered_once_and_closed():
     calls, figure, text = _recording()
-    a = float_slider("a", 0.5, 0.0, 1.0, 0.25)
-    b = widgets.Dropdown(options=["x", "y"], value="x")
+    a = grid("a", 0.0, 1.0, 0.5, start=0.5)
+    b = choice("b", [("ex", "x"), ("why", "y")])
     view = explorer(figure, {"a": a, "b": b}, text=text)
-    assert list(view.kwargs_widgets) == [a, b]
-    assert calls["figure"] == [{"a": 0.5, "b": "x"}] == calls["text"]  # the first view
-    a.value = 0.75
-    b.value = "y"
-    assert calls["figure"][-2:] == [{"a": 0.75, "b": "x"}, {"a": 0.75, "b": "y"}]
-    assert calls["text"] == calls["figure"]
-    assert plt.get_fignums() == []  # each figure shown once, then closed
+    expected = [{"a": va, "b": vb} for va, vb in itertools.product(a.values, b.values)]
+    assert calls == expected and view.n_states == 6
+    assert plt.get_fignums() == []
+    assert view.kwargs == {"a": 0.5, "b": "x"}
+    png, words = view.shown()
+    assert words == "a = 0.5, b = x" and png == render_png(_figure(0.5, "x"))
+    assert view.state(a=1.0, b="y")[1] == "a = 1, b = y"
+    plt.close("all")
 
 
-def test_float_slider_spans_its_grid_and_redraws_on_release():
-    s = float_slider("pitch (m)", 0.45, 0.3, 0.6, 0.005, readout_format=".3f")
-    assert (s.min, s.max, s.step, s.value) == (0.3, 0.6, 0.005, 0.45)
-    assert s.readout_format == ".3f" and s.continuous_update is False
+def test_the_stacks_follow_the_controls_and_the_page_links_them():
+    _, figure, text = _recording()
+    a = grid("a", 0.0, 1.0, 0.5)
+    b = choice("b", [("ex", "x"), ("why", "y")])
+    view = explorer(figure, {"a": a, "b": b}, text=text, play="a")
+    slider, menu = view.kwargs_widgets
+    assert isinstance(slider, widgets.SelectionSlider) and isinstance(menu, widgets.Dropdown)
+    assert [label for label, _ in slider.options] == ["0.00", "0.50", "1.00"]
+    slider.index, menu.index = 2, 1
+    assert view.kwargs == {"a": 1.0, "b": "y"} and view.shown() == view.state(a=1.0, b="y")
+    view.play.value = 1  # the Play drives the slider
+    assert slider.index == 1 and view.shown()[1] == "a = 0.5, b = y"
+    # in the page, the links do what the observers do here: one per stack, one for Play
+    pairs = {(link.source[0], link.source[1], link.target[1]) for link in view.links}
+    outer, inner = view._stacks
+    assert len(outer) == 1 and len(inner) == 3 and len(view.links) == 1 + 3 + 1
+    assert all((slider, "index", "selected_index") in pairs for _ in outer)
+    assert (view.play, "value", "index") in pairs and (menu, "index", "selected_index") in pairs
+    links_to = {id(link.target[0]) for link in view.links}
+    assert {id(s) for s in outer + inner} <= links_to
+    assert (view.play.min, view.play.max) == (0, 2)
+    caption = view.widget.children[-1].value
+    assert "6 states computed when the page was built: a every 0.5." in caption
+    assert "dragon-explorer" in view.widget._dom_classes
+    plt.close("all")
 
 
-def test_time_slider_plays_whole_seconds_and_slides_other_times():
-    slider, play = time_slider(np.arange(0.0, 301.0, 5.0), "t (s)")
-    assert isinstance(slider, widgets.IntSlider) and isinstance(play, widgets.Play)
-    assert (slider.min, slider.max, slider.step) == (0, 300, 5)
-    assert (play.min, play.max, play.step) == (0, 300, 5)
-    slider, play = time_slider(np.array([0.0, 0.4, 0.8, 1.2]), "t (s)")
-    assert isinstance(slider, widgets.FloatSlider) and play is None
-    assert slider.step == 0.4 and slider.max == 1.2
+def test_explorer_rejects_bad_input():
+    _, figure, _ = _recording()
+    a = grid("a", 0.0, 1.0, 0.5)
+    b = choice("b", [("ex", "x")])
+    with pytest.raises(ValueError, match=r"^play = 'b' is invalid; valid: one of \('a',\)"):
+        explorer(figure, {"a": a, "b": b}, play="b")
+    with pytest.raises(ValueError, match="^grids must name at least one control"):
+        explorer(figure, {})
+    big = grid("c", 0.0, 1.0, 0.001)
+    with pytest.raises(ValueError, match=r"^grids make 1001 states \(1001\); .* at most 400"):
+        explorer(figure, {"a": big})
+    assert vw.MAX_STATES == 400
 
 
-def test_a_play_button_sits_beside_the_first_control():
-    calls, figure, _ = _recording()
-    slider = widgets.IntSlider(value=0, min=0, max=10, step=2)
-    play = play_for(slider)
-    view = explorer(figure, {"a": slider}, play=play)
-    row = view.children[0]
-    assert isinstance(row, widgets.HBox) and list(row.children) == [play, slider]
-    assert (play.min, play.max, play.step) == (0, 10, 2)
+def test_the_cache_renders_once_and_a_new_key_renders_again(tmp_path, monkeypatch):
+    monkeypatch.setenv(vw.CACHE_ENV, str(tmp_path))
+    calls, figure, text = _recording()
+    grids = {"a": grid("a", 0.0, 1.0, 0.5), "b": choice("b", [("ex", "x")])}
+    first = explorer(figure, grids, text=text, key=("k", 1))
+    assert len(calls) == 3 and len(list(tmp_path.glob("*.pickle"))) == 1
+    again = explorer(figure, grids, text=text, key=("k", 1))
+    assert len(calls) == 3 and again._states == first._states  # from the cache
+    explorer(figure, grids, text=text, key=("k", 2))
+    assert len(calls) == 6 and len(list(tmp_path.glob("*.pickle"))) == 2
+    explorer(figure, grids, text=text)  # no key: never cached
+    assert len(calls) == 9
+    monkeypatch.delenv(vw.CACHE_ENV)
+    explorer(figure, grids, text=text, key=("k", 1))  # no folder: rendered
+    assert len(calls) == 12
+    plt.close("all")
+
+
+def test_the_cache_key_covers_the_library_source(tmp_path, monkeypatch):
+    monkeypatch.setenv(vw.CACHE_ENV, str(tmp_path))
+    grids = {"a": grid("a", 0.0, 1.0, 0.5)}
+    before = vw._digest(("n", 1, grids, 104, True))
+    monkeypatch.setattr(vw, "_source_digest", lambda: "another source")
+    assert vw._digest(("n", 1, grids, 104, True)) != before
+    assert vw._digest((lambda: 0,)) is None  # not picklable: not cached
+
+
+# --- the explorers' figures fit the column, their text >= 12 px ------------------------------
+
+
+def _widget_figures():
+    import dragon_lib
+    from dragon_lib import viz
+
+    stop = dragon_lib.collision_stop()
+    m = dragon_lib.coil_in([0.0, 100.0])
+    turn = dragon_lib.u_turn([14.0], head_speed=1.0)
+    model = viz.limit_cycle.LimitCycle(reading="inward")
+    yield "coil-in", viz.dragon.plot_dragon(m, 1)
+    yield "contact", viz.stopping.plot_contact(stop.motion, -1, pair=stop.benches)
+    yield "pitch", viz.pitch.plot_pitch_state(0.45, 4.6, stacked=True)
+    yield "u-turn", viz.uturn.plot_u_turn_moment(2.0, 4.5, 10.0)
+    yield "speed", viz.head_speed.plot_speed_state(turn, 0, limit_m_s=2.0, stacked=True)
+    yield "limit-cycle", viz.limit_cycle.plot_trajectories(model, [0.05], width_in=style.WIDGET_IN)
+
+
+def test_every_explorer_figure_fits_the_column_with_readable_text():
+    """The figures the six explorers render (the same functions they call): at most
+    ``style.WIDGET_IN`` wide, so shown at their own size in a 1280 px window, and no text
+    smaller than ``style.SMALL_PT`` (12.3 px at ``style.WIDGET_DPI``)."""
+    from matplotlib.text import Text
+
+    for name, fig in _widget_figures():
+        width_in = fig.get_size_inches()[0]
+        assert width_in <= style.WIDGET_IN, f"{name}: {width_in} in wide"
+        fig.canvas.draw()
+        sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_text() and t.get_visible()]
+        assert min(sizes) >= style.SMALL_PT, f"{name}: text of {min(sizes)} pt"
+        plt.close(fig)
