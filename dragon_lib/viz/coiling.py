@@ -38,10 +38,10 @@ from .dragon import (
     draw_path,
     plot_dragon,
 )
-from .widgets import explorer, time_slider
+from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
-    import ipywidgets
+    pass
 
 __all__ = [
     "animate_coil_in",
@@ -266,9 +266,9 @@ def animate_coil_in(
 
 
 def coil_in_explorer(
-    motion: Motion | None = None, *, pitch: float = PITCH_M
-) -> ipywidgets.interactive:
-    """A time slider (with a play button) that redraws the dragon coiling in.
+    motion: Motion | None = None, *, pitch: float = PITCH_M, step_s: float = 10.0
+) -> Explorer:
+    """A time slider (with a play button) over the dragon coiling in, live in any page.
 
     Parameters
     ----------
@@ -277,33 +277,35 @@ def coil_in_explorer(
         second from 0 s to 300 s (the contest's question 1).
     pitch : float
         Spiral pitch, m, used only when ``motion`` is omitted.
+    step_s : float
+        The slider's grid, s: from the motion's first moment to its last every
+        ``step_s`` (each shows the nearest moment of ``motion``).
 
     Returns
     -------
-    ipywidgets.interactive
-        Built with :func:`dragon_lib.viz.widgets.explorer`: a play button linked to a
-        time slider (s; whole seconds 0..300 by default), then
-        :func:`dragon_lib.viz.dragon.plot_dragon` at the nearest moment of ``motion`` and
-        :func:`dragon_lib.coiling.key_handle_table` of the seven key handles. The slider
-        is ``.kwargs_widgets[0]``; the redraw runs once at construction.
+    Explorer
+        Built with :func:`dragon_lib.viz.widgets.explorer`: a play button and a time
+        slider ``t`` (``.kwargs_widgets[0]``), then :func:`dragon_lib.viz.dragon.plot_dragon`
+        at that moment and :func:`dragon_lib.coiling.key_handle_table` of the seven key
+        handles, for every state pre-rendered (31 by default, about 6 s).
 
     Notes
     -----
-    A static page (the built book) shows the widget without a kernel, so the chapter
-    shows the figure and the animation first. Used in chapter "Coiling in"
-    (``book/04_coiling_in.md``).
+    Used in chapter "Coiling in" (``book/04_coiling_in.md``) and "For the classroom".
     """
     if motion is None:
         motion = coil_in(np.asarray(Q1_TIMES_S), pitch)
     t_s = np.asarray(motion.t, dtype=float)
-    slider, play = time_slider(t_s, "t (s)")
+    times = grid("t (s)", t_s.min(), t_s.max(), step_s, fmt="g", unit="s", name="t")
 
     def nearest(t: float) -> int:
         return int(np.argmin(np.abs(t_s - t)))
 
     return explorer(
         lambda t: plot_dragon(motion, nearest(t)),
-        {"t": slider},
+        {"t": times},
         text=lambda t: key_handle_table(motion, nearest(t)),
-        play=play,
+        play="t",
+        name="coil-in",
+        key=motion,
     )

@@ -39,7 +39,6 @@ from ..head_speed import (
     bench_factors,
     factor_products,
     fastest_handles,
-    fastest_moment,
     head_arc_m,
     junction_arcs_m,
     junction_factors,
@@ -48,17 +47,17 @@ from ..head_speed import (
     ratio_motion,
     speed_ratios,
     straddling_benches,
-    u_turn_window,
 )
 from ..paths import UTurnPath
-from ..validation import check_integer, check_number, check_positive
+from ..uturn import u_turn
+from ..validation import check_integer, check_positive
 from . import style
 from .coiling import plot_speed_profile
 from .dragon import plot_dragon
-from .widgets import explorer, float_slider
+from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
-    import ipywidgets
+    pass
 
 __all__ = [
     "draw_arc_2_diameter",
@@ -443,6 +442,7 @@ def plot_speed_state(
     limit_m_s: float | None = None,
     window_m: float = 6.5,
     arrows_bench: int | None = None,
+    stacked: bool = False,
 ) -> Figure:
     """The dragon in the S-curve at one moment, and every handle's speed along its body.
 
@@ -458,6 +458,8 @@ def plot_speed_state(
         Half the side of the left panel's square window round the centre, m.
     arrows_bench : int, optional
         Draw the path's tangents at this bench's handles, with their angles to it.
+    stacked : bool
+        One panel above the other, ``style.WIDGET_IN`` wide (the widget's figure).
 
     Returns
     -------
@@ -468,9 +470,14 @@ def plot_speed_state(
         :func:`draw_handle_speeds` (``Line2D`` with gid ``"speed"``, the straddling
         benches as bands, the fastest handles circled).
     """
-    fig, (ax, bx) = plt.subplots(
-        1, 2, figsize=(14, 6.6), width_ratios=(1, 1.15), layout="constrained"
-    )
+    if stacked:
+        fig, (ax, bx) = plt.subplots(
+            2, 1, figsize=(style.WIDGET_IN, 9.2), height_ratios=(1.6, 1), layout="constrained"
+        )
+    else:
+        fig, (ax, bx) = plt.subplots(
+            1, 2, figsize=(14, 6.6), width_ratios=(1, 1.15), layout="constrained"
+        )
     draw_dragon_in_s_curve(ax, motion, index, window_m=window_m, arrows_bench=arrows_bench)
     dots = next(c for c in ax.collections if c.get_gid() == "handle speeds")
     fig.colorbar(dots, ax=ax, label="handle speed (m/s)", shrink=0.8)
@@ -791,78 +798,84 @@ def plot_speed_vs_ratio(
 
 
 def speed_explorer(
-    motion: Motion | None = None,
+    answer: HeadSpeed | None = None,
     *,
     head_speed: float | None = None,
     limit_m_s: float = MAX_HANDLE_SPEED_M_S,
-    step_m: float = 0.25,
-    speed_range: tuple[float, float] = (0.5, 2.0),
-) -> ipywidgets.interactive:
-    """Sliders for the head's position and speed that redraw :func:`plot_speed_state`.
+    arc_grid: tuple[float, float, float] = (-10.0, 30.0, 2.5),
+    speed_grid: tuple[float, float, float] = (1.0, 2.0, 0.5),
+) -> Explorer:
+    """Sliders for the head's position and speed over :func:`plot_speed_state`.
 
     Parameters
     ----------
-    motion : Motion, optional
-        The moments to explore; default: :func:`dragon_lib.head_speed.u_turn_window`
-        every ``step_m`` of the head's path from -100 m until the tail's rear handle
-        leaves the S-curve, at ``head_speed``.
+    answer : HeadSpeed, optional
+        Question 5's answer (default: :func:`dragon_lib.max_head_speed` for ``limit_m_s``,
+        about 1.5 s); its head position at the peak and its speed v* are grid values.
     head_speed : float, optional
-        Used only when ``motion`` is omitted, m/s; default: the largest head speed
-        (:func:`dragon_lib.max_head_speed`), so the fastest handle touches the limit.
+        The speed slider's first value, m/s; default v*.
     limit_m_s : float
         The limit drawn, m/s.
-    step_m : float
-        The slider's step, m.
-    speed_range : (float, float)
-        The head-speed slider's range, m/s.
+    arc_grid, speed_grid : (float, float, float)
+        The head position's grid (m along the path from the S-curve's start) and the head
+        speed's grid (m/s), each as (first, last, step). 72 states by default.
 
     Returns
     -------
-    ipywidgets.interactive
-        Built with :func:`dragon_lib.viz.widgets.explorer`: a FloatSlider "head s (m)"
-        (``.kwargs_widgets[0]``) over the head's positions, starting at the fastest
-        moment, and one "head speed (m/s)" (``.kwargs_widgets[1]``, starting at the
-        motion's head speed), then :func:`plot_speed_state` at the nearest moment and one
-        line naming the fastest handle and whether it is within the limit. The positions
-        depend on the head's place only and every speed is proportional to the head's, so
-        a different head speed rescales the motion exactly
-        (:func:`dragon_lib.head_speed.at_head_speed`, no new computation). The redraw
-        runs once at construction.
+    Explorer
+        Built with :func:`dragon_lib.viz.widgets.explorer`: a slider "head s (m)"
+        (``.kwargs_widgets[0]``, starting at the peak) and one "head speed (m/s)"
+        (``.kwargs_widgets[1]``), then :func:`plot_speed_state` (stacked) and one line
+        naming the fastest handle and whether it is within the limit. The positions are
+        computed once at head speed 1 m/s (:func:`dragon_lib.u_turn`); every speed is
+        proportional to the head's, so another head speed rescales them exactly
+        (:func:`dragon_lib.head_speed.at_head_speed`).
     """
     limit_m_s = check_positive("limit_m_s", limit_m_s, "m/s")
-    lo = check_positive("speed_range[0]", speed_range[0], "m/s")
-    hi = check_number("speed_range[1]", speed_range[1], "m/s", low=lo, low_open=True)
-    if motion is None:
-        if head_speed is None:
-            head_speed = max_head_speed(limit_m_s).speed_m_s
-        motion = u_turn_window(head_speed, step_m=step_m)
-    s = head_arc_m(motion)
-    v0 = float(motion.speed[0, 0])  # the head's speed in ``motion``
-    step = float(np.median(np.diff(s))) if s.size > 1 else 1.0
-    controls = {
-        "head_s": float_slider("head s (m)", s[fastest_moment(motion)], s[0], s[-1], step),
-        "head_speed": float_slider(
-            "head speed (m/s)", min(max(v0, lo), hi), lo, hi, 0.001, readout_format=".3f"
-        ),
-    }
-
-    def nearest(head_s: float) -> int:
-        return int(np.argmin(np.abs(s - head_s)))
+    if answer is None:
+        answer = max_head_speed(limit_m_s)
+    v_star, s_star = answer.speed_m_s, answer.head_arc_m
+    lo, hi, _ = speed_grid
+    arcs = grid(
+        "head s (m)",
+        *arc_grid,
+        start=float(np.clip(s_star, arc_grid[0], arc_grid[1])),
+        marks={"fastest": s_star} if arc_grid[0] <= s_star <= arc_grid[1] else None,
+        fmt=".2f",
+        unit="m",
+        name="the head's place s",
+    )
+    speeds = grid(
+        "head speed (m/s)",
+        *speed_grid,
+        start=float(np.clip(v_star if head_speed is None else head_speed, lo, hi)),
+        marks={"v*": v_star} if lo <= v_star <= hi else None,
+        fmt=".4f",
+        unit="m/s",
+        name="the head's speed",
+    )
+    s = np.asarray(arcs.values, dtype=float)
+    motion = u_turn(s, head_speed=1.0)  # at 1 m/s the moment t is the head's place s
+    names = motion.dragon.handle_names()
 
     def figure(head_s: float, head_speed: float) -> Figure:
         moment = at_head_speed(motion, head_speed)
-        return plot_speed_state(moment, nearest(head_s), limit_m_s=limit_m_s)
+        return plot_speed_state(moment, arcs.index(head_s), limit_m_s=limit_m_s, stacked=True)
 
     def text(head_s: float, head_speed: float) -> str:
-        k = nearest(head_s)
+        k = arcs.index(head_s)
         moment = at_head_speed(motion, head_speed)
         fastest = int(np.argmax(moment.speed[k]))
         top = float(moment.speed[k, fastest])
-        verdict = "within" if top <= limit_m_s else "OVER"
+        if abs(top - limit_m_s) <= 1e-9 * limit_m_s:  # v*: the limit is reached, to round-off
+            verdict = "at"
+        else:
+            verdict = "within" if top < limit_m_s else "OVER"
         return (
-            f"head at s = {s[k]:.2f} m, t = {moment.t[k]:.3f} s, head speed {head_speed:.3f} m/s: "
-            f"fastest handle {motion.dragon.handle_names()[fastest]} at {top:.6f} m/s "
+            f"head at s = {s[k]:.2f} m, t = {moment.t[k]:.3f} s, head speed {head_speed:.4f} m/s:\n"
+            f"fastest handle {names[fastest]} at {top:.6f} m/s "
             f"({verdict} the {limit_m_s:g} m/s limit)"
         )
 
-    return explorer(figure, controls, text=text)
+    grids = {"head_s": arcs, "head_speed": speeds}
+    return explorer(figure, grids, text=text, name="speed", key=(motion, limit_m_s))

@@ -38,7 +38,6 @@ from matplotlib.patches import Circle
 
 from ..contest import TURN_RADIUS_M
 from ..limit_cycle import (
-    ALPHA_CHECKED_MAX,
     PAPER_MIN_PITCH_CM,
     Bisection,
     FinalRadiusCurve,
@@ -48,10 +47,10 @@ from ..limit_cycle import (
     trajectory_end,
 )
 from . import style
-from .widgets import explorer, float_slider
+from .widgets import Explorer, choice, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
-    import ipywidgets
+    pass
 
 __all__ = [
     "draw_bisection_bracket",
@@ -180,6 +179,7 @@ def plot_trajectories(
     bs: Sequence[float],
     *,
     n: int = 2001,
+    width_in: float = 11.0,
 ) -> Figure:
     """The model's spiral :math:`r(\\theta)` for several ``b``: against the angle and in the plane.
 
@@ -191,6 +191,8 @@ def plot_trajectories(
         Pitch coefficients ``b``, m/rad: one line per value in every row.
     n : int
         Angles per trajectory (``LimitCycle.trajectory``).
+    width_in : float
+        The figure's width, inches (the height is 4.3 inches a model, scaled with it).
 
     Returns
     -------
@@ -206,7 +208,7 @@ def plot_trajectories(
     fig, axes = plt.subplots(
         len(models),
         2,
-        figsize=style.figsize(4.3 * len(models), 11.0),
+        figsize=style.figsize(4.3 * len(models) * min(1.0, width_in / 9.0), width_in),
         width_ratios=(1.55, 1.0),
         layout="constrained",
         squeeze=False,
@@ -604,63 +606,60 @@ def trajectory_text(model: LimitCycle, b: float) -> str:
     return text
 
 
-def trajectory_explorer(model: LimitCycle | None = None, b: float = 0.05) -> ipywidgets.interactive:
-    """Sliders for ``b``, ``lambda``, ``alpha``, ``r0`` and the angle range, redrawing the spiral.
+def trajectory_explorer(
+    model: LimitCycle | None = None,
+    b: float = 0.05,
+    *,
+    b_grid: tuple[float, float, float] = (0.01, 0.15, 0.02),
+    lam_grid: tuple[float, float, float] = (0.0, 0.1, 0.05),
+    marks: dict[str, float] | None = None,
+) -> Explorer:
+    """Sliders for ``b`` and ``lambda`` and a menu for the reading, over the model's spiral.
 
     Parameters
     ----------
     model : LimitCycle, optional
-        The starting values of the sliders and the reading (a dropdown switches it);
-        default ``LimitCycle(reading="inward")``.
+        The model: its ``alpha``, ``r0`` and ``theta_max`` are kept, its ``lam`` and
+        reading are where the controls start; default ``LimitCycle(reading="inward")``.
     b : float
-        The starting ``b``, m/rad.
+        The first ``b``, m/rad (the nearest grid value).
+    b_grid, lam_grid : (float, float, float)
+        The grids of ``b`` and ``lambda`` (m/rad) as (first, last, step).
+    marks : dict of str to float, optional
+        Values of ``b`` to add to its grid by name (the chapter adds the corrected
+        bisection's ``b``).
 
     Returns
     -------
-    ipywidgets.interactive
-        From :func:`dragon_lib.viz.widgets.explorer`. Its ``kwargs_widgets`` are
-        FloatSliders ``b`` (m/rad), ``λ`` (m/rad), ``α`` (1/m, up to
-        :data:`dragon_lib.limit_cycle.ALPHA_CHECKED_MAX`), ``r0`` (m) and ``turns``
-        (``theta_max / 2 pi``), and a Dropdown ``reading``; each change redraws
-        :func:`plot_trajectories` for that model and ``b`` and prints
-        :func:`trajectory_text`. The redraw runs once at construction.
+    Explorer
+        From :func:`dragon_lib.viz.widgets.explorer`. Its ``kwargs_widgets`` are sliders
+        ``b`` and ``λ`` and a menu ``reading``; each state is :func:`plot_trajectories`
+        for that model and ``b`` (column width) and :func:`trajectory_text`. 48 states by
+        default (54 with one mark).
 
     Notes
     -----
     Used in chapter "The paper's limit cycle" (``book/07_limit_cycle.md``), after the
-    static figure of the same function, and in chapter "For the classroom".
+    static figure of the same function, and in chapter "For the classroom". To explore
+    ``alpha``, ``r0`` or the number of turns, pass a model with other values.
     """
-    import ipywidgets as widgets
-
     model = LimitCycle(reading="inward") if model is None else model
-
-    def slider(description: str, value: float, lo: float, hi: float, step: float, fmt: str):
-        return float_slider(description, np.clip(value, lo, hi), lo, hi, step, readout_format=fmt)
-
-    controls = {
-        "b": slider("b (m/rad)", b, 0.005, 0.15, 0.0005, ".4f"),
-        "lam": slider("λ (m/rad)", model.lam, 0.0, 0.15, 0.0025, ".4f"),
-        "alpha": slider("α (1/m)", model.alpha, 0.25, ALPHA_CHECKED_MAX, 0.05, ".2f"),
-        "r0": slider("r0 (m)", model.r0, 5.0, 15.0, 0.25, ".2f"),
-        "turns": slider(
-            "θ_max / 2π (turns)", model.theta_max / (2 * math.pi), 2.0, 40.0, 0.5, ".1f"
-        ),
-        "reading": widgets.Dropdown(
-            options=[("inward (sign reversed)", "inward"), ("as printed", "published")],
-            value=model.reading,
-            description="reading",
+    grids = {
+        "b": grid("b (m/rad)", *b_grid, start=b, marks=marks, fmt=".4f", unit="m/rad", name="b"),
+        "lam": grid("λ (m/rad)", *lam_grid, start=model.lam, fmt=".3f", unit="m/rad", name="λ"),
+        "reading": choice(
+            "reading",
+            [("inward (sign reversed)", "inward"), ("as printed", "published")],
+            start=model.reading,
         ),
     }
 
-    def model_of(lam, alpha, r0, turns, reading) -> LimitCycle:
-        return model.with_(
-            lam=lam, alpha=alpha, r0=r0, theta_max=2 * math.pi * turns, reading=reading
+    def figure(b: float, lam: float, reading: str) -> Figure:
+        return plot_trajectories(
+            model.with_(lam=lam, reading=reading), [b], width_in=style.WIDGET_IN
         )
 
-    def figure(b, **values) -> Figure:
-        return plot_trajectories(model_of(**values), [b])
+    def text(b: float, lam: float, reading: str) -> str:
+        return trajectory_text(model.with_(lam=lam, reading=reading), b)
 
-    def text(b, **values) -> str:
-        return trajectory_text(model_of(**values), b)
-
-    return explorer(figure, controls, text=text)
+    return explorer(figure, grids, text=text, name="limit-cycle", key=model)

@@ -44,16 +44,17 @@ from ..pitch import (
     closest_pair,
     critical_passage,
     envelope_from_outside,
+    min_pitch,
     motion_at_radius,
 )
 from . import style
 from .animation import CoilInAnimation, closed_animation
 from .dragon import plot_dragon
 from .stopping import plot_contact
-from .widgets import explorer, float_slider
+from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
-    import ipywidgets
+    pass
 
 __all__ = [
     "animate_critical_passage",
@@ -580,6 +581,7 @@ def plot_pitch_state(
     dragon: Dragon = CONTEST_DRAGON,
     start_turn: float = START_TURN,
     extent_m: float = 6.5,
+    stacked: bool = False,
 ) -> Figure:
     """One pitch at one moment: the clearance curve, the inner turns, the closest pair.
 
@@ -598,6 +600,9 @@ def plot_pitch_state(
         The dragon, and the turn the head starts on.
     extent_m : float
         Half the side of the middle panel's window, m.
+    stacked : bool
+        Lay the panels out for a narrow column (``style.WIDGET_IN`` wide, the widget's
+        figure): the curve across the top, the other two below it.
 
     Returns
     -------
@@ -617,9 +622,18 @@ def plot_pitch_state(
         curve = clearance_curve(pitch, turn_radius, turn_radius + 1.5, n=150, dragon=dragon)
     value, pair = closest_pair(pitch, head_radius_m, dragon=dragon)
     motion = motion_at_radius(pitch, head_radius_m, dragon=dragon, start_turn=start_turn)
-    fig, axes = plt.subplots(
-        1, 3, figsize=(15, 5.4), width_ratios=(1.1, 1, 1), layout="constrained"
-    )
+    if stacked:
+        fig, grid_axes = plt.subplot_mosaic(
+            [["curve", "curve"], ["turns", "pair"]],
+            figsize=(style.WIDGET_IN, 7.0),
+            height_ratios=(1, 1.3),
+            layout="constrained",
+        )
+        axes = [grid_axes["curve"], grid_axes["turns"], grid_axes["pair"]]
+    else:
+        fig, axes = plt.subplots(
+            1, 3, figsize=(15, 5.4), width_ratios=(1.1, 1, 1), layout="constrained"
+        )
     draw_state_curve(axes[0], curve, head_radius_m, value, pitch=pitch, turn_radius_m=turn_radius)
     draw_inner_turns(axes[1], motion, 0, pair, turn_radius_m=turn_radius, extent_m=extent_m)
     axes[1].set_title(f"Head {head_radius_m:.4f} m from the centre", fontsize=style.TEXT_PT)
@@ -628,66 +642,100 @@ def plot_pitch_state(
     else:
         axes[2].set_axis_off()
         axes[2].set_title("no two benches within 30 cm", fontsize=style.TEXT_PT)
+    if stacked:
+        _to_column(fig, axes)
     return fig
+
+
+def _to_column(fig: Figure, axes: Sequence[Axes]) -> None:
+    """The bottom panels' long title and the contact legend, for a narrow figure: the
+    title on two lines, the legend under the whole figure."""
+    zoom = axes[2]
+    when, _, rest = zoom.get_title().partition(": ")
+    who, _, note = rest.rpartition(", ")
+    lines = [when, who, note] if who else [when, rest]
+    zoom.set_title("\n".join(line for line in lines if line), fontsize=style.TEXT_PT)
+    legend = zoom.get_legend()
+    if legend is not None:
+        handles, labels = legend.legend_handles, [t.get_text() for t in legend.texts]
+        legend.remove()
+        fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=style.SMALL_PT)
 
 
 def pitch_explorer(
     *,
     turn_radius: float = TURN_RADIUS_M,
     pitch_range: tuple[float, float] = (0.40, 0.55),
-    pitch_step: float = 0.005,
+    pitch_step: float = 0.02,
     pitch: float = 0.45,
     radius_span_m: float = 1.5,
-    radius_step_m: float = 0.005,
+    radius_step_m: float = 0.5,
+    critical: MinPitch | None = None,
     dragon: Dragon = CONTEST_DRAGON,
     start_turn: float = START_TURN,
-) -> ipywidgets.interactive:
-    """Two sliders, the pitch and the head's radius, that redraw :func:`plot_pitch_state`.
+) -> Explorer:
+    """Two sliders, the pitch and the head's radius, over :func:`plot_pitch_state`.
 
     Parameters
     ----------
     turn_radius : float
         Radius of the U-turn disc, m; the radius slider starts there.
     pitch_range, pitch_step : (float, float), float
-        The pitch slider's range and step, m.
+        The pitch slider's range and grid step, m; the smallest pitch p* is added.
     pitch : float
-        The pitch slider's first value, m.
+        The pitch slider's first value, m (the nearest grid value).
     radius_span_m, radius_step_m : float
-        The radius slider covers ``[turn_radius, turn_radius + radius_span_m]`` in steps
-        of ``radius_step_m``, m.
+        The radius slider covers ``[turn_radius, turn_radius + radius_span_m]`` every
+        ``radius_step_m``, m; the head's radius at the critical contact is added.
+    critical : MinPitch, optional
+        The smallest pitch (default: :func:`dragon_lib.pitch.min_pitch` for
+        ``turn_radius``, about 1 s); its pitch and contact radius are grid values when they
+        fall in the ranges.
     dragon, start_turn
         The dragon, and the turn the head starts on.
 
     Returns
     -------
-    ipywidgets.interactive
+    Explorer
         :func:`dragon_lib.viz.widgets.explorer`; ``.kwargs_widgets``: the pitch slider
-        (``pitch``), then the radius slider (``head_radius``, starting at the boundary).
+        (``pitch``), then the radius slider (``head_radius``, starting at the boundary);
+        each state is :func:`plot_pitch_state` stacked for the column (45 by default).
         Each pitch's clearance curve (:func:`dragon_lib.pitch.clearance_curve`, 150 radii
-        over the radius slider's range) is computed once (about 0.4 s) and kept; the
-        redraw runs once at construction.
+        over the radius slider's range) is computed once and kept.
 
     Notes
     -----
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``), after the static
     figure of the same function, and in chapter "For the classroom".
     """
-    controls = {
-        "pitch": float_slider("pitch (m)", pitch, *pitch_range, pitch_step, readout_format=".4f"),
-        "head_radius": float_slider(
-            "head's distance from the centre (m)",
-            turn_radius,
-            turn_radius,
-            turn_radius + radius_span_m,
-            radius_step_m,
-            readout_format=".3f",
-        ),
-    }
+    if critical is None:
+        critical = min_pitch(turn_radius, dragon=dragon, start_turn=start_turn)
+    outer_m = turn_radius + radius_span_m
+    p_star, r_star = critical.pitch_m, critical.critical.head_radius_m
+    pitches = grid(
+        "pitch (m)",
+        *pitch_range,
+        pitch_step,
+        start=pitch,
+        marks={"p*": p_star} if pitch_range[0] <= p_star <= pitch_range[1] else None,
+        fmt=".4f",
+        unit="m",
+        name="pitch",
+    )
+    radii = grid(
+        "head's distance from the centre (m)",
+        turn_radius,
+        outer_m,
+        radius_step_m,
+        marks={"contact at p*": r_star} if turn_radius <= r_star <= outer_m else None,
+        fmt=".3f",
+        unit="m",
+        name="the head's radius",
+    )
     curves: dict[float, tuple[np.ndarray, np.ndarray]] = {}
 
     def figure(pitch: float, head_radius: float) -> Figure:
         if pitch not in curves:
-            outer_m = turn_radius + radius_span_m
             curves[pitch] = clearance_curve(pitch, turn_radius, outer_m, n=150, dragon=dragon)
         return plot_pitch_state(
             pitch,
@@ -696,9 +744,11 @@ def pitch_explorer(
             curve=curves[pitch],
             dragon=dragon,
             start_turn=start_turn,
+            stacked=True,
         )
 
-    return explorer(figure, controls)
+    key = (turn_radius, outer_m, dragon, start_turn)
+    return explorer(figure, {"pitch": pitches, "head_radius": radii}, name="pitch", key=key)
 
 
 # --- the head passing the critical spot, animated ------------------------------------------

@@ -45,10 +45,10 @@ from ..stopping import (
 )
 from . import style
 from .animation import CoilInAnimation, closed_animation
-from .widgets import explorer, float_slider
+from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
-    import ipywidgets
+    pass
 
 __all__ = [
     "animate_final_approach",
@@ -620,11 +620,11 @@ def contact_explorer(
     *,
     before_s: float = 20.0,
     after_s: float = 1.0,
-    step_s: float = 0.1,
+    step_s: float = 0.5,
     head_speed: float = HEAD_SPEED_M_S,
     start_turn: float = START_TURN,
-) -> ipywidgets.interactive:
-    """A slider over ``[stop.t - before_s, stop.t + after_s]`` that redraws the contact view.
+) -> Explorer:
+    """A slider over ``[stop.t - before_s, stop.t + after_s]`` showing the contact view.
 
     Parameters
     ----------
@@ -633,7 +633,7 @@ def contact_explorer(
     before_s, after_s : float
         How far the slider reaches before and after the contact, s.
     step_s : float
-        Slider step, s; ``t - t* = 0`` is one of its values
+        The slider's grid, s; ``t - t* = 0`` is one of its values
         (:func:`dragon_lib.stopping.contact_offsets`).
     head_speed, start_turn
         As passed to :func:`dragon_lib.stopping.collision_stop` (pitch and dragon are
@@ -641,13 +641,11 @@ def contact_explorer(
 
     Returns
     -------
-    ipywidgets.interactive
-        Built with :func:`dragon_lib.viz.widgets.explorer`: a FloatSlider "t − t* (s)"
-        (``.kwargs_widgets[0]``, starting at 0), then :func:`plot_contact` at that moment
-        (the window following the pair, the contact corner starred at 0) and
-        :func:`dragon_lib.stopping.pair_clearance_text`. The moments are computed once, at
-        construction (:func:`dragon_lib.stopping.motion_near`); the first view is drawn
-        then.
+    Explorer
+        Built with :func:`dragon_lib.viz.widgets.explorer`: a slider "t − t* (s)"
+        (``.kwargs_widgets[0]``, starting at 0, the contact), then :func:`plot_contact`
+        at that moment (the window following the pair, the contact corner starred at 0)
+        and :func:`dragon_lib.stopping.pair_clearance_text`; 43 states by default.
 
     Raises
     ------
@@ -662,7 +660,17 @@ def contact_explorer(
     check_contact(stop)
     offsets = contact_offsets(before_s, after_s, step_s)
     motion = motion_near(stop, stop.t + offsets, head_speed=head_speed, start_turn=start_turn)
-    slider = float_slider("t − t* (s)", 0.0, offsets[0], offsets[-1], step_s, readout_format=".1f")
+    moments = grid(
+        "t − t* (s)",
+        offsets[0],
+        offsets[-1],
+        step_s,
+        start=0.0,
+        marks={"t*": 0.0},
+        fmt=".1f",
+        unit="s",
+        name="t − t*",
+    )
 
     def moment(offset: float) -> int:
         return int(np.argmin(np.abs(offsets - offset)))
@@ -678,4 +686,5 @@ def contact_explorer(
         k = moment(offset)
         return pair_clearance_text(motion.xy[k], stop, float(motion.t[k]))
 
-    return explorer(figure, {"offset": slider}, text=text)
+    key = (stop, offsets, head_speed, start_turn)
+    return explorer(figure, {"offset": moments}, text=text, name="contact", key=key)

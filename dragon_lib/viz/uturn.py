@@ -45,6 +45,7 @@ from ..uturn import (
     ChainJump,
     SampledSeparation,
     UTurnClearance,
+    chain_break_radius,
     chain_breaks,
     chain_jump,
     handle_track,
@@ -55,10 +56,10 @@ from . import style
 from .animation import CoilInAnimation, closed_animation
 from .dragon import plot_dragon
 from .stopping import plot_contact
-from .widgets import explorer, float_slider
+from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
-    import ipywidgets
+    pass
 
 __all__ = [
     "animate_u_turn",
@@ -270,7 +271,7 @@ def plot_construction(
     path : UTurnPath, optional
         The path (default: the contest's, ``UTurnPath()``: pitch 1.7 m, R = 4.5 m, k = 2).
     ax : matplotlib.axes.Axes, optional
-        Axes to draw in; a new 7 x 7.4 inch figure if omitted.
+        Axes to draw in; a new figure ``style.WIDGET_IN`` wide if omitted.
     motion : Motion, optional
         A :func:`dragon_lib.u_turn` result on this path: its benches at ``index`` are
         drawn over the construction (:func:`dragon_lib.viz.dragon.plot_dragon`).
@@ -300,7 +301,7 @@ def plot_construction(
     :func:`plot_u_turn_moment` and :func:`u_turn_explorer`. The panel:
     :func:`draw_construction`.
     """
-    ax = style.axes(ax, (7, 7.4))
+    ax = style.axes(ax, (style.WIDGET_IN, 1.06 * style.WIDGET_IN))
     kw = {"space_radius_m": space_radius_m, "extent_m": extent_m, "labels": labels}
     draw_construction(ax, path, motion=motion, index=index, legend=legend, **kw)
     return ax.figure
@@ -775,7 +776,7 @@ def plot_u_turn_moment(
     space_radius_m, extent_m : float
         As in :func:`plot_construction`, m.
     ax : matplotlib.axes.Axes, optional
-        Axes to draw in; a new 7 x 7.4 inch figure if omitted.
+        Axes to draw in; a new figure ``style.WIDGET_IN`` wide if omitted.
 
     Returns
     -------
@@ -791,7 +792,7 @@ def plot_u_turn_moment(
     Used in chapter "The U-turn" (``book/08_u_turn.md``), statically and behind the
     sliders of :func:`u_turn_explorer`. The panel: :func:`draw_u_turn_moment`.
     """
-    ax = style.axes(ax, (7, 7.4))
+    ax = style.axes(ax, (style.WIDGET_IN, 1.06 * style.WIDGET_IN))
     kw = {"pitch": pitch, "dragon": dragon, "space_radius_m": space_radius_m}
     draw_u_turn_moment(ax, ratio, turn_radius, t_s, extent_m=extent_m, **kw)
     return ax.figure
@@ -921,43 +922,54 @@ def u_turn_explorer(
     ratio: float = RATIO,
     turn_radius: float = TURN_RADIUS_M,
     t_s: float = 10.0,
-    ratio_range: tuple[float, float] = (0.5, 4.0),
-    radius_range: tuple[float, float] = (3.0, 6.0),
-    time_range: tuple[float, float] = (-30.0, 80.0),
+    ratio_grid: tuple[float, float, float] = (1.0, 3.0, 1.0),
+    radius_grid: tuple[float, float, float] = (3.5, 5.5, 1.0),
+    time_grid: tuple[float, float, float] = (-10.0, 40.0, 10.0),
     pitch: float = U_TURN_PITCH_M,
     dragon: Dragon = CONTEST_DRAGON,
-) -> ipywidgets.interactive:
-    """Sliders for the ratio k, the entry radius R and the time, redrawing :func:`plot_u_turn_moment`.
+) -> Explorer:
+    """Sliders for the ratio k, the entry radius R and the time, over :func:`plot_u_turn_moment`.
 
     Parameters
     ----------
     ratio, turn_radius, t_s : float
-        The sliders' first values (k; R in m; t in s).
-    ratio_range, radius_range, time_range : (float, float)
-        The sliders' ranges (steps 0.1, 0.05 m and 0.5 s).
+        The sliders' first values (k; R in m; t in s), each the nearest grid value.
+    ratio_grid, radius_grid, time_grid : (float, float, float)
+        Each slider's grid as (first, last, step); the radius at which the chain breaks
+        for the contest's ratio (:func:`dragon_lib.uturn.chain_break_radius`) is added to
+        the radius grid when it falls inside. 72 states by default (about 18 s).
     pitch, dragon
         As in :func:`dragon_lib.u_turn`.
 
     Returns
     -------
-    ipywidgets.interactive
+    Explorer
         :func:`dragon_lib.viz.widgets.explorer`; ``.kwargs_widgets``: the ratio, radius
-        and time sliders; the redraw runs once at construction (about 0.3 s each).
+        and time sliders.
 
     Notes
     -----
     Used in chapter "The U-turn" (``book/08_u_turn.md``), after the static figure of the
-    same function.
+    same function, and in chapter "For the classroom".
     """
 
     def figure(ratio: float, turn_radius: float, t_s: float) -> Figure:
         return plot_u_turn_moment(ratio, turn_radius, t_s, pitch=pitch, dragon=dragon)
 
-    controls = {
-        "ratio": float_slider("ratio k = r1/r2", ratio, *ratio_range, 0.1, readout_format=".1f"),
-        "turn_radius": float_slider(
-            "entry radius R (m)", turn_radius, *radius_range, 0.05, readout_format=".2f"
+    r_break = chain_break_radius(pitch=pitch, ratio=RATIO, dragon=dragon)
+    lo, hi, _ = radius_grid
+    marks = {f"chain breaks below (k = {RATIO:g})": r_break} if lo <= r_break <= hi else None
+    grids = {
+        "ratio": grid("ratio k = r1/r2", *ratio_grid, start=ratio, fmt=".1f", name="k"),
+        "turn_radius": grid(
+            "entry radius R (m)",
+            *radius_grid,
+            start=turn_radius,
+            marks=marks,
+            fmt=".3f",
+            unit="m",
+            name="R",
         ),
-        "t_s": float_slider("time t (s)", t_s, *time_range, 0.5, readout_format=".1f"),
+        "t_s": grid("time t (s)", *time_grid, start=t_s, fmt="g", unit="s", name="t"),
     }
-    return explorer(figure, controls)
+    return explorer(figure, grids, name="u-turn", key=(pitch, dragon))

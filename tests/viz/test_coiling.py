@@ -104,27 +104,36 @@ def test_animation_frames_move_benches_trail_and_labels(motion):
     assert ax.texts[0].xy == tuple(motion.xy[4, 0]) and ax.get_title() == "Coiling in: t = 240 s"
 
 
-def test_widget_slider_covers_0_to_300_seconds(capsys):
+def test_widget_shows_the_dragon_and_the_key_handles_at_every_grid_moment():
     pytest.importorskip("ipywidgets")
     from dragon_lib.coiling import key_handle_table
     from dragon_lib.viz import coiling
+    from dragon_lib.viz.dragon import plot_dragon
+    from dragon_lib.viz.widgets import render_png
 
-    explorer = coiling.coil_in_explorer()
-    slider = explorer.kwargs_widgets[0]
-    assert (slider.min, slider.max, slider.step) == (0, 300, 1)
-    play = explorer.children[0].children[0]
-    assert (play.min, play.max) == (0, 300)
-    capsys.readouterr()
-    slider.value = 120  # redraws, and prints the key handles at that moment
-    assert key_handle_table(coil_in([0.0, 120.0]), 1) in capsys.readouterr().out
+    explorer = coiling.coil_in_explorer()  # the book's: t every 10 s over 0..300 s
+    assert explorer.grids["t"].values == tuple(float(t) for t in range(0, 301, 10))
+    assert (explorer.play.min, explorer.play.max) == (0, 30)
+    m = coil_in(np.arange(0.0, 11.0))
+    small = coiling.coil_in_explorer(m, step_s=5.0)
+    slider = small.kwargs_widgets[0]
+    slider.index = 2  # t = 10 s
+    png, text = small.shown()
+    assert text == key_handle_table(coil_in([0.0, 10.0]), 1)  # computed again, independently
+    assert png == render_png(plot_dragon(m, 10))
+    assert small.kwargs == {"t": 10.0}
     assert coiling.key_handle_table is key_handle_table  # importable from viz too
+    plt.close("all")
 
 
-def test_widget_on_uneven_times_has_no_play():
+def test_widget_on_uneven_times_shows_the_nearest_moment():
     pytest.importorskip("ipywidgets")
+    from dragon_lib.coiling import key_handle_table
     from dragon_lib.viz.coiling import coil_in_explorer
 
-    explorer = coil_in_explorer(coil_in([0.0, 0.5, 2.0]))
-    slider = explorer.kwargs_widgets[0]
-    assert (slider.min, slider.max) == (0.0, 2.0)
-    assert explorer.children[0] is slider
+    m = coil_in([0.0, 0.5, 2.0])
+    explorer = coil_in_explorer(m, step_s=1.0)  # 0, 1, 2 s: 1 s shows the moment 0.5 s
+    assert explorer.grids["t"].values == (0.0, 1.0, 2.0)
+    explorer.kwargs_widgets[0].index = 1
+    assert explorer.shown()[1] == key_handle_table(m, 1)
+    plt.close("all")

@@ -8,6 +8,7 @@ import pytest
 from PIL import Image
 
 from dragon_lib.cli import main
+from dragon_lib.viz import style  # noqa: E402
 from dragon_lib.viz.export import (
     ANIMATION_NAMES,
     FIGURE_NAMES,
@@ -91,8 +92,9 @@ def test_write_figures_animations_and_svg(tmp_path):
     assert paths == expected
     assert sorted(tmp_path.iterdir()) == sorted(expected)  # no temporary file left
     with Image.open(tmp_path / "q4_construction.png") as image:
-        width, height = image.size  # 7 x 7.4 inches at 60 dpi, cropped to its contents
-        assert abs(width - 420) <= 30 and abs(height - 444) <= 30, image.size
+        width, height = image.size  # the plan view's inches at 60 dpi, cropped to its contents
+        side = 60 * style.WIDGET_IN
+        assert abs(width - side) <= 30 and abs(height - 1.06 * side) <= 30, image.size
     svg = (tmp_path / "q4_construction.svg").read_text()
     assert svg.lstrip().startswith("<?xml") and "<svg" in svg and svg.rstrip().endswith("</svg>")
     for name, duration_ms in (("q1_coil_in", 100), ("q4_u_turn", 150)):

@@ -20,7 +20,6 @@ from dragon_lib.head_speed import (  # noqa: E402
     HeadSpeed,
     bench_angles_deg,
     bench_factors,
-    head_arc_m,
     junction_factors,
     straddling_benches,
 )
@@ -220,28 +219,39 @@ def test_bad_panel_arguments(peak):
     plt.close(fig)
 
 
-def test_speed_explorer():
+def test_speed_explorer_starts_at_the_answer():
     pytest.importorskip("ipywidgets")
-    m = u_turn(np.arange(10.0, 16.0, 0.5))
-    explorer = spp.speed_explorer(m)
-    slider = explorer.kwargs_widgets[0]
-    assert (slider.min, slider.max, slider.step) == pytest.approx((10.0, 15.5, 0.5))
-    assert slider.value == pytest.approx(float(head_arc_m(m)[np.argmax(m.speed.max(axis=1))]))
-    speed = explorer.kwargs_widgets[1]
-    assert speed.description == "head speed (m/s)" and speed.value == pytest.approx(1.0)
+    answer = max_head_speed()
+    explorer = spp.speed_explorer(answer, arc_grid=(10.0, 16.0, 2.0), speed_grid=(1.0, 2.0, 1.0))
+    arcs, speeds = explorer.grids.values()
+    assert arcs.values == (10.0, 12.0, 14.0, answer.head_arc_m, 16.0)
+    assert speeds.values == (1.0, answer.speed_m_s, 2.0)
+    assert explorer.kwargs == {"head_s": answer.head_arc_m, "head_speed": answer.speed_m_s}
+    _, text = explorer.shown()
+    # at v* the fastest handle is at the limit, to round-off: "at", neither within nor over
+    assert "at 2.000000 m/s (at the 2 m/s limit)" in text
+    names = CONTEST_DRAGON.handle_names()
+    assert f"fastest handle {names[answer.handles[0]]}" in text or any(
+        f"fastest handle {names[h]} " in text for h in answer.handles
+    )
+    plt.close("all")
 
 
-def test_speed_explorer_head_speed_rescales_exactly(capsys):
+def test_speed_explorer_head_speed_rescales_exactly():
     """At head speed v every handle's speed is v times its speed at 1 m/s, at the same place."""
     pytest.importorskip("ipywidgets")
-    m = u_turn(np.arange(10.0, 16.0, 0.5))
-    explorer = spp.speed_explorer(m)  # outside a kernel the widget's output goes to stdout
-    k = int(np.argmax(m.speed.max(axis=1)))
-    top = m.speed[k].max()
-    assert f"at {top:.6f} m/s (within the 2 m/s limit)" in capsys.readouterr().out
-    explorer.kwargs_widgets[1].value = 1.5
-    fast = u_turn(m.t[[k]] / 1.5, head_speed=1.5)  # the same place, recomputed at 1.5 m/s
-    assert fast.speed.max() == pytest.approx(1.5 * top, rel=1e-12)
-    out = capsys.readouterr().out
-    assert f"at {fast.speed.max():.6f} m/s (OVER the 2 m/s limit)" in out
-    assert f"t = {m.t[k] / 1.5:.3f} s" in out
+    from dragon_lib.viz.widgets import render_png
+
+    answer = max_head_speed()
+    explorer = spp.speed_explorer(answer, arc_grid=(12.0, 14.0, 2.0), speed_grid=(1.0, 1.5, 0.5))
+    head_s, head_speed = explorer.kwargs_widgets
+    head_s.index, head_speed.index = 1, 2  # the head 14 m along, at 1.5 m/s (1, v*, 1.5)
+    png, text = explorer.shown()
+    fast = u_turn([14.0 / 1.5], head_speed=1.5)  # the same place, recomputed at 1.5 m/s
+    top = fast.speed.max()
+    assert f"at {top:.6f} m/s (OVER the 2 m/s limit)" in text
+    assert f"t = {14.0 / 1.5:.3f} s" in text
+    slow = u_turn([14.0], head_speed=1.0)
+    assert top == pytest.approx(1.5 * slow.speed.max(), rel=1e-12)
+    assert png == render_png(spp.plot_speed_state(fast, 0, limit_m_s=2.0, stacked=True))
+    plt.close("all")

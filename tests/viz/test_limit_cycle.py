@@ -13,7 +13,6 @@ import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from dragon_lib.limit_cycle import (  # noqa: E402
-    ALPHA_CHECKED_MAX,
     PAPER_MIN_PITCH_CM,
     LimitCycle,
     bisect_b,
@@ -127,30 +126,23 @@ def test_trajectory_text_reports_end_and_stall():
     assert "on the boundary of the disc" in lcp.trajectory_text(INWARD, b_star)
 
 
-def test_explorer_has_the_controls_and_redraws(capsys):
+def test_explorer_has_the_controls_on_their_grids():
     pytest.importorskip("ipywidgets")
     import ipywidgets as widgets
 
-    explorer = lcp.trajectory_explorer(INWARD.with_(lam=0.06), b=0.04)
+    explorer = lcp.trajectory_explorer(
+        INWARD.with_(lam=0.05), b=0.04, b_grid=(0.03, 0.05, 0.01), marks={"b*": 0.0437}
+    )
     controls = {w.description: w for w in explorer.kwargs_widgets}
-    assert list(controls) == [
-        "b (m/rad)",
-        "λ (m/rad)",
-        "α (1/m)",
-        "r0 (m)",
-        "θ_max / 2π (turns)",
-        "reading",
-    ]
-    sliders = [w for w in explorer.kwargs_widgets if isinstance(w, widgets.FloatSlider)]
-    assert len(sliders) == 5
-    assert controls["b (m/rad)"].value == 0.04 and controls["λ (m/rad)"].value == 0.06
-    assert controls["α (1/m)"].max == ALPHA_CHECKED_MAX
-    assert controls["θ_max / 2π (turns)"].value == pytest.approx(20.0)
-    assert controls["reading"].value == "inward"
+    assert list(controls) == ["b (m/rad)", "λ (m/rad)", "reading"]
+    assert explorer.grids["b"].values == (0.03, 0.04, 0.0437, 0.05)
+    assert explorer.grids["lam"].values == (0.0, 0.05, 0.1)
+    assert explorer.kwargs == {"b": 0.04, "lam": 0.05, "reading": "inward"}
     assert isinstance(controls["reading"], widgets.Dropdown)
-    controls["r0 (m)"].value = 12.0
-    controls["reading"].value = "published"
-    assert explorer.kwargs["r0"] == 12.0 and explorer.kwargs["reading"] == "published"
+    assert isinstance(controls["b (m/rad)"], widgets.SelectionSlider)
+    controls["reading"].index = 1
+    assert explorer.kwargs["reading"] == "published"
+    assert explorer.n_states == 4 * 3 * 2
 
 
 def test_panels_draw_on_the_given_axes():
@@ -178,9 +170,19 @@ def test_panels_draw_on_the_given_axes():
     plt.close(fig)
 
 
-def test_explorer_redraws_the_static_figure_and_prints_the_text(capsys):
+def test_explorer_shows_the_static_figure_and_the_text():
     pytest.importorskip("ipywidgets")
-    explorer = lcp.trajectory_explorer(INWARD, b=0.03)
-    assert lcp.trajectory_text(INWARD, 0.03) in capsys.readouterr().out  # the first view
-    explorer.kwargs_widgets[0].value = 0.08  # b
-    assert lcp.trajectory_text(INWARD, 0.08) in capsys.readouterr().out
+    import matplotlib.pyplot as plt
+
+    from dragon_lib.viz import style
+    from dragon_lib.viz.widgets import render_png
+
+    explorer = lcp.trajectory_explorer(INWARD, b=0.03, b_grid=(0.03, 0.08, 0.05))
+    assert explorer.shown()[1] == lcp.trajectory_text(INWARD, 0.03)  # the first view
+    b, lam, reading = explorer.kwargs_widgets
+    b.index, lam.index, reading.index = 1, 0, 1  # b = 0.08, λ = 0, as printed
+    png, text = explorer.shown()
+    published = INWARD.with_(lam=0.0, reading="published")
+    assert text == lcp.trajectory_text(published, 0.08)
+    assert png == render_png(lcp.plot_trajectories(published, [0.08], width_in=style.WIDGET_IN))
+    plt.close("all")

@@ -259,12 +259,23 @@ def test_critical_passage_stars_one_frame(answer):
     assert title.count("\n") == 1 and title.startswith("t = ")
 
 
-def test_pitch_explorer_builds_and_redraws():
+def test_pitch_explorer_has_the_answer_among_its_states():
     pytest.importorskip("ipywidgets")
-    explorer = pp.pitch_explorer(pitch=0.44, radius_span_m=0.5, radius_step_m=0.05)
+    from dragon_lib.pitch import min_pitch
+    from dragon_lib.viz.widgets import render_png
+
+    answer = min_pitch()
+    explorer = pp.pitch_explorer(
+        pitch=0.44, pitch_range=(0.44, 0.46), pitch_step=0.02, radius_span_m=0.5, critical=answer
+    )
     pitch, radius = explorer.kwargs_widgets
-    assert (pitch.min, pitch.max, pitch.value) == (0.40, 0.55, 0.44)
-    assert (radius.min, radius.max, radius.value) == (4.5, 5.0, 4.5)
-    assert pitch.description == "pitch (m)"
-    radius.value = 4.6  # redraws: no error
-    assert explorer.kwargs == {"pitch": 0.44, "head_radius": 4.6}
+    p_star, r_star = answer.pitch_m, answer.critical.head_radius_m
+    assert explorer.grids["pitch"].values == (0.44, p_star, 0.46)
+    assert explorer.grids["head_radius"].values == (4.5, r_star, 5.0)
+    assert explorer.kwargs == {"pitch": 0.44, "head_radius": 4.5}
+    assert pitch.description == "pitch (m)" and pitch.options[1][0] == f"{p_star:.4f} = p*"
+    pitch.index, radius.index = 1, 1  # p*, with the head where its benches touch
+    png, _ = explorer.shown()
+    curve = pp.clearance_curve(p_star, 4.5, 5.0, n=150)
+    assert png == render_png(pp.plot_pitch_state(p_star, r_star, curve=curve, stacked=True))
+    plt.close("all")

@@ -162,17 +162,24 @@ def test_final_approach_needs_a_contact():
 
 def test_contact_explorer(stop):
     pytest.importorskip("ipywidgets")
-    import ipywidgets
-
     from dragon_lib import stopping
-    from dragon_lib.viz.stopping import contact_explorer, pair_clearance_text
+    from dragon_lib.viz.stopping import contact_explorer, pair_clearance_text, plot_contact
+    from dragon_lib.viz.widgets import Explorer, render_png
 
     explorer = contact_explorer(stop, before_s=2.0, after_s=0.5, step_s=0.5)
-    assert isinstance(explorer, ipywidgets.interactive)
+    assert isinstance(explorer, Explorer)
     slider = explorer.kwargs_widgets[0]
-    assert (slider.min, slider.max, slider.value) == (-2.0, 0.5, 0.0)
-    assert slider.description == "t − t* (s)" and slider.step == 0.5
+    assert explorer.grids["offset"].values == (-2.0, -1.5, -1.0, -0.5, 0.0, 0.5)
+    assert explorer.kwargs == {"offset": 0.0} and slider.options[4][0] == "0.0 = t*"
+    assert slider.description == "t − t* (s)"
     # the printed line is the model's, still importable from the figure module
     assert pair_clearance_text is stopping.pair_clearance_text
     text = pair_clearance_text(stop.xy, stop, stop.t)
     assert "touching" in text and "head bench and body bench 8" in text
+    assert explorer.shown()[1] == text  # at t*, as the model computes it
+    slider.index = 1  # 1.5 s before: apart
+    near = stopping.motion_near(stop, [stop.t - 1.5])
+    png, shown = explorer.shown()
+    assert shown == pair_clearance_text(near.xy[0], stop, float(near.t[0]))
+    assert png == render_png(plot_contact(near, 0, pair=stop.benches))
+    plt.close("all")

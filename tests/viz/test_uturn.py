@@ -214,17 +214,22 @@ def test_animation_has_its_frames():
         np.testing.assert_allclose(trail.get_xydata()[-1], m.xy[k, 0], atol=1e-9)
 
 
-def test_explorer_builds_and_redraws():
+def test_explorer_has_the_break_radius_among_its_states():
     pytest.importorskip("ipywidgets")
-    explorer = up.u_turn_explorer(t_s=5.0)
+    from dragon_lib.viz.widgets import render_png
+
+    explorer = up.u_turn_explorer(
+        t_s=5.0, ratio_grid=(1.0, 2.0, 1.0), radius_grid=(4.0, 4.5, 0.5), time_grid=(0, 10, 5)
+    )
     ratio, radius, t = explorer.kwargs_widgets
-    assert (ratio.min, ratio.max, ratio.value) == (0.5, 4.0, 2.0)
-    assert (radius.min, radius.max, radius.value) == (3.0, 6.0, 4.5)
-    assert (t.min, t.max, t.value) == (-30.0, 80.0, 5.0)
-    assert ratio.description.startswith("ratio k")
-    radius.value = 5.0  # redraws: no error
-    ratio.value = 1.0
-    assert explorer.kwargs == {"ratio": 1.0, "turn_radius": 5.0, "t_s": 5.0}
+    r_star = model.chain_break_radius()
+    assert explorer.grids["turn_radius"].values == (4.0, r_star, 4.5)
+    assert explorer.kwargs == {"ratio": 2.0, "turn_radius": 4.5, "t_s": 5.0}
+    assert ratio.description.startswith("ratio k") and explorer.n_states == 2 * 3 * 3
+    radius.index, ratio.index, t.index = 0, 0, 2  # R = 4 m, k = 1, t = 10 s
+    png, _ = explorer.shown()
+    assert png == render_png(up.plot_u_turn_moment(1.0, 4.0, 10.0))
+    plt.close("all")
 
 
 # --- the rooms: figures draw, the model computes; figures are made of panels ----------------
