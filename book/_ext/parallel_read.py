@@ -8,9 +8,46 @@ reading, so Sphinx warns and reads serially. Both are safe, and this extension s
 - ``sphinx_jupyterbook_latex`` adds node types and transforms for the LaTeX builder.
 
 Neither keeps state of its own in the build environment.
+
+It also hands the processes one document at a time, the longest first. Sphinx cuts the
+sorted documents into one run of chapters a process ([01-05] and [06-10] on two cores),
+so one process could idle for a minute while the other still executes; with one document
+a task, each process takes the next chapter when it is free. The lesson pages come last:
+they show the chapters' widgets, which the chapters have by then rendered into the widget
+cache (``DRAGON_WIDGET_CACHE``, set by ``scripts/build_book.py``).
 """
 
+import sphinx.builders
+
 SAFE = ("sphinx_multitoc_numbering", "sphinx_jupyterbook_latex")
+
+FIRST = (  # the chapters that take longest to execute (measured), in that order
+    "book/05_collision",
+    "book/06_min_pitch",
+    "book/09_head_speed",
+    "book/08_u_turn",
+    "book/07_limit_cycle",
+    "book/04_coiling_in",
+)
+LAST = ("book/10_lesson_1", "book/10_lesson_2")  # they show the chapters' widgets
+
+
+def one_at_a_time(docnames, nproc, maxbatch=10):
+    """Chunks of one document each, to be executed ``FIRST`` in order, the others, then
+    ``LAST``.
+
+    Sphinx starts the first ``nproc`` tasks as they are added and the waiting ones last in,
+    first out (``ParallelTasks._join_one`` takes ``dict.popitem()``), so the waiting part
+    of the list is handed over reversed.
+    """
+
+    def rank(name: str) -> tuple[int, int, str]:
+        if name in FIRST:
+            return (0, FIRST.index(name), name)
+        return (2 if name in LAST else 1, 0, name)
+
+    ordered = sorted(docnames, key=rank)
+    return [[name] for name in ordered[:nproc] + ordered[nproc:][::-1]]
 
 
 def _declare_safe(app, config) -> None:
@@ -21,5 +58,6 @@ def _declare_safe(app, config) -> None:
 
 
 def setup(app):
+    sphinx.builders.make_chunks = one_at_a_time
     app.connect("config-inited", _declare_safe)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
