@@ -14,3 +14,7 @@ chapters:
   - file: book/08_u_turn
   - file: book/09_head_speed
   - file: book/10_classroom
+    sections:
+      - file: book/10_lesson_1
+      - file: book/10_lesson_2
+      - file: book/10_handout
