@@ -35,6 +35,15 @@ def find_chromium() -> str | None:
     return None
 
 
+def _above(fd: int, low: int) -> int:
+    """``fd`` moved to the lowest free descriptor >= ``low`` (the original closed)."""
+    import fcntl
+
+    moved = fcntl.fcntl(fd, fcntl.F_DUPFD_CLOEXEC, low)
+    os.close(fd)
+    return moved
+
+
 class ProtocolError(RuntimeError):
     pass
 
@@ -46,13 +55,8 @@ class Browser:
         self._profile = tempfile.mkdtemp(prefix="dragon-chromium-")
         to_browser_r, self._to_browser = os.pipe()
         self._from_browser, from_browser_w = os.pipe()
-
-        def wire():  # in the child: the pipe ends at fds 3 and 4, kept across exec
-            # (copies first: a pipe end may already be 3 or 4, and dup2 onto itself would
-            # leave it close-on-exec)
-            read_end, write_end = os.dup(to_browser_r), os.dup(from_browser_w)
-            os.dup2(read_end, 3)
-            os.dup2(write_end, 4)
+        # the child's ends at 10 or above, so that they are not 3 or 4 themselves
+        to_browser_r, from_browser_w = (_above(fd, 10) for fd in (to_browser_r, from_browser_w))
 
         args = [
             executable,
@@ -76,10 +80,17 @@ class Browser:
             "--remote-debugging-pipe",
             "about:blank",
         ]
+        # Chromium reads its pipe on fd 3 and writes on fd 4. Bash puts the pipe ends
+        # there and then runs it: the process may already have files open at 3 and 4
+        # (matplotlib keeps its fonts open once a figure is saved), and every other
+        # descriptor is closed in the child (close_fds), so nothing else can sit there.
+        plumbing = (
+            f'exec "$@" 3<&{to_browser_r} 4>&{from_browser_w} '
+            f"{to_browser_r}<&- {from_browser_w}>&-"
+        )
         self._process = subprocess.Popen(
-            args,
-            preexec_fn=wire,
-            close_fds=False,
+            [shutil.which("bash") or "/bin/bash", "-c", plumbing, "bash", *args],
+            pass_fds=(to_browser_r, from_browser_w),
             stdin=subprocess.DEVNULL,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,

@@ -32,7 +32,7 @@ def _toc_pages() -> list[str]:
 
 
 PAGES = _toc_pages()
-EXPLORER_CALL = re.compile(r"\bexplorer\(")  # a cell building a widget
+EXPLORER_CALL = re.compile(r"\w_explorer\(")  # a cell building a widget (viz.*.*_explorer)
 ANIMATION_CALL = re.compile(r"\banimate_\w+\(")
 
 # Waits until MathJax has typeset, the widgets have rendered, the fonts and images have
@@ -43,7 +43,7 @@ INSPECT = r"""
   if (window.MathJax && MathJax.startup) await MathJax.startup.promise;
   const viewScripts = document.querySelectorAll('script[type="application/vnd.jupyter.widget-view+json"]');
   const start = Date.now();
-  while (document.querySelectorAll('.widget-interact').length < viewScripts.length
+  while (document.querySelectorAll('.dragon-explorer').length < viewScripts.length
          && Date.now() - start < 30000) await sleep(100);
   await document.fonts.ready;
   await Promise.all([...document.images].map(i => i.complete ? null
@@ -51,12 +51,12 @@ INSPECT = r"""
   await sleep(300);  // the widgets' own MathJax passes, the players' first frame
   const shown = el => { const b = el.getBoundingClientRect(); return b.width > 0 && b.height > 0; };
   const maths = [...document.querySelectorAll('.math')];
-  const widgets = [...document.querySelectorAll('.widget-interact')].map(w => ({
+  const widgets = [...document.querySelectorAll('.dragon-explorer')].map(w => ({
     labels: [...w.querySelectorAll('.widget-label, .widget-play')].map(l => l.textContent.trim()).filter(t => t),
     controls: w.querySelectorAll('.widget-slider, .widget-hslider, .widget-dropdown, .widget-play, .widget-toggle-buttons, .widget-radio').length,
     readouts: [...w.querySelectorAll('.widget-readout')].map(r => r.textContent.trim()),
-    figures: [...w.querySelectorAll('.widget-output img')].filter(i => i.naturalWidth > 0 && shown(i)).length,
-    texts: [...w.querySelectorAll('.widget-output pre')].filter(p => p.textContent.trim()).length,
+    figures: [...w.querySelectorAll('img.dragon-state')].filter(i => i.naturalWidth > 0 && shown(i)).length,
+    texts: [...w.querySelectorAll('pre.dragon-readout')].filter(p => shown(p) && p.textContent.trim()).length,
     shown: shown(w),
   }));
   const players = [...document.querySelectorAll('.animation')].map(a => ({
@@ -125,7 +125,7 @@ def test_page_renders_offline(browser, page):
 
     name = page.replace("/", "_")
     tab.screenshot(SHOTS / f"{name}.png")
-    for selector, suffix in ((".widget-interact", "widget"), (".animation", "player")):
+    for selector, suffix in ((".dragon-explorer", "widget"), (".animation", "player")):
         box = tab.evaluate(BOX % selector)  # measured now: the layout settles as frames load
         if box:
             x, y, w, h = box
@@ -169,17 +169,21 @@ def test_page_renders_offline(browser, page):
 
 
 @pytest.mark.slow
-def test_classroom_page_gathers_the_widgets(browser):
-    """The classroom page has the sliders the teacher's guide names, each in its first view."""
-    page = HTML / "book" / "10_classroom.html"
-    assert page.exists(), f"no classroom page in {HTML}"
-    tab = browser.page()
-    tab.goto(page.as_uri())
-    seen = tab.evaluate(INSPECT, timeout=90)
-    labels = [label for widget in seen["widgets"] for label in widget["labels"]]
+def test_classroom_pages_gather_the_widgets(browser):
+    """The two lesson pages have the sliders the teacher's guide names, each in its first
+    view."""
+    labels, widgets = [], []
+    for name in ("10_lesson_1", "10_lesson_2"):
+        page = HTML / "book" / f"{name}.html"
+        assert page.exists(), f"no lesson page {page}"
+        tab = browser.page()
+        tab.goto(page.as_uri())
+        seen = tab.evaluate(INSPECT, timeout=90)
+        labels += [label for widget in seen["widgets"] for label in widget["labels"]]
+        widgets += seen["widgets"]
     for wanted in ("t (s)", "pitch (m)", "head speed (m/s)", "ratio k", "entry radius R (m)"):
         assert any(label.startswith(wanted) for label in labels), f"no '{wanted}' slider: {labels}"
-    assert all(w["figures"] >= 1 for w in seen["widgets"]), seen["widgets"]
+    assert all(w["figures"] >= 1 for w in widgets), widgets
 
 
 # Presses each widget's Play button, waits, and reports the slider's value before and after.
@@ -191,8 +195,8 @@ PLAY = r"""
     await sleep(100);
   const out = [];
   for (const play of document.querySelectorAll('.widget-play')) {
-    const box = play.closest('.widget-interact') || play.parentElement.parentElement;
-    const readout = () => box.querySelector('.widget-readout').textContent.trim();
+    const box = play.closest('.dragon-explorer');
+    const readout = () => box.querySelector('.noUi-handle').getAttribute('aria-valuenow');
     const icon = () => { const i = play.querySelector('button i');
                          return i ? i.className : null; };
     const before = readout(), iconBefore = icon();
@@ -209,7 +213,7 @@ PLAY = r"""
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("page", ["book/04_coiling_in", "book/10_classroom"])
+@pytest.mark.parametrize("page", ["book/04_coiling_in", "book/10_lesson_1"])
 def test_play_buttons_play(browser, page):
     """A widget's Play steps its slider in the static page, with no exception, and its
     icon turns to pause while it plays (the theme's Font Awesome script must leave it)."""
@@ -222,3 +226,364 @@ def test_play_buttons_play(browser, page):
         assert float(p["after"]) > float(p["before"]), f"{page}: Play did not move: {p}"
         assert p["iconBefore"] == "fa fa-play" and p["iconPlaying"] == "fa fa-pause", p
         assert p["iconStopped"] == "fa fa-play", p
+
+
+# --- every widget, moved as a reader moves it -----------------------------------------------
+
+# Helpers put in the page: each explorer's name, grids and controls, and the state shown.
+WIDGET_JS = r"""
+window.__dragon = (() => {
+  const sleep = ms => new Promise(r => setTimeout(r, ms));
+  const shown = el => { const b = el.getBoundingClientRect(); return b.width > 0 && b.height > 0; };
+  const boxes = () => [...document.querySelectorAll('.dragon-explorer')];
+  const controls = w => [...w.querySelectorAll('.widget-slider, .widget-dropdown')];
+  const index = c => c.classList.contains('widget-dropdown')
+      ? c.querySelector('select').selectedIndex
+      : Number(c.querySelector('.noUi-handle').getAttribute('aria-valuenow'));
+  async function ready(n) {
+    const start = Date.now();
+    while (boxes().length < n && Date.now() - start < 60000) await sleep(100);
+    await sleep(300);
+    return boxes().length;
+  }
+  function info(i) {
+    const w = boxes()[i];
+    const name = [...w.classList].find(c => c.startsWith('dragon-explorer-')).slice(16);
+    const grids = JSON.parse(w.querySelector('p.dragon-grid-note').dataset.grids);
+    const kinds = controls(w).map(c => c.classList.contains('widget-dropdown') ? 'dropdown' : 'slider');
+    return {name, grids, kinds};
+  }
+  async function state(i) {
+    await sleep(50);
+    const w = boxes()[i];
+    const img = [...w.querySelectorAll('img.dragon-state')].filter(shown);
+    const pre = [...w.querySelectorAll('pre.dragon-readout')].filter(shown);
+    let png = null;
+    if (img.length === 1) {
+      const bytes = new Uint8Array(await (await fetch(img[0].src)).arrayBuffer());
+      let s = ''; for (const b of bytes) s += String.fromCharCode(b);
+      png = btoa(s);
+    }
+    return {indices: controls(w).map(index), images: img.length, png,
+            text: pre.length ? pre[0].textContent : '', texts: pre.length,
+            width: img.length ? img[0].clientWidth : 0,
+            naturalWidth: img.length ? img[0].naturalWidth : 0};
+  }
+  function handle(i, c) {  // a slider's handle, scrolled into view and focused: its centre
+    const h = controls(boxes()[i])[c].querySelector('.noUi-handle');
+    h.scrollIntoView({block: 'center'}); h.focus();
+    const b = h.getBoundingClientRect();
+    return [b.x + b.width / 2, b.y + b.height / 2];
+  }
+  function track(i, c) {
+    const t = controls(boxes()[i])[c].querySelector('.noUi-target').getBoundingClientRect();
+    return [t.x, t.width, t.y + t.height / 2];
+  }
+  function choose(i, c, k) {  // a menu's option, chosen as a reader does
+    const select = controls(boxes()[i])[c].querySelector('select');
+    select.selectedIndex = k;
+    select.dispatchEvent(new Event('change', {bubbles: true}));
+  }
+  return {ready, info, state, handle, track, choose};
+})();
+"""
+
+
+def _expected(name: str, values: dict) -> tuple[str | None, callable]:
+    """The text the library prints and a function drawing the figure, for ``values``."""
+    import numpy as np
+
+    import dragon_lib
+    from dragon_lib import viz
+    from dragon_lib.coiling import key_handle_table
+    from dragon_lib.contest import Q1_TIMES_S
+    from dragon_lib.head_speed import at_head_speed
+    from dragon_lib.limit_cycle import LimitCycle
+    from dragon_lib.pitch import clearance_curve
+    from dragon_lib.stopping import motion_near, pair_clearance_text
+
+    if name == "coil-in":
+        t = values["t"]
+        motion = dragon_lib.coil_in(np.asarray(Q1_TIMES_S))
+        k = int(np.argmin(np.abs(motion.t - t)))
+        alone = dragon_lib.coil_in([0.0, t])  # the moment computed again, on its own
+        return key_handle_table(alone, 1), lambda: viz.dragon.plot_dragon(motion, k)
+    if name == "contact":
+        stop = dragon_lib.collision_stop()
+        offset = values["offset"]
+        near = motion_near(stop, [stop.t + offset])
+        star = stop.contact_point if offset == 0.0 else None
+        text = pair_clearance_text(near.xy[0], stop, float(near.t[0]))
+        return text, lambda: viz.stopping.plot_contact(
+            near, 0, pair=stop.benches, contact_point=star
+        )
+    if name == "pitch":
+        p, r = values["pitch"], values["head_radius"]
+        curve = clearance_curve(p, 4.5, 6.0, n=150)
+        return None, lambda: viz.pitch.plot_pitch_state(p, r, curve=curve, stacked=True)
+    if name == "u-turn":
+        k, radius, t = values["ratio"], values["turn_radius"], values["t_s"]
+        return None, lambda: viz.uturn.plot_u_turn_moment(k, radius, t)
+    if name == "speed":
+        s, v = values["head_s"], values["head_speed"]
+        moment = at_head_speed(dragon_lib.u_turn([s], head_speed=1.0), v)
+        top = float(moment.speed[0].max())
+        again = dragon_lib.u_turn([s / v], head_speed=v).speed.max()  # computed at v
+        assert abs(again - top) <= 1e-12 * top
+        return f"at {top:.6f} m/s", lambda: viz.head_speed.plot_speed_state(
+            moment, 0, limit_m_s=2.0, stacked=True
+        )
+    if name == "limit-cycle":
+        model = LimitCycle(reading="inward").with_(lam=values["lam"], reading=values["reading"])
+        b = values["b"]
+        return viz.limit_cycle.trajectory_text(model, b), lambda: viz.limit_cycle.plot_trajectories(
+            model, [b], width_in=viz.style.WIDGET_IN
+        )
+    raise AssertionError(f"no expected state for the explorer {name!r}")
+
+
+def _check_state(page: str, info: dict, state: dict, *, image: bool) -> None:
+    """The state the page shows is the one the library computes for the controls' values."""
+    import base64
+
+    import matplotlib.pyplot as plt
+
+    from dragon_lib.viz.widgets import render_png
+
+    values = {
+        key: grid[i] for (key, grid), i in zip(info["grids"].items(), state["indices"], strict=True)
+    }
+    assert state["images"] == 1, f"{page} {info['name']} {values}: {state['images']} figures shown"
+    text, figure = _expected(info["name"], values)
+    if text is not None:
+        assert state["texts"] == 1 and text in state["text"], (
+            f"{page} {info['name']} at {values}: shows {state['text']!r}, the library {text!r}"
+        )
+    if image:
+        fig = figure()
+        png = render_png(fig)
+        plt.close(fig)
+        assert base64.b64decode(state["png"]) == png, (
+            f"{page} {info['name']} at {values}: the figure shown is not the library's"
+        )
+
+
+def _key(tab, code: str, key_code: int) -> None:
+    for kind in ("keyDown", "keyUp"):
+        tab.call(
+            "Input.dispatchKeyEvent",
+            {"type": kind, "key": code, "code": code, "windowsVirtualKeyCode": key_code},
+        )
+
+
+def _drag(tab, start: list[float], end_x: float) -> None:
+    x, y = start
+    tab.call("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x, "y": y})
+    tab.call(
+        "Input.dispatchMouseEvent",
+        {"type": "mousePressed", "x": x, "y": y, "button": "left", "buttons": 1, "clickCount": 1},
+    )
+    for k in range(1, 9):
+        xk = x + (end_x - x) * k / 8
+        tab.call(
+            "Input.dispatchMouseEvent",
+            {"type": "mouseMoved", "x": xk, "y": y, "button": "left", "buttons": 1},
+        )
+    tab.call(
+        "Input.dispatchMouseEvent",
+        {
+            "type": "mouseReleased",
+            "x": end_x,
+            "y": y,
+            "button": "left",
+            "buttons": 0,
+            "clickCount": 1,
+        },
+    )
+
+
+def _widget_pages() -> list[str]:
+    found = []
+    for page in PAGES:
+        source = next((ROOT / page).parent.glob(Path(page).name + ".*"), None)
+        if source is not None and EXPLORER_CALL.search(source.read_text()):
+            found.append(page)
+    return found
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", _widget_pages())
+def test_every_widget_follows_its_controls(browser, page):
+    """Each slider of each widget moved by keyboard and by drag, each menu changed: the
+    page shows the state the library computes for the new values (text and figure), with
+    no kernel, no exception and no network; at 1280 px every figure is shown at its own
+    size (so its 8.5 pt text is 12 px)."""
+    tab = browser.page()
+    tab.goto((HTML / (page + ".html")).as_uri())
+    tab.evaluate(WIDGET_JS)
+    expected = tab.evaluate(INSPECT, timeout=90)["viewScripts"]
+    n = tab.evaluate(f"__dragon.ready({expected})", timeout=90)
+    assert n >= 1, f"{page}: no explorer rendered"
+    for i in range(n):
+        info = tab.evaluate(f"__dragon.info({i})")
+        state = tab.evaluate(f"__dragon.state({i})")
+        _check_state(page, info, state, image=True)
+        shown = {k: v for k, v in state.items() if k != "png"}
+        assert state["width"] == state["naturalWidth"], f"{page}: {info['name']} scaled: {shown}"
+        sizes = [len(g) for g in info["grids"].values()]
+        for c, kind in enumerate(info["kinds"]):
+            before = state["indices"]
+            if kind == "dropdown":
+                target = (before[c] + 1) % sizes[c]
+                tab.evaluate(f"__dragon.choose({i}, {c}, {target})")
+                state = tab.evaluate(f"__dragon.state({i})")
+                assert state["indices"][c] == target, f"{page} {info['name']}: {state['indices']}"
+                _check_state(page, info, state, image=True)
+                continue
+            # by keyboard: one step, right (or left at the end)
+            step = 1 if before[c] < sizes[c] - 1 else -1
+            tab.evaluate(f"__dragon.handle({i}, {c})")
+            _key(tab, "ArrowRight" if step == 1 else "ArrowLeft", 39 if step == 1 else 37)
+            state = tab.evaluate(f"__dragon.state({i})")
+            moved = [*before]
+            moved[c] += step
+            assert state["indices"] == moved, f"{page} {info['name']} key: {state['indices']}"
+            _check_state(page, info, state, image=True)
+            # by drag: the handle to a tenth of the track from its far end
+            x0, width, _ = tab.evaluate(f"__dragon.track({i}, {c})")
+            at = tab.evaluate(f"__dragon.handle({i}, {c})")
+            goal = x0 + width * (0.1 if state["indices"][c] >= (sizes[c] - 1) / 2 else 0.9)
+            _drag(tab, at, goal)
+            dragged = tab.evaluate(f"__dragon.state({i})")
+            assert dragged["indices"][c] != state["indices"][c], f"{page} {info['name']} drag"
+            assert dragged["indices"][:c] + dragged["indices"][c + 1 :] == (
+                state["indices"][:c] + state["indices"][c + 1 :]
+            )
+            _check_state(page, info, dragged, image=False)
+            state = dragged
+    assert tab.exceptions() == [], f"{page}: JavaScript exceptions"
+    assert tab.network_requests() == [] and tab.failed_requests() == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", _widget_pages())
+def test_widget_pages_fit_a_phone(browser, page):
+    """At a 390 px phone width (device emulation) neither the page nor a widget is wider
+    than the screen: the controls wrap and the figures scale."""
+    tab = browser.page()
+    tab.call(
+        "Emulation.setDeviceMetricsOverride",
+        {"width": 390, "height": 844, "deviceScaleFactor": 2, "mobile": True},
+    )
+    tab.goto((HTML / (page + ".html")).as_uri())
+    tab.evaluate(WIDGET_JS)
+    expected = tab.evaluate(INSPECT, timeout=90)["viewScripts"]
+    tab.evaluate(f"__dragon.ready({expected})", timeout=90)
+    sizes = tab.evaluate(
+        "({page: document.documentElement.scrollWidth, widgets: [...document.querySelectorAll("
+        "'.dragon-explorer')].map(w => Math.ceil(w.getBoundingClientRect().right))})"
+    )
+    box = tab.evaluate(BOX % ".dragon-explorer")
+    if box:
+        x, y, w, h = box
+        tab.screenshot(
+            SHOTS / f"{page.replace('/', '_')}_phone.png",
+            clip={"x": 0, "y": y, "width": 390, "height": min(h, 844)},
+        )
+    assert sizes["page"] <= 390, f"{page}: the page is {sizes['page']} px wide on a 390 px phone"
+    assert all(right <= 390 for right in sizes["widgets"]), f"{page}: {sizes}"
+
+
+# --- budgets and the zip -------------------------------------------------------------------
+
+PAGE_BUDGET_BYTES = 15_000_000  # a page with everything it loads
+BOOK_BUDGET_BYTES = 150_000_000  # the whole built book
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", PAGES)
+def test_page_weight_within_budget(browser, page):
+    """Every page, with every file it loads once its widgets have rendered, is at most
+    15 MB (counted by the browser: the bytes of every request the page made)."""
+    tab = browser.page()
+    tab.goto((HTML / (page + ".html")).as_uri())
+    tab.evaluate(WIDGET_JS)
+    expected = tab.evaluate(INSPECT, timeout=90)["viewScripts"]
+    tab.evaluate(f"__dragon.ready({expected})", timeout=90)
+    loaded = sum(
+        e["params"].get("encodedDataLength", 0)
+        for e in browser.events(tab.session)
+        if e["method"] == "Network.loadingFinished"
+    )
+    assert 0 < loaded <= PAGE_BUDGET_BYTES, f"{page}: {loaded / 1e6:.1f} MB loaded"
+
+
+def test_built_book_within_budget():
+    if not (HTML / "index.html").exists():
+        pytest.skip(f"no built book in {HTML}")
+    total = sum(p.stat().st_size for p in HTML.rglob("*") if p.is_file())
+    assert total <= BOOK_BUDGET_BYTES, f"the built book is {total / 1e6:.0f} MB"
+
+
+ZIP = HTML.parent / "bench-dragon-book.zip"
+
+
+@pytest.mark.slow
+def test_the_zip_opens_from_any_folder(browser, tmp_path):
+    """The build's zip holds the whole book with index.html at its top; unpacked into a
+    folder elsewhere, its pages load everything from there and their widgets work."""
+    import zipfile
+
+    if not ZIP.exists():
+        _absent(f"no {ZIP}: 'bash scripts/run book' writes it")
+    assert ZIP.stat().st_mtime >= (HTML / "index.html").stat().st_mtime, "the zip is stale"
+    with zipfile.ZipFile(ZIP) as z:
+        names = set(z.namelist())
+        built = {p.relative_to(HTML).as_posix() for p in HTML.rglob("*") if p.is_file()}
+        assert "index.html" in names and names == built
+        z.extractall(tmp_path / "usb stick")
+    copy = tmp_path / "usb stick"
+    tab = browser.page()
+    tab.goto((copy / "index.html").as_uri())
+    page = copy / "book" / "04_coiling_in.html"
+    tab.goto(page.as_uri())
+    tab.evaluate(WIDGET_JS)
+    assert tab.evaluate("__dragon.ready(1)", timeout=90) >= 1
+    before = tab.evaluate("__dragon.state(0)")
+    tab.evaluate("__dragon.handle(0, 0)")
+    _key(tab, "ArrowRight", 39)
+    after = tab.evaluate("__dragon.state(0)")
+    assert after["indices"] == [before["indices"][0] + 1] and after["text"] != before["text"]
+    requested = [
+        e["params"]["request"]["url"]
+        for e in browser.events(tab.session)
+        if e["method"] == "Network.requestWillBeSent"
+    ]
+    outside = [u for u in requested if u.startswith("file:") and str(copy.as_uri()) not in u]
+    assert outside == [], f"the unpacked book loads files from elsewhere: {outside[:5]}"
+    assert tab.exceptions() == [] and tab.network_requests() == []
+
+
+@pytest.mark.slow
+def test_the_handout_prints_on_one_a4_page(browser):
+    """The student handout, printed from the browser on A4, is one page, without answers."""
+    import base64
+    import re as regex
+
+    page = HTML / "book" / "10_handout.html"
+    assert page.exists(), f"no handout in {HTML}"
+    tab = browser.page()
+    tab.goto(page.as_uri())
+    tab.evaluate(INSPECT, timeout=90)
+    pdf = tab.call(
+        "Page.printToPDF",
+        {"paperWidth": 8.27, "paperHeight": 11.69, "printBackground": False},
+        timeout=120,
+    )["data"]
+    data = base64.b64decode(pdf)
+    (SHOTS / "10_handout.pdf").parent.mkdir(parents=True, exist_ok=True)
+    (SHOTS / "10_handout.pdf").write_bytes(data)
+    pages = len(regex.findall(rb"/Type\s*/Page[^s]", data))
+    assert pages == 1, f"the handout prints on {pages} A4 pages"
+    text = tab.evaluate("document.querySelector('article').innerText")
+    assert "What the class should find" not in text
