@@ -85,8 +85,7 @@ class Browser:
         # (matplotlib keeps its fonts open once a figure is saved), and every other
         # descriptor is closed in the child (close_fds), so nothing else can sit there.
         plumbing = (
-            f'exec "$@" 3<&{to_browser_r} 4>&{from_browser_w} '
-            f"{to_browser_r}<&- {from_browser_w}>&-"
+            f'exec "$@" 3<&{to_browser_r} 4>&{from_browser_w} {to_browser_r}<&- {from_browser_w}>&-'
         )
         self._process = subprocess.Popen(
             [shutil.which("bash") or "/bin/bash", "-c", plumbing, "bash", *args],

@@ -835,21 +835,22 @@ def speed_explorer(
     if answer is None:
         answer = max_head_speed(limit_m_s)
     v_star, s_star = answer.speed_m_s, answer.head_arc_m
-    lo, hi, _ = speed_grid
     arcs = grid(
         "head s (m)",
         *arc_grid,
-        start=float(np.clip(s_star, arc_grid[0], arc_grid[1])),
-        marks={"fastest": s_star} if arc_grid[0] <= s_star <= arc_grid[1] else None,
+        start=s_star,
+        marks={"fastest": s_star},
         fmt=".2f",
         unit="m",
         name="the head's place s",
+        clip=True,
     )
     speeds = grid(
         "head speed (m/s)",
         *speed_grid,
-        start=float(np.clip(v_star if head_speed is None else head_speed, lo, hi)),
-        marks={"v*": v_star} if lo <= v_star <= hi else None,
+        start=v_star if head_speed is None else head_speed,
+        marks={"v*": v_star},
+        clip=True,
         fmt=".4f",
         unit="m/s",
         name="the head's speed",

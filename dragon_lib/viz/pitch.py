@@ -717,20 +717,22 @@ def pitch_explorer(
         *pitch_range,
         pitch_step,
         start=pitch,
-        marks={"p*": p_star} if pitch_range[0] <= p_star <= pitch_range[1] else None,
+        marks={"p*": p_star},
         fmt=".4f",
         unit="m",
         name="pitch",
+        clip=True,
     )
     radii = grid(
         "head's distance from the centre (m)",
         turn_radius,
         outer_m,
         radius_step_m,
-        marks={"contact at p*": r_star} if turn_radius <= r_star <= outer_m else None,
+        marks={"contact at p*": r_star},
         fmt=".3f",
         unit="m",
         name="the head's radius",
+        clip=True,
     )
     curves: dict[float, tuple[np.ndarray, np.ndarray]] = {}
 

@@ -957,18 +957,17 @@ def u_turn_explorer(
         return plot_u_turn_moment(ratio, turn_radius, t_s, pitch=pitch, dragon=dragon)
 
     r_break = chain_break_radius(pitch=pitch, ratio=RATIO, dragon=dragon)
-    lo, hi, _ = radius_grid
-    marks = {f"chain breaks below (k = {RATIO:g})": r_break} if lo <= r_break <= hi else None
     grids = {
         "ratio": grid("ratio k = r1/r2", *ratio_grid, start=ratio, fmt=".1f", name="k"),
         "turn_radius": grid(
             "entry radius R (m)",
             *radius_grid,
             start=turn_radius,
-            marks=marks,
+            marks={f"chain breaks below (k = {RATIO:g})": r_break},
             fmt=".3f",
             unit="m",
             name="R",
+            clip=True,
         ),
         "t_s": grid("time t (s)", *time_grid, start=t_s, fmt="g", unit="s", name="t"),
     }

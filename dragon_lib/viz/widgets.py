@@ -108,6 +108,7 @@ def grid(
     fmt: str = ".2f",
     unit: str = "",
     name: str | None = None,
+    clip: bool = False,
 ) -> Grid:
     """A slider's grid: ``low`` to ``high`` every ``step``, with the ``marks`` added.
 
@@ -128,12 +129,16 @@ def grid(
         The unit, for the caption ("s", "m").
     name : str, optional
         The quantity's name in the caption; default ``description``.
+    clip : bool
+        For marks and a start computed elsewhere (an answer that may fall outside a
+        range the caller chose): drop the marks outside ``[low, high]`` and move ``start``
+        into it, instead of raising.
 
     Raises
     ------
     ValueError
-        If ``step`` is not positive, ``high`` is below ``low`` or a mark lies outside
-        ``[low, high]``.
+        If ``step`` is not positive, ``high`` is below ``low``, or (unless ``clip``) a
+        mark or ``start`` lies outside ``[low, high]``.
     """
     step = check_positive("step", step)
     low = check_number("low", low)
@@ -141,6 +146,9 @@ def grid(
     n = int(math.floor((high - low) / step * (1 + 1e-12))) + 1
     regular = low + step * np.arange(n)
     values = {round(float(v), 12): "" for v in regular}
+    if clip:
+        marks = {k: v for k, v in (marks or {}).items() if low <= v <= high}
+        start = None if start is None else min(max(float(start), low), high)
     for label, mark in (marks or {}).items():
         mark = check_number(f"marks[{label!r}]", mark, low=low, high=high)
         near = [v for v in values if abs(v - mark) < step / 100 and not values[v]]

@@ -217,3 +217,10 @@ def test_every_explorer_figure_fits_the_column_with_readable_text():
         sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_text() and t.get_visible()]
         assert min(sizes) >= style.SMALL_PT, f"{name}: text of {min(sizes)} pt"
         plt.close(fig)
+
+
+def test_clip_drops_marks_outside_and_moves_the_start_in():
+    g = grid("s", 10.0, 14.0, 2.0, start=14.48, marks={"fastest": 14.48, "in": 11.0}, clip=True)
+    assert g.values == (10.0, 11.0, 12.0, 14.0) and g.values[g.start] == 14.0
+    with pytest.raises(ValueError, match=r"^marks\['fastest'\] = 14.48 is invalid"):
+        grid("s", 10.0, 14.0, 2.0, marks={"fastest": 14.48})
