@@ -637,7 +637,8 @@ def chain_break_radius(
     -------
     float
         R*, m: below it a handle leaps (:func:`chain_jump` finds the leap on a fine grid
-        once it is larger than about three steps times the handle's rate).
+        once it is larger than about three steps times the handle's rate). The root to
+        1e-12 m, taken on its continuous side: ``chain_breaks(R*)`` is False.
 
     Raises
     ------
@@ -665,7 +666,15 @@ def chain_break_radius(
         raise invalid(
             "(lo, hi)", (lo, hi), "a bracket of R*: the chain breaks at lo and not at hi", "m"
         )
-    return float(brentq(outside, lo, hi, xtol=1e-12))
+    root = float(brentq(outside, lo, hi, xtol=1e-12))
+    # brentq's root may sit on either side of the true one by round-off; return the first
+    # radius on the continuous side, so that chain_breaks(R*) is False, as R* promises
+    step = 1e-13
+    for k in range(200):
+        r = root + k * step
+        if outside(r) <= 0 and not chain_leaps(UTurnPath(pitch, r, ratio), dragon):
+            return r
+    raise RuntimeError(f"chain_break_radius: no continuous radius within 2e-11 m of {root!r}")
 
 
 def head_peak_ratios(

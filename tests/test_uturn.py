@@ -321,6 +321,12 @@ def test_chain_break_radius_is_the_exact_touching_radius():
     assert chain_jump(r_star - 2e-3, step_m=5e-4) is not None
     assert chain_jump(r_star + 2e-3, step_m=5e-4) is None
     assert chain_breaks(r_star - 1e-5) and not chain_breaks(r_star + 1e-5)
+    # R* itself is on the continuous side (the widgets show it as a state), and within
+    # the root's tolerance of the break
+    assert not chain_breaks(r_star) and chain_breaks(r_star - 1e-9)
+    assert not chain_breaks(chain_break_radius()) and not chain_breaks(
+        chain_break_radius(2.5, 4.5, ratio=1.0), ratio=1.0
+    )
     with pytest.raises(
         ValueError,
         match=r"\(lo, hi\) = \(4.4, 4.5\) m is invalid; valid range: .* the chain breaks at lo",

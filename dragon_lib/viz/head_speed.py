@@ -797,12 +797,19 @@ def plot_speed_vs_ratio(
 # --- the widget -----------------------------------------------------------------------------
 
 
+def _handle_range(names: Sequence[str], handles: Sequence[int]) -> str:
+    """ "handle body 3" or "handles body 3 to body 7" (consecutive handles, as they tie)."""
+    if len(handles) == 1:
+        return f"handle {names[handles[0]]}"
+    return f"handles {names[handles[0]]} to {names[handles[-1]]}"
+
+
 def speed_explorer(
     answer: HeadSpeed | None = None,
     *,
     head_speed: float | None = None,
     limit_m_s: float = MAX_HANDLE_SPEED_M_S,
-    arc_grid: tuple[float, float, float] = (-10.0, 30.0, 2.5),
+    arc_grid: tuple[float, float, float] = (-5.0, 25.0, 2.5),
     speed_grid: tuple[float, float, float] = (1.0, 2.0, 0.5),
 ) -> Explorer:
     """Sliders for the head's position and speed over :func:`plot_speed_state`.
@@ -818,7 +825,7 @@ def speed_explorer(
         The limit drawn, m/s.
     arc_grid, speed_grid : (float, float, float)
         The head position's grid (m along the path from the S-curve's start) and the head
-        speed's grid (m/s), each as (first, last, step). 72 states by default.
+        speed's grid (m/s), each as (first, last, step). 56 states by default.
 
     Returns
     -------
@@ -866,15 +873,15 @@ def speed_explorer(
     def text(head_s: float, head_speed: float) -> str:
         k = arcs.index(head_s)
         moment = at_head_speed(motion, head_speed)
-        fastest = int(np.argmax(moment.speed[k]))
-        top = float(moment.speed[k, fastest])
+        tied = fastest_handles(moment, k)  # handles on one arc move equally fast
+        top = float(moment.speed[k].max())
         if abs(top - limit_m_s) <= 1e-9 * limit_m_s:  # v*: the limit is reached, to round-off
             verdict = "at"
         else:
             verdict = "within" if top < limit_m_s else "OVER"
         return (
             f"head at s = {s[k]:.2f} m, t = {moment.t[k]:.3f} s, head speed {head_speed:.4f} m/s:\n"
-            f"fastest handle {names[fastest]} at {top:.6f} m/s "
+            f"fastest {_handle_range(names, tied)} at {top:.6f} m/s "
             f"({verdict} the {limit_m_s:g} m/s limit)"
         )
 

@@ -963,7 +963,7 @@ def u_turn_explorer(
             "entry radius R (m)",
             *radius_grid,
             start=turn_radius,
-            marks={f"chain breaks below (k = {RATIO:g})": r_break},
+            marks={f"R* for k = {RATIO:g}": r_break},
             fmt=".3f",
             unit="m",
             name="R",

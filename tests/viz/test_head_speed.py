@@ -231,9 +231,8 @@ def test_speed_explorer_starts_at_the_answer():
     # at v* the fastest handle is at the limit, to round-off: "at", neither within nor over
     assert "at 2.000000 m/s (at the 2 m/s limit)" in text
     names = CONTEST_DRAGON.handle_names()
-    assert f"fastest handle {names[answer.handles[0]]}" in text or any(
-        f"fastest handle {names[h]} " in text for h in answer.handles
-    )
+    first, last = names[answer.handles[0]], names[answer.handles[-1]]
+    assert f"fastest handles {first} to {last} at 2.000000 m/s" in text  # all that tie
     plt.close("all")
 
 
