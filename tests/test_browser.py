@@ -14,6 +14,7 @@ are skipped, saying so; under CI (``CI`` set) a missing browser or book is a fai
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 from pathlib import Path
@@ -289,6 +290,17 @@ window.__dragon = (() => {
 """
 
 
+@functools.cache
+def _contest_motions():
+    """Question 1's motion and question 2's stop, computed once for every page checked."""
+    import numpy as np
+
+    import dragon_lib
+    from dragon_lib.contest import Q1_TIMES_S
+
+    return dragon_lib.coil_in(np.asarray(Q1_TIMES_S)), dragon_lib.collision_stop()
+
+
 def _expected(name: str, values: dict) -> tuple[str | None, callable]:
     """The text the library prints and a function drawing the figure, for ``values``."""
     import numpy as np
@@ -296,7 +308,6 @@ def _expected(name: str, values: dict) -> tuple[str | None, callable]:
     import dragon_lib
     from dragon_lib import viz
     from dragon_lib.coiling import key_handle_table
-    from dragon_lib.contest import Q1_TIMES_S
     from dragon_lib.head_speed import at_head_speed
     from dragon_lib.limit_cycle import LimitCycle
     from dragon_lib.pitch import clearance_curve
@@ -304,12 +315,12 @@ def _expected(name: str, values: dict) -> tuple[str | None, callable]:
 
     if name == "coil-in":
         t = values["t"]
-        motion = dragon_lib.coil_in(np.asarray(Q1_TIMES_S))
+        motion = _contest_motions()[0]
         k = int(np.argmin(np.abs(motion.t - t)))
         alone = dragon_lib.coil_in([0.0, t])  # the moment computed again, on its own
         return key_handle_table(alone, 1), lambda: viz.dragon.plot_dragon(motion, k)
     if name == "contact":
-        stop = dragon_lib.collision_stop()
+        stop = _contest_motions()[1]
         offset = values["offset"]
         near = motion_near(stop, [stop.t + offset])
         star = stop.contact_point if offset == 0.0 else None

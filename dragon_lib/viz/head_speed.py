@@ -865,14 +865,16 @@ def speed_explorer(
     s = np.asarray(arcs.values, dtype=float)
     motion = u_turn(s, head_speed=1.0)  # at 1 m/s the moment t is the head's place s
     names = motion.dragon.handle_names()
+    at = {v: at_head_speed(motion, v) for v in speeds.values}  # each speed's motion, once
 
     def figure(head_s: float, head_speed: float) -> Figure:
-        moment = at_head_speed(motion, head_speed)
-        return plot_speed_state(moment, arcs.index(head_s), limit_m_s=limit_m_s, stacked=True)
+        return plot_speed_state(
+            at[head_speed], arcs.index(head_s), limit_m_s=limit_m_s, stacked=True
+        )
 
     def text(head_s: float, head_speed: float) -> str:
         k = arcs.index(head_s)
-        moment = at_head_speed(motion, head_speed)
+        moment = at[head_speed]
         tied = fastest_handles(moment, k)  # handles on one arc move equally fast
         top = float(moment.speed[k].max())
         if abs(top - limit_m_s) <= 1e-9 * limit_m_s:  # v*: the limit is reached, to round-off

@@ -638,28 +638,11 @@ def plot_pitch_state(
     draw_inner_turns(axes[1], motion, 0, pair, turn_radius_m=turn_radius, extent_m=extent_m)
     axes[1].set_title(f"Head {head_radius_m:.4f} m from the centre", fontsize=style.TEXT_PT)
     if pair:
-        plot_contact(motion, 0, pair=pair, ax=axes[2])
+        plot_contact(motion, 0, pair=pair, narrow=stacked, ax=axes[2])
     else:
         axes[2].set_axis_off()
         axes[2].set_title("no two benches within 30 cm", fontsize=style.TEXT_PT)
-    if stacked:
-        _to_column(fig, axes)
     return fig
-
-
-def _to_column(fig: Figure, axes: Sequence[Axes]) -> None:
-    """The bottom panels' long title and the contact legend, for a narrow figure: the
-    title on two lines, the legend under the whole figure."""
-    zoom = axes[2]
-    when, _, rest = zoom.get_title().partition(": ")
-    who, _, note = rest.rpartition(", ")
-    lines = [when, who, note] if who else [when, rest]
-    zoom.set_title("\n".join(line for line in lines if line), fontsize=style.TEXT_PT)
-    legend = zoom.get_legend()
-    if legend is not None:
-        handles, labels = legend.legend_handles, [t.get_text() for t in legend.texts]
-        legend.remove()
-        fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=style.SMALL_PT)
 
 
 def pitch_explorer(

@@ -198,8 +198,11 @@ def _draw_chain(
             ax.text(*mid, label, color=colour, **kw)
 
 
-def _contact_legend(ax: Axes, dragon: Dragon, pair: tuple[int, int], star: bool) -> None:
-    """The legend under the contact view: the pair, their neighbours, the closest approach."""
+def _contact_legend(
+    ax: Axes, dragon: Dragon, pair: tuple[int, int], star: bool, narrow: bool = False
+) -> None:
+    """The legend under the contact view: the pair, their neighbours, the closest approach
+    (``narrow``: under the whole figure, in smaller type)."""
     i, j = pair
     handles = [
         Patch(fc=style.PAIR[0], ec=style.EDGE, label=_bench_label(dragon, i)),
@@ -220,6 +223,11 @@ def _contact_legend(ax: Axes, dragon: Dragon, pair: tuple[int, int], star: bool)
                 label="contact corner",
             )
         )
+    if narrow:
+        ax.figure.legend(
+            handles=handles, loc="outside lower center", ncols=3, fontsize=style.SMALL_PT
+        )
+        return
     ax.legend(
         handles=handles,
         loc="upper center",
@@ -239,10 +247,12 @@ def draw_contact(
     contact_point: np.ndarray | None = None,
     half_width_m: float | None = None,
     centre: np.ndarray | None = None,
+    narrow: bool = False,
 ) -> Axes:
     """The two benches of ``pair`` and their neighbours at ``motion.t[index]``, zoomed in.
 
-    Parameters as in :func:`plot_contact`. Draws every bench (the pair red and blue, their
+    Parameters as in :func:`plot_contact`; ``narrow`` (a panel of a narrow figure): the
+    title on three lines and the legend under the whole figure. Draws every bench (the pair red and blue, their
     neighbours light, the rest faint), the handles, the pair's clearance as the segment
     between :func:`dragon_lib.collision.closest_points` (dark red: the penetration) and the
     contact corner's star; the title gives the time and the clearance, mm. Returns ``ax``.
@@ -274,8 +284,10 @@ def draw_contact(
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     names = f"{dragon.bench_name(i)} and {dragon.bench_name(j)}"
-    ax.set_title(f"t = {motion.t[index]:.6f} s: {names}, {note}", fontsize=style.TEXT_PT)
-    _contact_legend(ax, dragon, pair, contact_point is not None)
+    when = f"t = {motion.t[index]:.6f} s"
+    title = f"{when}\n{names}\n{note}" if narrow else f"{when}: {names}, {note}"
+    ax.set_title(title, fontsize=style.TEXT_PT)
+    _contact_legend(ax, dragon, pair, contact_point is not None, narrow)
     return ax
 
 
@@ -287,6 +299,7 @@ def plot_contact(
     contact_point: np.ndarray | None = None,
     half_width_m: float | None = None,
     centre: np.ndarray | None = None,
+    narrow: bool = False,
     ax: Axes | None = None,
 ) -> Figure:
     """The two benches of ``pair`` and their neighbours at one moment, zoomed in.
@@ -306,6 +319,9 @@ def plot_contact(
         their neighbours).
     centre : numpy.ndarray, shape (2,), optional
         Centre of the window, m (default: the centre of the pair and their neighbours).
+    narrow : bool
+        For a panel of a narrow figure: the title on three lines (time, pair, clearance)
+        and the legend under the whole figure.
     ax : matplotlib.axes.Axes, optional
         Axes to draw in; a new 6.4 x 6.8 inch figure if omitted.
 
@@ -332,6 +348,7 @@ def plot_contact(
         contact_point=contact_point,
         half_width_m=half_width_m,
         centre=centre,
+        narrow=narrow,
     )
     return ax.figure
 

@@ -401,13 +401,13 @@ def explorer(
 
     player = None
     rows = []
-    for key, control in zip(names, controls, strict=True):
+    for keyword, control in zip(names, controls, strict=True):
         row = [control]
-        if key == play:
+        if keyword == play:
             player = widgets.Play(
                 value=control.index,
                 min=0,
-                max=len(grids[key]) - 1,
+                max=len(grids[keyword]) - 1,
                 step=1,
                 interval=interval_ms,
                 description="play",
