@@ -366,21 +366,26 @@ def candidate_pairs(boxes: Boxes, margin_m: float):
     span = float(np.ptp(centre, axis=0).max()) + 2 * reach
     points = np.column_stack([centre, np.repeat(np.arange(n) * span, nb)])
     pairs = cKDTree(points).query_pairs(reach, output_type="ndarray")
-    p, q = pairs.min(axis=1), pairs.max(axis=1)
+    p, q = pairs[:, 0], pairs[:, 1]  # p < q (query_pairs)
+    keep = q - p >= 2  # a bench and its neighbours share a handle: never a collision pair
+    p, q = p[keep], q[keep]
     if big.size:
-        ordinary = ~np.isin(p % nb, big) & ~np.isin(q % nb, big)
+        is_big = np.zeros(nb, dtype=bool)
+        is_big[big] = True
+        ordinary = ~is_big[p % nb] & ~is_big[q % nb]
         p, q = p[ordinary], q[ordinary]
         others = np.arange(nb)
         bi, bj = np.meshgrid(big, others, indexing="ij")
         bi, bj = bi.ravel(), bj.ravel()
-        keep = (bi != bj) & ~(np.isin(bj, big) & (bj < bi))  # each big-big pair once
+        keep = (bi != bj) & ~(is_big[bj] & (bj < bi)) & (np.abs(bi - bj) >= 2)  # big-big once
         bi, bj = np.minimum(bi[keep], bj[keep]), np.maximum(bi[keep], bj[keep])
         moment = np.repeat(np.arange(n), bi.size) * nb
         p = np.concatenate([p, moment + np.tile(bi, n)])
         q = np.concatenate([q, moment + np.tile(bj, n)])
     flat = radius.reshape(-1)
-    gap = np.linalg.norm(centre[p] - centre[q], axis=-1) - flat[p] - flat[q]
-    keep = (q - p >= 2) & (gap <= margin_m)
+    dx = centre[p] - centre[q]
+    reach_pq = flat[p] + flat[q] + margin_m  # the bounding circles' gap <= margin_m:
+    keep = np.einsum("ij,ij->i", dx, dx) <= reach_pq * reach_pq  # |dx| <= r_p + r_q + margin
     p, q = p[keep], q[keep]
     order = np.argsort(p // nb, kind="stable")  # by moment
     p, q = p[order], q[order]

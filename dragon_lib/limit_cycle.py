@@ -42,15 +42,17 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-import sympy as sp
 from scipy.integrate import odeint
 
 from .contest import TURN_RADIUS_M
 from .tables import Table
 from .validation import check_choice, check_integer, check_number, check_positive, check_with
+
+if TYPE_CHECKING:  # pragma: no cover
+    import sympy as sp
 
 __all__ = [
     "ALPHA_CHECKED_MAX",
@@ -265,6 +267,8 @@ def implicit_derivative() -> dict[str, sp.Expr]:
     :math:`dr/d\\theta = b / (1 + \\lambda\\alpha\\operatorname{sech}^2(\\alpha(r - r_c)))`,
     which is not eq. (25).
     """
+    import sympy as sp
+
     theta, r0, b, lam, alpha, rc = sp.symbols("theta r_0 b lambda alpha r_c", real=True)
     r = sp.Function("r")(theta)
     eq22 = sp.Eq(r, r0 + b * theta - lam * sp.tanh(alpha * (r - rc)))

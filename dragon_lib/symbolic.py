@@ -24,24 +24,39 @@ the lambdified functions below, so book and code cannot drift apart. Two computa
 that chapter live here beside the formulas they examine: :func:`arc_length_newton` (the
 Newton iterates inverting :math:`s(\theta)`) and :func:`cancellation_errors` (the rounding
 error of the textbook and the stable form of the chord, against mpmath).
+
+The derivations take about a second, and importing sympy a third of one. So the Python
+source that ``lambdify`` writes for the numeric functions is kept on disk
+(:func:`formula_cache_dir`), under a key made of this file's own source and the sympy
+version: a process that finds it compiles the same source without importing sympy, and
+one that does not (first use, another sympy, an edited derivation, an unreadable or
+unwritable cache) derives again, silently. The tests compare the kept source with a fresh
+derivation.
 """
 
 from __future__ import annotations
 
+import hashlib
+import importlib.metadata
+import inspect
+import json
+import linecache
 import math
-from collections.abc import Sequence
+import os
+from collections.abc import Callable, Sequence
 from functools import cache
+from pathlib import Path
 from types import SimpleNamespace
 
-import mpmath
 import numpy as np
-import sympy as sp
 
 from .validation import check_integer, check_number, check_positive
 
 __all__ = [
     "arc_length_newton",
     "cancellation_errors",
+    "derived_sources",
+    "formula_cache_dir",
     "s_curve_expressions",
     "s_curve_functions",
     "spiral_expressions",
@@ -65,6 +80,8 @@ def spiral_expressions() -> SimpleNamespace:
         (angular-rate ratio across a bench) and
         ``speed_ratio`` (speed of the rear handle over the front one).
     """
+    import sympy as sp
+
     theta, theta1, theta2, delta = sp.symbols("theta theta_1 theta_2 Delta", nonnegative=True)
     b, d = sp.symbols("b d", positive=True)
 
@@ -134,21 +151,23 @@ def spiral_functions() -> SimpleNamespace:
         ``F_and_dF`` returning both at once (sharing the sine and cosine);
         ``F_inward_and_dF`` the same with the other handle inside, at ``theta1 - delta``;
         ``speed_ratio(theta1, theta2)`` (dimensionless, > 0 on a monotone branch).
+        Compiled from the source kept on disk when it is there (see the module's notes).
     """
+    return _functions("spiral")
+
+
+def _spiral_lambdas() -> dict[str, tuple[tuple, object]]:
     e = spiral_expressions()
-
-    def fn(args, expr):
-        return sp.lambdify(args, expr, modules="numpy", cse=True)
-
-    return SimpleNamespace(
-        s=fn((e.theta, e.b), e.s),
-        ds_dtheta=fn((e.theta, e.b), e.ds_dtheta),
-        F=fn((e.theta1, e.delta, e.b, e.d), e.F),
-        dF_ddelta=fn((e.theta1, e.delta, e.b, e.d), e.dF_ddelta),
-        F_and_dF=fn((e.theta1, e.delta, e.b, e.d), (e.F, e.dF_ddelta)),
-        F_inward_and_dF=fn((e.theta1, e.delta, e.b, e.d), (e.F_inward, e.dF_inward_ddelta)),
-        speed_ratio=fn((e.theta1, e.theta2), e.speed_ratio),
-    )
+    spiral, chord = (e.theta, e.b), (e.theta1, e.delta, e.b, e.d)
+    return {
+        "s": (spiral, e.s),
+        "ds_dtheta": (spiral, e.ds_dtheta),
+        "F": (chord, e.F),
+        "dF_ddelta": (chord, e.dF_ddelta),
+        "F_and_dF": (chord, (e.F, e.dF_ddelta)),
+        "F_inward_and_dF": (chord, (e.F_inward, e.dF_inward_ddelta)),
+        "speed_ratio": ((e.theta1, e.theta2), e.speed_ratio),
+    }
 
 
 @cache
@@ -183,6 +202,8 @@ def s_curve_expressions() -> SimpleNamespace:
         ``2 atan(theta_A)``), ``length`` (m), ``dlength_dk`` (= 0), and ``tangency``
         (the tangency condition, zero for the derived radii).
     """
+    import sympy as sp
+
     R, b, k = sp.symbols("R b k", positive=True)
     theta_a = R / b
     th = sp.Symbol("theta_A", positive=True)
@@ -227,14 +248,109 @@ def s_curve_expressions() -> SimpleNamespace:
 @cache
 def s_curve_functions() -> SimpleNamespace:
     """Numpy functions from :func:`s_curve_expressions`, of ``(theta_A, R, k)``:
-    ``r1``, ``r2`` (m), ``phi`` (rad) and ``length`` (m)."""
+    ``r1``, ``r2`` (m), ``phi`` (rad) and ``length`` (m). Compiled from the source kept
+    on disk when it is there (see the module's notes)."""
+    return _functions("s_curve")
+
+
+def _s_curve_lambdas() -> dict[str, tuple[tuple, object]]:
     e = s_curve_expressions()
     args = (e.theta_A, e.R, e.k)
+    return {name: (args, getattr(e, name)) for name in ("r1", "r2", "phi", "length")}
 
-    def fn(expr):
-        return sp.lambdify(args, expr, modules="numpy", cse=True)
 
-    return SimpleNamespace(r1=fn(e.r1), r2=fn(e.r2), phi=fn(e.phi), length=fn(e.length))
+# --- the derived functions' source, kept on disk --------------------------------------------
+
+_LAMBDAS = {"spiral": _spiral_lambdas, "s_curve": _s_curve_lambdas}
+_FUNCTION_NAMES = {
+    "spiral": ("s", "ds_dtheta", "F", "dF_ddelta", "F_and_dF", "F_inward_and_dF", "speed_ratio"),
+    "s_curve": ("r1", "r2", "phi", "length"),
+}
+
+
+def formula_cache_dir() -> Path:
+    """Where the lambdified source is kept: ``$DRAGON_CACHE_DIR``, else
+    ``$XDG_CACHE_HOME/dragon_lib``, else ``~/.cache/dragon_lib``."""
+    if os.environ.get("DRAGON_CACHE_DIR"):
+        return Path(os.environ["DRAGON_CACHE_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "dragon_lib"
+
+
+def _cache_file(group: str) -> Path:
+    """The file for ``group``'s functions: named by a digest of this module's source and
+    the sympy version, so that another derivation or another sympy never reads it."""
+    key = hashlib.sha256()
+    key.update(Path(__file__).read_bytes())
+    key.update(importlib.metadata.version("sympy").encode())
+    return formula_cache_dir() / f"formulas-{group}-{key.hexdigest()[:24]}.json"
+
+
+def derived_sources(group: str) -> dict[str, str]:
+    """A fresh derivation (sympy) of ``group``'s functions (``"spiral"`` or ``"s_curve"``),
+    as the Python source ``sympy.lambdify(..., modules="numpy", cse=True)`` writes."""
+    import sympy as sp
+
+    return {
+        name: inspect.getsource(sp.lambdify(args, expr, modules="numpy", cse=True))
+        for name, (args, expr) in _LAMBDAS[group]().items()
+    }
+
+
+def _kept_sources(group: str, path: Path) -> dict[str, str] | None:
+    try:
+        kept = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    names = set(_FUNCTION_NAMES[group])
+    if (
+        not isinstance(kept, dict)
+        or set(kept) != names
+        or not all(isinstance(v, str) for v in kept.values())
+    ):
+        return None
+    return kept
+
+
+def _keep(path: Path, sources: dict[str, str]) -> None:
+    """Write ``sources`` to ``path`` atomically; a cache that cannot be written is skipped."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        partial = path.with_name(f"{path.name}.{os.getpid()}.partial")
+        partial.write_text(json.dumps(sources, indent=1, sort_keys=True), encoding="utf-8")
+        partial.replace(path)
+    except OSError:
+        pass
+
+
+@cache
+def _numpy_namespace() -> dict[str, object]:
+    """The names ``lambdify(modules="numpy")`` source calls: numpy's public ones."""
+    return {name: getattr(np, name) for name in dir(np) if not name.startswith("_")}
+
+
+def _compile(group: str, name: str, source: str) -> Callable:
+    filename = f"<dragon_lib.symbolic {group}.{name}>"
+    namespace = dict(_numpy_namespace())
+    exec(compile(source, filename, "exec"), namespace)  # source written by sympy.lambdify
+    linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
+    return namespace["_lambdifygenerated"]
+
+
+def _functions(group: str) -> SimpleNamespace:
+    """``group``'s numeric functions, from the kept source or a fresh derivation."""
+    try:
+        path = _cache_file(group)
+    except (OSError, RuntimeError, importlib.metadata.PackageNotFoundError):
+        path = None
+    sources = None if path is None else _kept_sources(group, path)
+    if sources is None:
+        sources = derived_sources(group)
+        if path is not None:
+            _keep(path, sources)
+    return SimpleNamespace(
+        **{name: _compile(group, name, sources[name]) for name in _FUNCTION_NAMES[group]}
+    )
 
 
 def arc_length_newton(s_target_m: float, b: float, n_steps: int = 4) -> np.ndarray:
@@ -311,6 +427,8 @@ def cancellation_errors(
     theta2 = theta1 + deltas
     naive = b * b * (theta1**2 + theta2**2 - 2.0 * theta1 * theta2 * np.cos(deltas))
     stable = spiral_functions().F(theta1, deltas, b, 0.0)
+    import mpmath
+
     with mpmath.workdps(50):
         exact = np.array(
             [

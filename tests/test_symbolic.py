@@ -1,8 +1,13 @@
-"""The sympy derivations against independent numerics (quadrature, vectors, mpmath), and the
+"""The sympy derivations against independent numerics (quadrature, vectors, mpmath), the
 two computations of chapter "Deriving the formulas" that live beside them (the Newton
-iterates inverting the arc length, the cancellation errors of the chord)."""
+iterates inverting the arc length, the cancellation errors of the chord), and the source of
+the lambdified functions kept on disk (the same as a fresh derivation's, rebuilt when stale)."""
 
+import json
 import math
+import os
+import subprocess
+import sys
 
 import mpmath
 import numpy as np
@@ -12,10 +17,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from dragon_lib import Spiral
+from dragon_lib import Spiral, symbolic
 from dragon_lib.symbolic import (
     arc_length_newton,
     cancellation_errors,
+    derived_sources,
+    formula_cache_dir,
+    s_curve_functions,
     spiral_expressions,
     spiral_functions,
 )
@@ -150,3 +158,93 @@ def test_arc_length_newton_checks_its_parameters():
         arc_length_newton(0, B)
     with pytest.raises(ValueError, match="n_steps = 1.5 is invalid"):
         arc_length_newton(0.05, B, 1.5)
+
+
+# --- the lambdified source kept on disk -----------------------------------------------------
+
+
+@pytest.fixture
+def cache_dir(tmp_path, monkeypatch):
+    """An empty formula cache, and the in-process caches cleared before and after."""
+    monkeypatch.setenv("DRAGON_CACHE_DIR", str(tmp_path / "formulas"))
+    spiral_functions.cache_clear()
+    s_curve_functions.cache_clear()
+    yield tmp_path / "formulas"
+    spiral_functions.cache_clear()
+    s_curve_functions.cache_clear()
+
+
+def _values(functions, group):
+    """Every function of ``group`` at fixed arguments, to compare bit for bit."""
+    if group == "spiral":
+        th, delta, b, d = np.linspace(0.5, 90.0, 7), np.linspace(0.01, 3.0, 7), 0.0875, 1.65
+        return [
+            functions.s(th, b),
+            functions.ds_dtheta(th, b),
+            functions.F(th, delta, b, d),
+            functions.dF_ddelta(th, delta, b, d),
+            *functions.F_and_dF(th, delta, b, d),
+            *functions.F_inward_and_dF(th + 3.0, delta, b, d),
+            functions.speed_ratio(th, th + delta),
+        ]
+    th, R, k = np.linspace(0.5, 60.0, 7), 4.5, np.linspace(1.0, 3.0, 7)
+    return [f(th, R, k) for f in (functions.r1, functions.r2, functions.phi, functions.length)]
+
+
+@pytest.mark.parametrize("group", ["spiral", "s_curve"])
+def test_kept_source_is_a_fresh_derivation_and_evaluates_the_same(cache_dir, group):
+    functions = {"spiral": spiral_functions, "s_curve": s_curve_functions}[group]
+    first = functions()  # derives and keeps the source
+    kept = list(cache_dir.glob(f"formulas-{group}-*.json"))
+    assert len(kept) == 1
+    sources = json.loads(kept[0].read_text())
+    assert sources == derived_sources(group)  # sympy, from scratch, in this process
+    functions.cache_clear()
+    again = functions()  # compiled from the kept source
+    for a, b in zip(_values(first, group), _values(again, group), strict=True):
+        np.testing.assert_array_equal(a, b)
+    # and the same numbers as sympy's own lambdify of the expressions
+    expressions = symbolic._LAMBDAS[group]()
+    for name, (args, expr) in expressions.items():
+        own = sp.lambdify(args, expr, modules="numpy", cse=True)
+        x = [np.linspace(0.5 + i, 20.0 + i, 5) for i in range(len(args))]
+        np.testing.assert_array_equal(np.asarray(getattr(again, name)(*x)), np.asarray(own(*x)))
+
+
+def test_a_stale_or_broken_cache_is_rebuilt_silently(cache_dir):
+    spiral_functions()
+    (path,) = cache_dir.glob("formulas-spiral-*.json")
+    good = path.read_text()
+    for broken in ("not json", json.dumps({"s": "def f(): pass"}), json.dumps([1, 2])):
+        path.write_text(broken)
+        spiral_functions.cache_clear()
+        assert spiral_functions().s(1.0, 0.1) == pytest.approx(0.1 * 1.1477935746630116)
+        assert path.read_text() == good  # written again from a fresh derivation
+    # another derivation source or another sympy is another file name: never read
+    other = path.with_name("formulas-spiral-000000000000000000000000.json")
+    other.write_text(json.dumps({k: "raise SystemExit" for k in json.loads(good)}))
+    spiral_functions.cache_clear()
+    assert spiral_functions().ds_dtheta(0.0, 0.2) == pytest.approx(0.2)
+
+
+def test_an_unwritable_cache_is_skipped(cache_dir):
+    cache_dir.parent.joinpath("formulas").write_text("a file where the folder should be")
+    assert formula_cache_dir() == cache_dir
+    assert spiral_functions().F(1.0, 0.5, 0.1, 0.0) == pytest.approx(
+        float(E.F.subs({E.theta1: 1.0, E.delta: 0.5, E.b: 0.1, E.d: 0.0}))
+    )
+
+
+def test_a_warm_cache_spares_sympy(tmp_path):
+    """With the source kept, importing dragon_lib and a first coil-in never import sympy."""
+    env = {**os.environ, "DRAGON_CACHE_DIR": str(tmp_path)}
+    code = (
+        "import sys, dragon_lib; dragon_lib.coil_in([0.0, 100.0]); "
+        "dragon_lib.UTurnPath().radii; print('sympy' in sys.modules)"
+    )
+    runs = [
+        subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+        for _ in range(2)
+    ]
+    assert [r.returncode for r in runs] == [0, 0], runs[0].stderr + runs[1].stderr
+    assert [r.stdout.strip() for r in runs] == ["True", "False"]  # derived once, then kept
