@@ -17,6 +17,7 @@ from __future__ import annotations
 import functools
 import os
 import re
+import time
 from pathlib import Path
 
 import pytest
@@ -564,7 +565,14 @@ def test_the_zip_opens_from_any_folder(browser, tmp_path):
     tab.evaluate("__dragon.handle(0, 0)")
     _key(tab, "ArrowRight", 39)
     after = tab.evaluate("__dragon.state(0)")
-    assert after["indices"] == [before["indices"][0] + 1] and after["text"] != before["text"]
+    for _ in range(50):  # the page may still be settling on a loaded machine: up to 5 s
+        if after["indices"] != before["indices"]:
+            break
+        time.sleep(0.1)
+        after = tab.evaluate("__dragon.state(0)")
+    assert after["indices"] == [before["indices"][0] + 1] and after["text"] != before["text"], (
+        f"before {before['indices']}, after {after['indices']}"
+    )
     requested = [
         e["params"]["request"]["url"]
         for e in browser.events(tab.session)

@@ -888,4 +888,5 @@ def speed_explorer(
         )
 
     grids = {"head_s": arcs, "head_speed": speeds}
-    return explorer(figure, grids, text=text, name="speed", key=(motion, limit_m_s))
+    # a state depends on its values and the limit only (the U-turn is the contest's)
+    return explorer(figure, grids, text=text, name="speed", key=limit_m_s)

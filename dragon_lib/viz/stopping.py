@@ -703,5 +703,5 @@ def contact_explorer(
         k = moment(offset)
         return pair_clearance_text(motion.xy[k], stop, float(motion.t[k]))
 
-    key = (stop, offsets, head_speed, start_turn)
+    key = (stop, head_speed, start_turn)  # what a state depends on besides its offset
     return explorer(figure, {"offset": moments}, text=text, name="contact", key=key)

@@ -325,11 +325,13 @@ def explorer(
     dpi : float
         Resolution of the rendered figures (``style.WIDGET_DPI``: 8.5 pt text is 12 px).
     key : object, optional
-        Everything besides the grids that ``figure`` and ``text`` depend on (picklable).
-        With a key, and :data:`CACHE_ENV` naming a folder, the rendered states are kept
-        there under a digest of the key, the grids, ``name``, ``dpi``, the source of
-        ``dragon_lib`` and the versions of matplotlib and Pillow, and reused; two
-        processes rendering the same states wait for each other (a file lock).
+        Everything besides the values of the controls that ``figure`` and ``text``
+        depend on (picklable), not the grids: the state for given values must be the same
+        whatever grid they are on. With a key, and :data:`CACHE_ENV` naming a folder,
+        each rendered state is kept there under a digest of the key, ``name``, ``dpi``,
+        the source of ``dragon_lib``, the versions of matplotlib and Pillow and the
+        state's values, and reused, by this explorer or another one on another grid; two
+        processes rendering states of the same key take turns (a file lock).
 
     Returns
     -------
@@ -364,18 +366,18 @@ def explorer(
 
     names = list(grids)
 
-    def render() -> dict[tuple[int, ...], tuple[bytes, str]]:
-        states = {}
-        for index in itertools.product(*(range(len(g)) for g in grids.values())):
-            values = {k: grids[k].values[i] for k, i in zip(names, index, strict=True)}
-            fig = figure(**values)
-            png = render_png(fig, dpi=dpi)
-            plt.close(fig)
-            states[index] = (png, text(**values) if text is not None else "")
-        return states
+    def render(values: dict[str, Any]) -> tuple[bytes, str]:
+        fig = figure(**values)
+        png = render_png(fig, dpi=dpi)
+        plt.close(fig)
+        return png, text(**values) if text is not None else ""
 
-    digest = None if key is None else _digest((name, key, grids, dpi, text is not None))
-    states = _cached(digest, render)
+    combos = {
+        index: {k: grids[k].values[i] for k, i in zip(names, index, strict=True)}
+        for index in itertools.product(*(range(len(g)) for g in grids.values()))
+    }
+    context = None if key is None else _digest((name, key, dpi, text is not None))
+    states = _cached(context, combos, render)
 
     controls = [_control(g) for g in grids.values()]
     stacks: list[list] = [[] for _ in names]
@@ -455,25 +457,39 @@ def _source_digest() -> str:
     return h.hexdigest()
 
 
-def _cached(digest: str | None, render: Callable[[], dict]) -> dict:
-    """``render()``, kept in the folder :data:`CACHE_ENV` names under ``digest``."""
+def _cached(
+    context: str | None,
+    combos: Mapping[tuple[int, ...], dict[str, Any]],
+    render: Callable[[dict[str, Any]], tuple[bytes, str]],
+) -> dict[tuple[int, ...], tuple[bytes, str]]:
+    """``render(values)`` for every state of ``combos``, each kept in the folder
+    :data:`CACHE_ENV` names, under a digest of ``context`` and the state's values.
+
+    A state is kept on its own, not with its grid: another grid through the same value
+    (a lesson's coarser slider over a chapter's widget) reuses it. Processes rendering
+    states of the same ``context`` take turns (a file lock), so none renders a state twice.
+    """
     folder = os.environ.get(CACHE_ENV)
-    if digest is None or not folder:
-        return render()
-    directory = Path(folder)
+    if context is None or not folder:
+        return {index: render(values) for index, values in combos.items()}
+    directory = Path(folder) / context
     directory.mkdir(parents=True, exist_ok=True)
-    path = directory / f"{digest}.pickle"
-    with open(directory / f"{digest}.lock", "w") as lock:
+    states = {}
+    with open(directory / "lock", "w") as lock:
         _lock(lock)
-        if path.exists():
-            with open(path, "rb") as f:
-                return pickle.load(f)
-        states = render()
-        partial = path.with_suffix(f".{os.getpid()}.tmp")
-        with open(partial, "wb") as f:
-            pickle.dump(states, f, protocol=4)
-        os.replace(partial, path)
-        return states
+        for index, values in combos.items():
+            digest = hashlib.sha256(pickle.dumps(sorted(values.items()), protocol=4))
+            path = directory / f"{digest.hexdigest()[:32]}.pickle"
+            if path.exists():
+                with open(path, "rb") as f:
+                    states[index] = pickle.load(f)
+                continue
+            states[index] = render(values)
+            partial = path.with_suffix(f".{os.getpid()}.tmp")
+            with open(partial, "wb") as f:
+                pickle.dump(states[index], f, protocol=4)
+            os.replace(partial, path)
+    return states
 
 
 def _lock(file) -> None:

@@ -163,16 +163,31 @@ def test_the_cache_renders_once_and_a_new_key_renders_again(tmp_path, monkeypatc
     calls, figure, text = _recording()
     grids = {"a": grid("a", 0.0, 1.0, 0.5), "b": choice("b", [("ex", "x")])}
     first = explorer(figure, grids, text=text, key=("k", 1))
-    assert len(calls) == 3 and len(list(tmp_path.glob("*.pickle"))) == 1
+    assert len(calls) == 3 and len(list(tmp_path.glob("*/*.pickle"))) == 3  # one a state
     again = explorer(figure, grids, text=text, key=("k", 1))
     assert len(calls) == 3 and again._states == first._states  # from the cache
     explorer(figure, grids, text=text, key=("k", 2))
-    assert len(calls) == 6 and len(list(tmp_path.glob("*.pickle"))) == 2
+    assert len(calls) == 6 and len(list(tmp_path.glob("*/*.pickle"))) == 6
     explorer(figure, grids, text=text)  # no key: never cached
     assert len(calls) == 9
     monkeypatch.delenv(vw.CACHE_ENV)
     explorer(figure, grids, text=text, key=("k", 1))  # no folder: rendered
     assert len(calls) == 12
+    plt.close("all")
+
+
+def test_another_grid_reuses_the_states_it_shares(tmp_path, monkeypatch):
+    """A lesson's coarser slider over a chapter's widget renders only its new values."""
+    monkeypatch.setenv(vw.CACHE_ENV, str(tmp_path))
+    calls, figure, text = _recording()
+    fine = {"a": grid("a", 0.0, 1.0, 0.25, marks={"star": 0.4}), "b": choice("b", [("ex", "x")])}
+    chapter = explorer(figure, fine, text=text, key="same")
+    assert len(calls) == 6
+    coarse = {"a": grid("a", 0.0, 1.5, 0.5), "b": choice("b", [("ex", "x")])}  # 1.5 is new
+    lesson = explorer(figure, coarse, text=text, key="same")
+    assert len(calls) == 7 and calls[-1] == {"a": 1.5, "b": "x"}
+    for a in (0.0, 0.5, 1.0):
+        assert lesson.state(a=a, b="x") == chapter.state(a=a, b="x")
     plt.close("all")
 
 
