@@ -26,11 +26,9 @@ Explained in chapter "How fast can the head go" (``book/09_head_speed.md``).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from .coiling import Motion
 from .contest import (
@@ -77,6 +75,8 @@ __all__ = [
 ]
 
 _REFINED = 4  # local maxima of the sampled peak ratio polished
+_POLISH_POINTS = 32  # samples per bracket and round of the polish (it shrinks 16-fold a round)
+_POLISH_XTOL_M = 1e-10  # the polish stops when every bracket is this narrow, m
 _TIE = 1e-9  # handles within this (relative) of the fastest count as equally fast
 
 JUNCTIONS = ("A", "T", "B")
@@ -186,8 +186,8 @@ def max_head_speed(
     The ratio of each handle's speed to the head's is a function of the head's position
     only. It is scanned every ``scan_step_m`` over the window; around the four best local
     maxima of the sampled peak ratio, the ratio of the handle that peaks there is
-    maximised with bounded Brent over the two neighbouring steps. The tests hold the
-    result against a scan ten times denser.
+    maximised over the two neighbouring steps by a bracketed search (:func:`_polish`).
+    The tests hold the result against a scan ten times denser.
     """
     limit = check_positive("limit", limit, "m/s")
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
@@ -210,27 +210,14 @@ def max_head_speed(
         which.append(k)
         best.append(ratios[np.arange(s.size), k])
     s, best, which = np.concatenate(arcs), np.concatenate(best), np.concatenate(which)
-    # Around the best local maxima of the sampled peak ratio: bounded Brent on the ratio
-    # of the handle that peaks there, over the two neighbouring steps.
+    # Around the best local maxima of the sampled peak ratio: a bracketed search on the
+    # ratio of the handle that peaks there, over the two neighbouring steps.
     interior = np.r_[True, best[1:] >= best[:-1]] & np.r_[best[:-1] >= best[1:], True]
     candidates = np.flatnonzero(interior)
     candidates = candidates[np.argsort(best[candidates])[::-1][:_REFINED]]
-    peak = (0.0, 0, math.nan)
-    for k in candidates:
-        handle = int(which[k])
-        prefix = dragon.prefix(handle)  # handles 0..handle
-
-        def minus_ratio(x: float, handle: int = handle, prefix: Dragon = prefix) -> float:
-            _, _, rates = _state(path, np.array([x]), prefix, 1.0)
-            return -abs(float(rates[0, handle]))
-
-        a, b = s[max(k - 1, 0)], s[min(k + 1, s.size - 1)]
-        res = minimize_scalar(
-            minus_ratio, bounds=(a, b), method="bounded", options={"xatol": 1e-10}
-        )
-        value, where = (-res.fun, res.x) if -res.fun > best[k] else (best[k], s[k])
-        if value > peak[0]:
-            peak = (float(value), handle, float(where))
+    values, wheres = _polish(path, dragon, s, best, which, candidates)
+    top = int(np.argmax(values))
+    peak = (float(values[top]), int(which[candidates[top]]), float(wheres[top]))
     value, handle, where = peak
     _, _, rates = _state(path, np.array([where]), dragon, 1.0)
     ties = np.flatnonzero(np.abs(rates[0]) >= value - 1e-9)
@@ -246,6 +233,38 @@ def max_head_speed(
         window_m=(float(start_arc_m), float(s[-1])),
         scan=(s, best, which),
     )
+
+
+def _polish(path, dragon, s, best, which, candidates):
+    """The largest ratio of the peaking handle near each candidate sample, and where.
+
+    Candidate ``k`` is the sample ``s[k]`` where handle ``which[k]`` peaks at ``best[k]``;
+    its bracket is the two neighbouring steps. Each round samples every bracket at
+    ``_POLISH_POINTS + 1`` points, in one evaluation of the chain for all candidates
+    (handle ``h`` depends on handles ``0..h`` only, so the shortest chain holding the
+    highest of them serves all), and narrows each bracket to the two steps around its best
+    sample, until every bracket is ``_POLISH_XTOL_M`` wide. A bracketed search, not a
+    proof that no higher peak hides between the scan's samples: the tests hold the
+    result against a scan ten times denser.
+    """
+    handles = which[candidates]
+    lo = s[np.maximum(candidates - 1, 0)].astype(float)
+    hi = s[np.minimum(candidates + 1, s.size - 1)].astype(float)
+    values, wheres = best[candidates].astype(float), s[candidates].astype(float)
+    prefix = dragon.prefix(int(handles.max()))  # handles 0..max
+    fractions = np.linspace(0.0, 1.0, _POLISH_POINTS + 1)
+    rows = np.arange(candidates.size)
+    while np.any(hi - lo > _POLISH_XTOL_M):
+        x = lo[:, None] + (hi - lo)[:, None] * fractions  # (candidates, points)
+        _, _, rates = _state(path, x.ravel(), prefix, 1.0)
+        ratio = np.abs(rates.reshape(*x.shape, -1)[rows, :, handles])
+        j = np.argmax(ratio, axis=1)
+        better = ratio[rows, j] > values
+        values = np.where(better, ratio[rows, j], values)
+        wheres = np.where(better, x[rows, j], wheres)
+        lo = x[rows, np.maximum(j - 1, 0)]
+        hi = x[rows, np.minimum(j + 1, _POLISH_POINTS)]
+    return values, wheres
 
 
 # --- the ratios along the body: what the chapter's figures draw ------------------------------
