@@ -51,7 +51,12 @@ class ProtocolError(RuntimeError):
 class Browser:
     """One headless Chromium process; use as a context manager."""
 
-    def __init__(self, executable: str, *, width: int = 1280, height: int = 1600):
+    def __init__(
+        self, executable: str, *, width: int = 1280, height: int = 1600, loopback: bool = False
+    ):
+        """``loopback``: pages may reach servers on 127.0.0.1 (a local Jupyter), nothing
+        else; by default they reach no network at all."""
+        self.loopback = loopback
         self._profile = tempfile.mkdtemp(prefix="dragon-chromium-")
         to_browser_r, self._to_browser = os.pipe()
         self._from_browser, from_browser_w = os.pipe()
@@ -73,7 +78,7 @@ class Browser:
             "--mute-audio",
             "--hide-scrollbars",
             # the network off, twice over: no name resolves and no proxy answers
-            "--host-resolver-rules=MAP * ~NOTFOUND",
+            "--host-resolver-rules=MAP * ~NOTFOUND" + (", EXCLUDE 127.0.0.1" if loopback else ""),
             "--proxy-server=127.0.0.1:9",
             f"--window-size={width},{height}",
             f"--user-data-dir={self._profile}",
@@ -217,7 +222,12 @@ class Page:
             self.call(f"{domain}.enable")
         self.call(
             "Network.emulateNetworkConditions",
-            {"offline": True, "latency": 0, "downloadThroughput": -1, "uploadThroughput": -1},
+            {
+                "offline": not browser.loopback,
+                "latency": 0,
+                "downloadThroughput": -1,
+                "uploadThroughput": -1,
+            },
         )
 
     def call(self, method: str, params: dict | None = None, timeout: float = 60.0) -> dict:

@@ -606,3 +606,171 @@ def test_the_handout_prints_on_one_a4_page(browser):
     assert pages == 1, f"the handout prints on {pages} A4 pages"
     text = tab.evaluate("document.querySelector('article').innerText")
     assert "What the class should find" not in text
+
+
+# --- the same widget in JupyterLab, with a kernel ---------------------------------------------
+
+LAB_NOTEBOOK = {
+    "cells": [
+        {
+            "cell_type": "code",
+            "execution_count": None,
+            "metadata": {},
+            "outputs": [],
+            "source": [
+                "import numpy as np\n",
+                "import dragon_lib\n",
+                "from dragon_lib import viz\n",
+                "explorer = viz.coiling.coil_in_explorer(dragon_lib.coil_in(np.arange(301.0)))\n",
+                "explorer",
+            ],
+        },
+        {
+            "cell_type": "code",
+            "execution_count": None,
+            "metadata": {},
+            "outputs": [],
+            "source": ["print('kernel:', explorer.kwargs, explorer.shown()[1].splitlines()[0])"],
+        },
+    ],
+    "metadata": {
+        "kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"},
+        "language_info": {"name": "python"},
+    },
+    "nbformat": 4,
+    "nbformat_minor": 5,
+}
+
+
+@pytest.fixture
+def jupyterlab(tmp_path):
+    """A JupyterLab server on 127.0.0.1 serving one notebook with the coil-in explorer."""
+    import json
+    import socket
+    import subprocess
+    import sys
+    import urllib.request
+
+    (tmp_path / "live.ipynb").write_text(json.dumps(LAB_NOTEBOOK))
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "jupyterlab",
+            "--no-browser",
+            f"--port={port}",
+            "--ip=127.0.0.1",
+            "--IdentityProvider.token=",
+            "--ServerApp.password=",
+            "--allow-root",
+            f"--ServerApp.root_dir={tmp_path}",
+            "--LabApp.news_url=None",
+        ],
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=open(tmp_path / "server.log", "wb"),  # noqa: SIM115 - closed with the process
+        env={**os.environ, "JUPYTER_CONFIG_DIR": str(tmp_path / "config")},
+    )
+    url = f"http://127.0.0.1:{port}"
+    try:
+        for _ in range(240):
+            try:
+                urllib.request.urlopen(f"{url}/api/status", timeout=1)
+                break
+            except OSError:
+                if server.poll() is not None:
+                    raise AssertionError((tmp_path / "server.log").read_text()) from None
+                time.sleep(0.25)
+        else:
+            raise AssertionError("JupyterLab did not start within 60 s")
+        yield f"{url}/lab/tree/live.ipynb"
+    finally:
+        server.terminate()
+        server.wait(timeout=30)
+
+
+def _wait_for(tab, expression: str, timeout: float = 90.0):
+    """Poll ``expression`` in the page until it is truthy; return its value."""
+    end = time.monotonic() + timeout
+    while True:
+        value = tab.evaluate(expression)
+        if value or time.monotonic() > end:
+            return value
+        time.sleep(0.25)
+
+
+def _click(tab, selector_js: str) -> None:
+    """A real mouse click at the centre of the element ``selector_js`` evaluates to."""
+    x, y = tab.evaluate(
+        f"(() => {{ const e = {selector_js}; e.scrollIntoView({{block: 'center'}});"
+        " const r = e.getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; })()"
+    )
+    for kind in ("mousePressed", "mouseReleased"):
+        tab.call(
+            "Input.dispatchMouseEvent",
+            {"type": kind, "x": x, "y": y, "button": "left", "buttons": 1, "clickCount": 1},
+        )
+
+
+def _run_cell(tab, index: int) -> None:
+    _click(tab, f"document.querySelectorAll('.jp-Notebook .jp-Cell .jp-InputPrompt')[{index}]")
+    for kind in ("keyDown", "keyUp"):  # Shift+Enter
+        tab.call(
+            "Input.dispatchKeyEvent",
+            {
+                "type": kind,
+                "key": "Enter",
+                "code": "Enter",
+                "windowsVirtualKeyCode": 13,
+                "modifiers": 8,
+            },
+        )
+
+
+@pytest.mark.slow
+def test_a_widget_works_in_jupyterlab_with_its_kernel(jupyterlab, tmp_path):
+    """In JupyterLab the explorer shows, its slider steps the figure and the table in the
+    page, and the kernel sees the value the reader chose."""
+    executable = find_chromium()
+    if executable is None:
+        _absent("no Chromium installed: the JupyterLab widget is not checked")
+    with Browser(executable, width=1280, height=1400, loopback=True) as lab:
+        tab = lab.page()
+        tab.goto(jupyterlab, timeout=120)
+        assert _wait_for(
+            tab,
+            "document.querySelectorAll('.jp-Notebook .jp-Cell').length === 2 && "
+            "document.body.innerText.includes('Idle')",
+        ), "JupyterLab did not open the notebook with an idle kernel"
+        _run_cell(tab, 0)
+        box = "document.querySelector('.jp-OutputArea .dragon-explorer')"
+        assert _wait_for(tab, f"!!{box}"), "the explorer did not appear"
+        shown = (
+            f"(() => {{ const e = {box}; const visible = [...e.querySelectorAll('img, pre')]"
+            ".filter(n => n.offsetParent !== null);"
+            " return {src: visible.filter(n => n.tagName === 'IMG').map(n => n.src),"
+            " text: visible.filter(n => n.tagName === 'PRE').map(n => n.innerText.split('\\n')[0]),"
+            " readout: e.querySelector('.widget-readout').innerText}; })()"
+        )
+        before = _wait_for(tab, f"{shown}.text.length ? {shown} : null")
+        assert (
+            before["text"] == ["t = 0 s"] and before["readout"] == "0" and len(before["src"]) == 1
+        )
+        tab.evaluate(f"{box}.querySelector('.ui-slider-handle, .noUi-handle').focus()")
+        for _ in range(3):
+            _key(tab, "ArrowRight", 39)
+        after = _wait_for(tab, f"{shown}.readout === '30' ? {shown} : null", timeout=10)
+        assert after, f"the slider did not step to 30 s: {tab.evaluate(shown)}"
+        assert after["text"] == ["t = 30 s"] and after["src"] != before["src"]
+        tab.screenshot(SHOTS / "jupyterlab_coil_in_explorer.png")
+        _run_cell(tab, 1)
+        said = _wait_for(
+            tab,
+            "document.querySelectorAll('.jp-Notebook .jp-Cell')[1]"
+            ".querySelector('.jp-OutputArea-output')?.innerText",
+            timeout=30,
+        )
+        assert "kernel: {'t': 30.0} t = 30 s" in said, said
