@@ -48,7 +48,7 @@ The chapters of *The Bench Dragon* book import this package; so do the tests and
 command line (``python -m dragon_lib --help``).
 """
 
-from .coiling import MAX_TURNS, Motion, centre_time, coil_in
+from .coiling import MAX_TURNS, Leap, Motion, centre_time, coil_in, first_leap
 from .dragon import CONTEST_DRAGON, Dragon
 from .head_speed import HeadSpeed, max_head_speed
 from .paths import Spiral, UTurnPath
@@ -62,6 +62,7 @@ __all__ = [
     "CollisionStop",
     "Dragon",
     "HeadSpeed",
+    "Leap",
     "MinPitch",
     "Motion",
     "PathClearance",
@@ -71,6 +72,7 @@ __all__ = [
     "centre_time",
     "coil_in",
     "collision_stop",
+    "first_leap",
     "max_head_speed",
     "min_pitch",
     "path_clearance",

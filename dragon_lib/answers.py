@@ -20,12 +20,12 @@ import contextlib
 import math
 import os
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .coiling import Motion, centre_time, coil_in
+from .coiling import Motion, centre_time, coil_in, first_leap
 from .contest import (
     HEAD_SPEED_M_S,
     KEY_HANDLES,
@@ -313,6 +313,7 @@ def _state_json(stop: CollisionStop) -> dict:
     names = key_handle_names(stop.motion.dragon, "en")
     out = {
         "collides": stop.collides,
+        "outcome": stop.outcome,
         "t_s": stop.t,
         "handles": [
             {
@@ -327,6 +328,8 @@ def _state_json(stop: CollisionStop) -> dict:
     }
     if stop.collides:
         out["contact"] = {**stop.contact._asdict(), "point_m": stop.contact_point.tolist()}
+    if stop.leap is not None:  # no contact first: where the model stops describing a dance
+        out["leap"] = asdict(stop.leap)
     return out
 
 
@@ -391,13 +394,16 @@ def write_answer_files(
     check_positive("turn_radius", turn_radius, "m")
     check_reachable(UTurnPath(u_turn_pitch, turn_radius, ratio), CONTEST_DRAGON)
     t_end = centre_time(pitch, head_speed, start_turn)
-    duration_s = check_with(
-        "duration",
-        duration_s,
-        f"0 <= duration <= {t_end:.6g} s (the head reaches the spiral's centre at {t_end:.6g} s)",
-        lambda v: 0 <= v <= t_end,
-        "s",
-    )
+    leap = first_leap(pitch, head_speed=head_speed, start_turn=start_turn)
+    if leap is None:
+        valid = f"0 <= duration <= {t_end:.6g} s (the head reaches the spiral's centre at {t_end:.6g} s)"
+        duration_s = check_with("duration", duration_s, valid, lambda v: 0 <= v <= t_end, "s")
+    else:
+        valid = (
+            f"0 <= duration < {leap.t:.6g} s (then {leap.name} would leap across a turn: "
+            "the model no longer describes a dance)"
+        )
+        duration_s = check_with("duration", duration_s, valid, lambda v: 0 <= v < leap.t, "s")
     check_output_dir_early(directory)
     check_output_files(directory, ANSWER_FILES)
     times = np.arange(0.0, math.floor(duration_s) + 1.0)

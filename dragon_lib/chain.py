@@ -14,7 +14,19 @@ bracket (bisection when a step would leave it; in practice two plain Newton step
 from a geometric first guess already land there, and are accepted only after the
 check below). Only when the handle ahead is so near the
 centre that a bench spans more than half a turn (:math:`F(\pi) < 0`) is the first root
-beyond :math:`\pi`; it is then bracketed on a fine grid of :math:`\Delta` and bisected.
+beyond :math:`\pi`: on the rising side of the chord's first hump when there is one (up to
+its top, the first local maximum of :math:`F` past :math:`\pi`, bracketed exactly), else
+bracketed on a fine grid of :math:`\Delta` and bisected.
+
+**Where the chain leaps.** For every :math:`\Delta`,
+:math:`\partial F/\partial\theta_i = 4b^2(2\theta_i+\Delta)\sin^2\tfrac{\Delta}{2} \ge 0`:
+a handle further out sees every point behind it at least as far away. So the nearest root
+:math:`\Delta^*(\theta_i)` never shrinks as the handle ahead coils in. It moves
+continuously while it lies on the rising side of the first hump, and when the top of that
+hump sinks to :math:`d_i` (:math:`F = 0` and :math:`\partial F/\partial\Delta = 0`: a
+fold), it jumps to the next hump, more than a turn further round: the rear handle leaps
+across the spiral, and no continuous motion of the benches follows the head any more.
+:func:`leap_angle` finds the polar angle of the handle ahead at that fold.
 
 All head positions (the time axis) are solved at once with numpy; the loop runs over
 the handles, each depending on the one ahead. Every result is checked: each spacing is
@@ -30,6 +42,7 @@ Explained in chapter "Deriving the formulas" (``book/03_formulas.md``).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -38,7 +51,7 @@ from scipy.optimize import brentq
 from .symbolic import spiral_functions
 from .validation import check_number, check_positive
 
-__all__ = ["chord_roots", "path_chain", "spiral_chain", "spiral_chord"]
+__all__ = ["chord_roots", "leap_angle", "path_chain", "spiral_chain", "spiral_chord"]
 
 _NEWTON_MAX_ITER = 100
 _FAST_NEWTON_STEPS = 2
@@ -118,12 +131,39 @@ def _safeguarded_root(theta1: np.ndarray, b: float, d: float) -> np.ndarray:
     return delta
 
 
+_HUMP_GRID = 256  # samples of dF/dDelta over (pi, 2 pi) looking for the first hump's top
+
+
+def _hump_top(theta1: float, b: float, d: float) -> float | None:
+    """The first local maximum of ``F(theta1, .)`` past ``pi``, rad (None if ``F`` keeps
+    rising through the first turn, as it does near the centre).
+
+    ``dF/dDelta`` is positive at ``pi`` and at ``2 pi``; the top is its first root between,
+    found by brentq after the first negative sample of a grid (a dip narrower than the
+    grid, a hump of almost no height, is taken as none).
+    """
+    f = spiral_functions()
+    grid = np.linspace(math.pi, 2 * math.pi, _HUMP_GRID + 1)
+    slope = f.dF_ddelta(theta1, grid, b, d)
+    down = np.flatnonzero(slope < 0)
+    if down.size == 0:
+        return None
+    k = int(down[0])
+    return brentq(lambda x: float(f.dF_ddelta(theta1, x, b, d)), grid[k - 1], grid[k], xtol=1e-15)
+
+
 def _first_root_beyond_pi(theta1: np.ndarray, b: float, d: float) -> np.ndarray:
-    """First sign change of ``F`` for ``delta > pi`` on a fine grid, then bisection."""
+    """First root of ``F`` for ``delta > pi``: on the first hump's rising side when its top
+    reaches ``d`` (brentq between ``pi`` and the top), else the first sign change on a
+    fine grid, then bisection."""
     f = spiral_functions()
     out = np.empty_like(theta1)
     for k, th in enumerate(theta1):
-        lo = math.pi
+        top = _hump_top(float(th), b, d)
+        if top is not None and f.F(th, top, b, d) >= 0:
+            out[k] = brentq(lambda x, th=th: float(f.F(th, x, b, d)), math.pi, top, xtol=1e-15)
+            continue
+        lo = math.pi if top is None else top
         while True:  # F grows without bound, so a sign change is reached
             grid = lo + _WRAP_GRID_STEP * np.arange(1, 1025)
             positive = np.nonzero(f.F(th, grid, b, d) >= 0)[0]
@@ -142,6 +182,53 @@ def _first_root_beyond_pi(theta1: np.ndarray, b: float, d: float) -> np.ndarray:
                 hi = mid
         out[k] = hi
     return out
+
+
+@functools.lru_cache(maxsize=256)
+def leap_angle(b: float, d: float) -> float | None:
+    """Polar angle of a bench's front handle at which its rear handle leaps, rad.
+
+    Coming in from outside, the nearest root ``Delta*`` of the chord constraint lies on the
+    rising side of the chord's first hump; it leaps to the next hump (across a turn) when
+    the top of the first hump sinks to ``d``: ``F = dF/dDelta = 0`` (see the module's
+    notes). Returns the largest front-handle angle ``theta1`` at which that happens (the
+    first the handle meets, coiling in), to about 1e-13 rad, or None if the first hump
+    stays above ``d`` until it vanishes near the centre.
+
+    Parameters
+    ----------
+    b : float
+        Spiral coefficient ``pitch / (2 pi)``, m/rad (> 0).
+    d : float
+        The bench's handle spacing, m (> 0).
+
+    Notes
+    -----
+    The top of the first hump is about ``b (2 theta1 + pi)``, so the leap comes near the
+    front-handle radius ``(d - pitch / 2) / 2``: where a bench spans half a turn. Chapter
+    "When coiling in must stop" (``book/05_collision.md``).
+    """
+    b = check_positive("b", b, "m/rad")
+    d = check_positive("d", d, "m")
+    f = spiral_functions()
+
+    def height(theta1: float) -> float:  # F at the first hump's top (> 0: no leap yet)
+        top = _hump_top(theta1, b, d)
+        return math.inf if top is None else float(f.F(theta1, top, b, d))
+
+    # Beyond radius d the top (>= F(pi) = b^2 (2 theta1 + pi)^2 - d^2) is above d: start
+    # one pitch outside the estimate, or there, and walk in by 0.05 rad to a sign change.
+    pitch = 2 * math.pi * b
+    hi = min(d / b, max((0.5 * (d - 0.5 * pitch) + pitch) / b, 0.0))
+    if not height(hi) > 0:
+        hi = d / b
+    step = 0.05
+    while hi > step:
+        lo = hi - step
+        if height(lo) <= 0:
+            return brentq(height, lo, hi, xtol=1e-13, rtol=4 * np.finfo(float).eps)
+        hi = lo
+    return None
 
 
 def _positions(theta: np.ndarray, b: float) -> np.ndarray:

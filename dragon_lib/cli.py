@@ -304,7 +304,11 @@ def _print_answers(args: argparse.Namespace) -> None:
     )
     r1, r2 = turn.path.radii
     print("The bench dragon (2024 CUMCM Problem A): the five answers\n")
-    q2_value = f"{stop.t:.6f} s" if stop.collides else "never (the head reaches the centre)"
+    q2_value = {
+        "contact": f"{stop.t:.6f} s",
+        "leap": f"no contact before a handle would leap, at {stop.t:.6f} s",
+        "centre": "never (the head reaches the centre)",
+    }[stop.outcome]
     rows = [
         ("Q1", "every handle, 0 to 300 s", "tables below (result1.xlsx: export)"),
         ("Q2", "coiling in must stop at", q2_value),

@@ -7,19 +7,26 @@ spiral at constant speed, so its arc length from the centre is
 (``dragon_lib.chain``) and every speed from the rigid-bench constraint
 (``dragon_lib.kinematics``).
 
+Near the centre a bench spans half a turn, and its rear handle would leap across the
+spiral (``dragon_lib.chain.leap_angle``): there the model stops describing a dance.
+:func:`first_leap` gives that moment, and :func:`coil_in` refuses moments from it on, as
+it refuses moments past the centre.
+
 Explained in chapter "Coiling in" (``book/04_coiling_in.md``).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+from scipy.optimize import brentq
 
-from .chain import spiral_chain
+from .chain import leap_angle, spiral_chain
 from .contest import HEAD_SPEED_M_S, KEY_HANDLES, PITCH_M, START_TURN
 from .dragon import CONTEST_DRAGON, Dragon, handle_name
 from .kinematics import spiral_path_rates, spiral_velocities
@@ -41,7 +48,9 @@ __all__ = [
     "centre_time",
     "check_positive",
     "check_start_turn",
+    "Leap",
     "coil_in",
+    "first_leap",
     "head_trail",
     "key_handle_table",
     "path_points",
@@ -95,6 +104,126 @@ class Motion:
         return spiral_velocities(self.spiral, self.theta, self.ds_dt)
 
 
+@dataclass(frozen=True)
+class Leap:
+    """Where the model of coiling in stops describing a dance: a handle would leap.
+
+    Attributes
+    ----------
+    t : float
+        The moment, s: the front handle of bench ``bench`` reaches the angle at which the
+        nearest point one spacing behind it jumps more than a turn further round
+        (:func:`dragon_lib.chain.leap_angle`).
+    head_radius_m : float
+        The head's distance from the centre then, m.
+    bench : int
+        The bench whose rear handle leaps (0: the head bench).
+    handle : int
+        The handle that leaps (``bench + 1``).
+    name : str
+        The handle's name, e.g. "the head bench's rear handle (handle 1)".
+    exact : bool
+        True when the moment is exact (to the root finder's tolerance): the head bench's
+        leap, found from the head's own angle, and proved the first when no body bench is
+        longer than it (a body bench's front handle is always further out than the head).
+        False for a body bench's leap found by a scan of its front handle's angle every
+        0.25 s, then brentq (a dragon whose body benches are longer than its head).
+    """
+
+    t: float
+    head_radius_m: float
+    bench: int
+    handle: int
+    name: str
+    exact: bool
+
+    def describe(self) -> str:
+        """One sentence for a person."""
+        return (
+            f"at {self.t:.6f} s, with the head {self.head_radius_m:.4f} m from the centre, "
+            f"{self.name} would leap across a turn of the spiral: from then on the model "
+            "no longer describes a dance"
+        )
+
+
+_LEAP_SCAN_S = 0.25  # step of the scan for a body bench's leap (only when longer than the head)
+
+
+@functools.lru_cache(maxsize=64)
+def first_leap(
+    pitch: float = PITCH_M,
+    *,
+    dragon: Dragon = CONTEST_DRAGON,
+    head_speed: float = HEAD_SPEED_M_S,
+    start_turn: float = START_TURN,
+) -> Leap | None:
+    """The first moment a handle would leap while coiling in, or None if none does before
+    the head reaches the centre.
+
+    Parameters
+    ----------
+    pitch, dragon, head_speed, start_turn
+        As in :func:`coil_in`.
+
+    Returns
+    -------
+    Leap or None
+        See :class:`Leap`. For the contest's dragon, whose head bench is its longest, the
+        head bench leaps first, when the head's own polar angle reaches
+        ``leap_angle(b, head spacing)``: an exact moment, since every other bench's front
+        handle is further out and needs a smaller angle (``leap_angle`` grows with the
+        spacing).
+
+    Notes
+    -----
+    At the contest's pitch 0.55 m the head bench would leap at about 1.29 m from the centre,
+    long after the benches collide; from a pitch of about 0.64 m there is no contact
+    first (chapter "When coiling in must stop", ``book/05_collision.md``).
+    """
+    spiral = Spiral(check_pitch(pitch))
+    head_speed = check_positive("head_speed", head_speed, "m/s")
+    start_turn = check_start_turn(start_turn)
+    b = spiral.b
+    s0 = float(spiral.arc_length(2 * math.pi * start_turn))
+    t_end = s0 / head_speed
+
+    def head_at(theta: float) -> float:  # when the head's polar angle is theta
+        return (s0 - float(spiral.arc_length(theta))) / head_speed
+
+    def leap(t: float, bench: int, exact: bool) -> Leap:
+        radius = float(b * spiral.theta_at(max(s0 - head_speed * t, 0.0)))
+        name = dragon.bench_name(bench)
+        return Leap(
+            t, radius, bench, bench + 1, f"the {name}'s rear handle (handle {bench + 1})", exact
+        )
+
+    spacings = dragon.spacings_m
+    found = None
+    theta_head = leap_angle(b, float(spacings[0]))
+    if theta_head is not None and head_at(theta_head) < t_end:
+        found = leap(head_at(theta_head), 0, True)
+    if dragon.n_benches > 1 and spacings[1] > spacings[0]:  # a body bench longer than the head
+        theta_body = leap_angle(b, float(spacings[1]))
+        if theta_body is not None:
+            # body bench 1's front handle (handle 1) is behind the head: not before this
+            lo = head_at(theta_body)
+            hi = t_end if found is None else found.t
+            one = dragon.prefix(1)
+
+            def margin(t: float) -> float:  # handle 1's angle over its leap angle
+                theta_h = spiral.theta_at(np.maximum(s0 - head_speed * np.atleast_1d(t), 0.0))
+                return spiral_chain(theta_h, b, one.spacings_m)[0][:, 1] - theta_body
+
+            if lo < hi:
+                grid = np.append(np.arange(lo, hi, _LEAP_SCAN_S), hi)
+                below = np.flatnonzero(margin(grid) <= 0)
+                if below.size and below[0] > 0:
+                    k = int(below[0])
+                    t = brentq(lambda x: float(margin(x)[0]), grid[k - 1], grid[k], xtol=1e-12)
+                    found = leap(t, 1, False)
+    return found
+
+
 def centre_time(
     pitch: float = PITCH_M, head_speed: float = HEAD_SPEED_M_S, start_turn: float = START_TURN
 ) -> float:
@@ -140,7 +269,8 @@ def coil_in(
     ------
     ValueError
         For a non-positive or non-finite pitch, head speed or start turn, a NaN or
-        infinite time, or a time after the head has reached the centre.
+        infinite time, or a time after the head has reached the centre or from the first
+        leap of a handle on (:func:`first_leap`).
 
     Examples
     --------
@@ -150,14 +280,20 @@ def coil_in(
     ((2, 224, 2), (2, 224))
     """
     t_end = centre_time(pitch, head_speed, start_turn)
-    t = check_array(
-        "times",
-        times,
-        "s",
-        f"t <= {t_end!r} s (finite), the moment the head reaches the spiral's centre",
-        lambda t: t <= t_end,
-        ndim=1,
-    )
+    leap = first_leap(pitch, dragon=dragon, head_speed=head_speed, start_turn=start_turn)
+    if leap is None:
+        valid, ok = (
+            f"t <= {t_end!r} s (finite), the moment the head reaches the spiral's centre",
+            lambda t: t <= t_end,
+        )
+    else:
+        valid, ok = (
+            f"t < {leap.t!r} s (finite): then, with the head {leap.head_radius_m:.4f} m from "
+            f"the centre, {leap.name} would leap across a turn of the spiral, and the model "
+            "no longer describes a dance (dragon_lib.first_leap)",
+            lambda t: t < leap.t,
+        )
+    t = check_array("times", times, "s", valid, ok, ndim=1)
     spiral = Spiral(float(pitch))
     s0 = spiral.arc_length(2 * math.pi * start_turn)
     # the tail trails the head by at most the sum of its spacings along the spiral

@@ -72,7 +72,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .chain import spiral_chain
-from .coiling import Motion, coil_in
+from .coiling import Motion, coil_in, first_leap
 from .collision import (
     CORNERS,
     Boxes,
@@ -475,7 +475,24 @@ def path_clearance(
     return _path_clearance(pitch, turn_radius, dragon, start_turn, cap_m)
 
 
+def _check_no_leap(pitch, head_radius_m, dragon, start_turn=START_TURN, name="turn_radius"):
+    """A ValueError if a handle would leap before the head comes in to ``head_radius_m``
+    (the smallest of them): from there on the model no longer describes a dance."""
+    leap = first_leap(pitch, dragon=dragon, start_turn=start_turn)
+    smallest = float(np.min(head_radius_m))
+    if leap is not None and smallest <= leap.head_radius_m:
+        raise invalid(
+            name,
+            smallest,
+            f"{name} > {leap.head_radius_m:.6g} m at pitch {pitch!r} m: nearer the centre "
+            f"{leap.name} would leap across a turn of the spiral (dragon_lib.first_leap), "
+            "and the model no longer describes a dance",
+            "m",
+        )
+
+
 def _path_clearance(pitch, turn_radius, dragon, start_turn, cap_m, quick=False) -> PathClearance:
+    _check_no_leap(pitch, turn_radius, dragon, start_turn)
     spiral = Spiral(pitch)
     spacings = dragon.spacings_m
     theta_ends = np.array([turn_radius / spiral.b, 2 * math.pi * start_turn])
@@ -644,6 +661,7 @@ def clearance_along_path(
     """
     spiral = Spiral(check_pitch(pitch))
     r = _check_radii(head_radius_m)
+    _check_no_leap(pitch, r, dragon, name="head_radius")
     _, xy = spiral_chain(r / spiral.b, spiral.b, dragon.spacings_m)
     return min_separation(bench_boxes(xy, dragon), margin_m)
 

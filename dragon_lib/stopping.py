@@ -27,13 +27,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import brentq
 
-from .coiling import Motion, centre_time, coil_in
+from .coiling import Leap, Motion, centre_time, coil_in, first_leap
 from .collision import (
     CORNERS,
     Contact,
@@ -78,12 +78,14 @@ class CollisionStop:
     Attributes
     ----------
     collides : bool
-        False if the head reaches the spiral's centre with no two benches touching.
+        True if two benches touch (``outcome == "contact"``).
     t : float
-        The latest moment the dragon can coil in without collision, s (the moment the
-        head reaches the centre when ``collides`` is False).
+        The latest moment the dragon can coil in without collision, s; when no benches
+        touch, the moment a handle would leap (``outcome == "leap"``) or the head reaches
+        the centre (``"centre"``).
     xy : numpy.ndarray, shape (n_handles, 2)
-        Handle positions at ``t``, m.
+        Handle positions at ``t``, m (for a leap: just before it, at the float before
+        ``t``).
     speed : numpy.ndarray, shape (n_handles,)
         Handle speeds at ``t``, m/s.
     benches : tuple of int
@@ -97,6 +99,9 @@ class CollisionStop:
         The clearance of the two benches at ``t`` (zero to within the root's tolerance).
     motion : Motion
         The state at ``t`` as a one-moment ``Motion``.
+    leap : Leap or None
+        Where the model stops describing a dance (``dragon_lib.first_leap``) when that
+        comes before any contact; else None.
     """
 
     collides: bool
@@ -108,9 +113,20 @@ class CollisionStop:
     contact_point: np.ndarray
     clearance_m: float
     motion: Motion = field(repr=False)
+    leap: Leap | None = None
+
+    @property
+    def outcome(self) -> str:
+        """``"contact"`` (two benches touch), ``"leap"`` (a handle would leap first: the
+        model stops describing a dance) or ``"centre"`` (the head reaches the centre)."""
+        if self.collides:
+            return "contact"
+        return "centre" if self.leap is None else "leap"
 
     def describe(self) -> str:
         """One sentence for a person."""
+        if self.leap is not None:
+            return f"no two benches touch before the model breaks down: {self.leap.describe()}"
         if not self.collides:
             return (
                 f"no collision: the head reaches the spiral's centre at {self.t:.6f} s "
@@ -176,8 +192,10 @@ def collision_stop(
     -------
     CollisionStop
         ``.t`` (s), ``.xy`` (n_handles, 2), ``.speed`` (n_handles,), ``.benches``,
-        ``.contact`` and ``.contact_point``; ``.collides`` is False if the head reaches
-        the centre first.
+        ``.contact`` and ``.contact_point``; ``.collides`` is False if no benches touch
+        before a handle would leap (``.outcome == "leap"``, ``.leap``: where the model
+        stops describing a dance, :func:`dragon_lib.first_leap`) or the head reaches the
+        centre (``"centre"``).
 
     Raises
     ------
@@ -187,10 +205,14 @@ def collision_stop(
     """
     scan_step_s = check_positive("scan_step_s", scan_step_s, "s")
     t_end = centre_time(pitch, head_speed, start_turn)
+    leap = first_leap(pitch, dragon=dragon, head_speed=head_speed, start_turn=start_turn)
+    if leap is not None:  # the model holds up to (not at) the leap: scan to the float before
+        t_end = float(np.nextafter(leap.t, -np.inf))
     check_with(  # t_start itself is kept, as passed, for the message below
         "t_start",
         t_start,
-        f"t_start < {t_end:.6g} s (finite), before the head reaches the spiral's centre",
+        f"t_start < {t_end:.6g} s (finite), before the head reaches the spiral's centre"
+        + ("" if leap is None else " or a handle would leap (dragon_lib.first_leap)"),
         lambda t: t < t_end,
         "s",
     )
@@ -242,6 +264,8 @@ def collision_stop(
             if found is not None:
                 return found
             raise RuntimeError("collision_stop: a sampled overlap was not found again")
+    if leap is not None:
+        return replace(_result(t_end, args, collides=False), t=leap.t, leap=leap)
     return _result(t_end, args, collides=False)
 
 
@@ -556,10 +580,11 @@ class StopSummary(NamedTuple):
     Attributes
     ----------
     kind : numpy.ndarray of str
-        ``"start"`` (benches overlap at 0 s), ``"contact"`` (two benches touch) or
-        ``"free"`` (the head reaches the centre with no contact).
+        ``"start"`` (benches overlap at 0 s), ``"contact"`` (two benches touch),
+        ``"leap"`` (a handle would leap first: the model stops describing a dance) or
+        ``"centre"`` (the head reaches the centre with no contact).
     t_s : numpy.ndarray of float
-        The stop time, s (0 for ``"start"``).
+        The stop time, s (0 for ``"start"``; the leap's moment for ``"leap"``).
     head_radius_m : numpy.ndarray of float
         The head's distance from the centre at the stop, m (NaN for ``"start"``).
     """
@@ -583,9 +608,7 @@ def stop_summary(stops: Sequence[CollisionStop | None]) -> StopSummary:
         Three arrays of ``len(stops)``. Shown against the pitch in chapter "When coiling
         in must stop" (``book/05_collision.md``).
     """
-    kind = np.array(
-        ["start" if s is None else ("contact" if s.collides else "free") for s in stops]
-    )
+    kind = np.array(["start" if s is None else s.outcome for s in stops])
     t = np.array([0.0 if s is None else s.t for s in stops])
     r = np.array([np.nan if s is None else float(np.hypot(*s.xy[0])) for s in stops])
     return StopSummary(kind, t, r)

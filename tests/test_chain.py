@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from dragon_lib import CONTEST_DRAGON, Spiral
-from dragon_lib.chain import chord_roots, spiral_chain, spiral_chord
+from dragon_lib.chain import chord_roots, leap_angle, spiral_chain, spiral_chord
 
 B = Spiral(0.55).b
 THETA0 = 32 * math.pi
@@ -85,3 +85,46 @@ def test_chord_roots_checks_its_parameters(args, message):
     if args[1] <= 0:
         with pytest.raises(ValueError, match=message):
             spiral_chord(args[0], np.array([0.1]), args[1])
+
+
+# --- where the chain leaps ------------------------------------------------------------------
+
+
+def test_the_chord_never_shortens_as_the_handle_ahead_moves_out():
+    """dF/dtheta1 = 4 b^2 (2 theta1 + Delta) sin^2(Delta / 2) >= 0: the fact behind the
+    leap (the nearest root can only grow as the handle ahead coils in), checked by sympy."""
+    import sympy as sp
+
+    from dragon_lib.symbolic import spiral_expressions
+
+    e = spiral_expressions()
+    claimed = 4 * e.b**2 * (2 * e.theta1 + e.delta) * sp.sin(e.delta / 2) ** 2
+    assert sp.simplify(sp.diff(e.F, e.theta1) - claimed) == 0
+
+
+@pytest.mark.parametrize(("pitch", "d"), [(0.55, 2.86), (0.70, 2.86), (0.55, 1.65), (1.7, 2.86)])
+def test_leap_angle_is_where_the_nearest_root_jumps_a_turn(pitch, d):
+    """Just outside the leap angle the nearest root (every root listed by a grid scan) is on
+    the first hump, within a turn; just inside, it is more than a turn round."""
+    b = Spiral(pitch).b
+    theta = leap_angle(b, d)
+    outside = chord_roots(theta + 1e-5, b, d, 4 * math.pi)
+    inside = chord_roots(theta - 1e-5, b, d, 4 * math.pi)
+    assert math.pi < outside[0] < 2 * math.pi < inside[0]
+    assert inside[0] - outside[0] > 2.0  # a jump, not a drift
+    # the same with the library's solver, for the handle behind
+    for th, root in ((theta + 1e-5, outside[0]), (theta - 1e-5, inside[0])):
+        got = spiral_chain(np.array([th]), b, np.array([d]))[0][0, 1] - th
+        assert got == pytest.approx(root, abs=1e-9)
+    # further out, the nearest root stays on the first hump (no earlier leap)
+    for th in np.linspace(theta + 1e-3, theta + 40.0, 400):
+        assert chord_roots(th, b, d, 2 * math.pi)[0] < 2 * math.pi
+    # near the half-turn radius (d - pitch / 2) / 2, as the chord's first hump suggests
+    assert abs(b * theta - (d - pitch / 2) / 2) < 0.04
+
+
+def test_no_leap_where_a_bench_is_shorter_than_half_a_pitch():
+    b = Spiral(3.0).b  # the chord to the opposite side is at least pitch / 2 = 1.5 m > d
+    assert leap_angle(b, 1.0) is None
+    for th in np.linspace(0.01, 40.0, 200):
+        assert chord_roots(th, b, 1.0, 2 * math.pi)[0] <= math.pi

@@ -93,7 +93,8 @@ def test_answers_text(capsys):
         (["answers", "--head-speed", "-1"], "head_speed = -1.0 m/s is invalid"),
         (
             ["export", "{tmp}/out", "--duration", "500"],
-            "duration = 500.0 s is invalid; valid range: 0 <= duration <= 442.59 s",
+            "duration = 500.0 s is invalid; valid range: 0 <= duration < 432.918 s (then the "
+            "head bench's rear handle (handle 1) would leap across a turn",
         ),
         (["export", "{tmp}/out", "--duration", "nan"], "duration = nan s is invalid"),
         (["export", "{tmp}/out", "--digits", "16"], "digits = 16 is invalid"),

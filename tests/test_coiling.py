@@ -39,13 +39,26 @@ def test_every_second_matches_the_slow_solver(q1):
     assert worst_v < 1e-9
 
 
-@pytest.mark.parametrize("t", [-50.0, 350.0, 420.0, 440.0, 442.5])
+@pytest.mark.parametrize("t", [-50.0, 350.0, 420.0, 432.9])
 def test_outside_the_contest_window_matches_the_slow_solver(t):
-    """Further out, deep inside, and near the centre where benches span over half a turn."""
+    """Further out, deep inside, and just before the first leap (432.918 s)."""
     xy, speed = reference_state(t)
     m = coil_in([t])
     assert np.abs(m.xy[0] - xy).max() < 1e-9
     assert np.abs(m.speed[0] - speed).max() < 1e-9 * max(1.0, speed.max())
+
+
+@pytest.mark.parametrize("t", [440.0, 442.5])
+def test_the_chain_solver_past_the_leap_matches_the_slow_solver(t):
+    """Near the centre, where benches span over half a turn and coil_in refuses the moment
+    (a handle has leapt), the solver still finds the nearest root the slow way does."""
+    xy, _ = reference_state(t)
+    spiral = dragon_lib.Spiral(0.55)
+    theta = spiral.theta_at(spiral.arc_length(32 * math.pi) - np.array([t]))
+    got = dragon_lib.chain.spiral_chain(theta, spiral.b, dragon_lib.CONTEST_DRAGON.spacings_m)[1]
+    assert np.abs(got[0] - xy).max() < 1e-9
+    with pytest.raises(ValueError, match="would leap across a turn"):
+        coil_in([t])
 
 
 def test_speeds_match_finite_differences(q1):
@@ -87,7 +100,10 @@ def scenarios(draw):
     pitch = draw(st.floats(0.2, 3.0))
     start_turn = draw(st.floats(2.0, 30.0))
     t_end = dragon_lib.centre_time(pitch, 1.0, start_turn)
-    times = draw(st.lists(st.floats(-30.0, t_end), min_size=1, max_size=8))
+    leap = dragon_lib.first_leap(pitch, dragon=dragon, start_turn=start_turn)
+    if leap is not None:  # coil_in takes the moments before a handle would leap
+        t_end = float(np.nextafter(leap.t, -np.inf))
+    times = draw(st.lists(st.floats(min(-30.0, t_end - 30.0), t_end), min_size=1, max_size=8))
     return dragon, pitch, start_turn, np.array(times)
 
 
@@ -136,8 +152,11 @@ def test_random_dragons_satisfy_every_constraint(scenario):
 
 @given(st.floats(0.3, 2.0), st.floats(0.0, 1.0))
 def test_random_pitches_match_the_slow_solver(pitch, fraction):
-    t = fraction * dragon_lib.centre_time(pitch)
     dragon = Dragon(n_benches=30)
+    leap = dragon_lib.first_leap(pitch, dragon=dragon)
+    # up to the centre, or to 1 s before a leap: at the leap two roots merge, and the slow
+    # solver's grid no longer tells them apart (the library brackets its root exactly)
+    t = fraction * (dragon_lib.centre_time(pitch) if leap is None else leap.t - 1.0)
     m = coil_in([t], pitch, dragon=dragon)
     xy, speed = reference_state(t, pitch, dragon.spacings_m)
     assert np.abs(m.xy[0] - xy).max() < 1e-9
@@ -156,7 +175,15 @@ def test_random_pitches_match_the_slow_solver(pitch, fraction):
         ({"head_speed": 0}, "head_speed = 0 m/s is invalid"),
         ({"start_turn": -1}, "start_turn = -1 turns is invalid"),
         ({"times": [0, float("nan")]}, "times = nan s is invalid"),
-        ({"times": [500.0]}, "times = 500.0 s is invalid; valid range: t <= 442.59"),
+        ({"times": [500.0]}, "times = 500.0 s is invalid; valid range: t < 432.91"),
+        (
+            {
+                "times": [3000.0],
+                "pitch": 3.0,
+                "dragon": Dragon(head_length_m=1.0, body_length_m=1.0),
+            },
+            "times = 3000.0 s is invalid; valid range: t <= 2414.128",  # no leap: the centre
+        ),
         ({"times": [[0, 1]]}, "times.shape = (1, 2) is invalid; valid range: () or (n,)"),
         (
             {"start_turn": 1001},
@@ -240,3 +267,52 @@ def test_head_trail_runs_from_one_head_position_to_another(q1):
         head_trail(q1, 0, 1, samples=1)
     with pytest.raises(ValueError, match=r"^last = 301 is invalid"):
         head_trail(q1, 0, 301)
+
+
+# --- where coiling in stops describing a dance ------------------------------------------------
+
+
+def _angle_steps(pitch, dragon, times):
+    """Every bench's angle step at ``times``, by the chain solver alone (no range check)."""
+    spiral = dragon_lib.Spiral(pitch)
+    s0 = spiral.arc_length(2 * math.pi * 16)
+    theta = spiral.theta_at(s0 - np.asarray(times, float))
+    return np.diff(dragon_lib.chain.spiral_chain(theta, spiral.b, dragon.spacings_m)[0], axis=1)
+
+
+def test_first_leap_is_where_a_dense_chain_first_jumps():
+    """At 0.70 m the head bench's rear handle leaps when the head is 1.2506 m from the
+    centre: every handle moves continuously on a 1 ms grid up to it, and handle 1's angle
+    step jumps by more than a turn across it."""
+    leap = dragon_lib.first_leap(0.70)
+    assert (leap.bench, leap.handle, leap.exact) == (0, 1, True)
+    assert leap.head_radius_m == pytest.approx(1.2506, abs=1e-4)
+    dragon = dragon_lib.CONTEST_DRAGON
+    before = _angle_steps(0.70, dragon, np.arange(leap.t - 7.0, leap.t - 1e-6, 1e-3))
+    assert np.abs(np.diff(before, axis=0)).max() < 0.05  # rad per ms: no jump anywhere
+    across = _angle_steps(0.70, dragon.prefix(1), [leap.t - 1e-6, leap.t + 1e-6])[:, 0]
+    assert across[1] - across[0] > 2.0
+    # and coil_in takes every moment before it, none from it on
+    assert coil_in([np.nextafter(leap.t, -np.inf)], 0.70).xy.shape == (1, 224, 2)
+    with pytest.raises(ValueError, match=r"^times = 556\.07\d+ s is invalid; valid range: t < 556"):
+        coil_in([leap.t], 0.70)
+    message = "the head bench's rear handle \\(handle 1\\) would leap across a turn"
+    with pytest.raises(ValueError, match=message):
+        coil_in([0.0, 560.0], 0.70)
+
+
+def test_a_body_bench_longer_than_the_head_leaps_first():
+    """With a short head the first leap is body bench 1's (found by a scan, not exact)."""
+    dragon = Dragon(head_length_m=1.5)
+    leap = dragon_lib.first_leap(0.55, dragon=dragon)
+    assert (leap.bench, leap.handle, leap.exact) == (1, 2, False)
+    steps = _angle_steps(0.55, dragon.prefix(2), [leap.t - 1e-6, leap.t + 1e-6])
+    assert steps[1, 1] - steps[0, 1] > 2.0 and abs(steps[1, 0] - steps[0, 0]) < 1e-4
+    before = _angle_steps(0.55, dragon, np.arange(leap.t - 5.0, leap.t - 1e-6, 1e-3))
+    assert np.abs(np.diff(before, axis=0)).max() < 0.05
+
+
+def test_the_contest_leap_comes_after_the_contact():
+    leap = dragon_lib.first_leap()
+    assert leap.t > dragon_lib.collision_stop().t + 20
+    assert leap.describe().startswith("at 432.9")

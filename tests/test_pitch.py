@@ -380,3 +380,21 @@ def test_critical_passage_frames(answer):
 def test_checks_name_the_parameter_value_and_range(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_a_disc_inside_the_leap_radius_is_refused():
+    """Inside about 1.29 m (pitch 0.55 m) the head bench's rear handle would leap: the
+    smallest pitch for such a disc is not a question the model can answer."""
+    from dragon_lib.pitch import clearance_along_path
+
+    leap_r = dragon_lib.first_leap(0.55).head_radius_m
+    message = (
+        r"valid range: turn_radius > 1\.2898 m at pitch 0\.55 m: nearer the centre the head bench"
+    )
+    with pytest.raises(ValueError, match=message):
+        dragon_lib.path_clearance(0.55, turn_radius=1.0)
+    with pytest.raises(ValueError, match="would leap across a turn"):
+        dragon_lib.min_pitch(turn_radius=1.0)
+    with pytest.raises(ValueError, match=r"^head_radius = 1\.2 m is invalid"):
+        clearance_along_path(0.55, [2.0, 1.2])
+    clearance_along_path(0.55, [leap_r + 1e-6])  # just outside: fine

@@ -71,3 +71,12 @@ def test_readme_map_names_every_room():
     for path in package.glob("*.py"):
         if not path.stem.startswith("_"):
             assert f"``{path.stem}``" in dragon_lib.__doc__, f"dragon_lib's docstring: {path.stem}"
+
+
+def test_readme_leap_moment_is_the_librarys():
+    text = README.read_text(encoding="utf-8")
+    leap = dragon_lib.first_leap()
+    assert f"(at the contest's pitch {leap.t:.3f} s, after the contact)" in text
+    assert dragon_lib.collision_stop(0.625).outcome == "contact"  # the last contact, 12.5 mm
+    assert dragon_lib.collision_stop(0.6375).outcome == "leap"  # apart: the first leap
+    assert "(from a pitch of about 64 cm)" in text

@@ -68,12 +68,13 @@ def test_contact_and_state(stop):
     assert "412.473838 s" in stop.describe() and "body bench 8" in stop.describe()
 
 
-def test_a_short_dragon_reaches_the_centre():
+def test_a_short_dragon_coils_in_until_its_head_bench_would_leap():
     dragon = dragon_lib.Dragon(n_benches=3)
     result = collision_stop(dragon=dragon)
     assert not result.collides and result.benches == () and result.contact is None
-    assert result.t == pytest.approx(dragon_lib.centre_time())
-    assert "no collision" in result.describe()
+    assert result.outcome == "leap" and result.t == dragon_lib.first_leap(dragon=dragon).t
+    assert result.t < dragon_lib.centre_time() - 9
+    assert "no two benches touch before the model breaks down" in result.describe()
 
 
 @pytest.mark.parametrize("pitch", [0.45, 0.6])
@@ -89,13 +90,17 @@ def test_other_pitches_against_brute_force(pitch):
     [
         ({"scan_step_s": 0}, "scan_step_s = 0 s is invalid; valid range: scan_step_s > 0"),
         ({"scan_step_s": float("nan")}, "scan_step_s = nan s is invalid"),
-        ({"t_start": 1e4}, "t_start = 10000.0 s is invalid; valid range: t_start < 442.59 s"),
+        (
+            {"t_start": 1e4},
+            "t_start = 10000.0 s is invalid; valid range: t_start < 432.918 s (finite), before "
+            "the head reaches the spiral's centre or a handle would leap",
+        ),
         ({"pitch": -1.0}, "pitch = -1.0 m is invalid"),
         (
             {"t_start": 413.0},
             "t_start = 413.0 s is invalid; valid range: a moment with every bench clear",
         ),
-        ({"t_start": "0"}, "t_start = '0' s is invalid; valid range: t_start < 442.59"),
+        ({"t_start": "0"}, "t_start = '0' s is invalid; valid range: t_start < 432.918"),
         ({"scan_step_s": True}, "scan_step_s = True s is invalid"),
         ({"pitch": 1e50}, "pitch = 1e+50 m is invalid; valid range: 0 < pitch <= 100"),
         (  # a crawling head: a clear error at once, not a scan of 4e11 moments
@@ -120,10 +125,10 @@ def test_a_brief_grazing_contact_is_found():
 
 
 def test_a_wide_pitch_never_collides_by_brute_force():
-    """Pitch 0.7 m: the head reaches the centre with every pair of benches apart."""
+    """Pitch 0.7 m: every pair of benches is apart until a handle would leap."""
     result = collision_stop(0.7)
-    assert not result.collides
-    for t in np.linspace(0.0, result.t, 60):
+    assert not result.collides and result.outcome == "leap"
+    for t in np.linspace(0.0, result.motion.t[0], 60):
         assert _all_pairs_clearance(t, 0.7)[0].min() > 0
 
 
@@ -148,9 +153,12 @@ def test_stops_by_pitch_three_kinds():
     assert stops[1].collides and not stops[2].collides
     assert separation_curve([0.0], 0.40)[0][0] < 0
     assert stops[1].t == pytest.approx(412.473838, abs=1e-6)
-    assert stops[2].t == pytest.approx(dragon_lib.centre_time(0.70))
+    leap = dragon_lib.first_leap(0.70)
+    assert stops[2].outcome == "leap" and stops[2].leap == leap and stops[2].t == leap.t
+    assert stops[2].t < dragon_lib.centre_time(0.70) - 7  # 7 s before the centre
+    assert stops[2].motion.t[0] == np.nextafter(leap.t, -np.inf)  # the state just before
     summary = stop_summary(stops)
-    assert summary.kind.tolist() == ["start", "contact", "free"]
+    assert summary.kind.tolist() == ["start", "contact", "leap"]
     assert summary.t_s[0] == 0.0 and summary.t_s[1] == stops[1].t and summary.t_s[2] == stops[2].t
     assert np.isnan(summary.head_radius_m[0])
     np.testing.assert_array_equal(
@@ -224,3 +232,22 @@ def test_check_contact():
         check_contact(stop)
     with pytest.raises(ValueError, match="collides"):
         pair_clearance(stop.xy, stop)
+
+
+def test_a_leap_is_its_own_outcome():
+    """At 0.70 m no benches touch before the head bench's rear handle would leap: the
+    answer says so, neither "collision" nor "no collision"."""
+    stop = collision_stop(0.70)
+    assert stop.outcome == "leap" and not stop.collides and stop.benches == ()
+    text = stop.describe()
+    assert text.startswith("no two benches touch before the model breaks down: at 556.0762")
+    assert "the head bench's rear handle (handle 1) would leap across a turn" in text
+    assert "no collision" not in text and "reaches the spiral's centre" not in text
+    # a dragon whose boards are much narrower than a turn reaches the centre: never leaps?
+    short = dragon_lib.Dragon(
+        n_benches=3, head_length_m=0.6, body_length_m=0.6, width_m=0.05, hole_offset_m=0.05
+    )
+    free = collision_stop(3.0, dragon=short, start_turn=2.0)
+    assert dragon_lib.first_leap(3.0, dragon=short, start_turn=2.0) is None
+    assert free.outcome == "centre" and free.leap is None
+    assert free.describe().startswith("no collision: the head reaches the spiral's centre")

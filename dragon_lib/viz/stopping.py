@@ -357,7 +357,15 @@ def plot_contact(
 
 _KINDS = {  # how each kind of stop_summary is drawn
     "contact": {"marker": "o", "color": style.OVERLAP, "ls": "", "label": "benches touch"},
-    "free": {
+    "leap": {
+        "marker": "D",
+        "mfc": style.PAPER,
+        "mec": style.BROKEN,
+        "ls": "",
+        "mew": 1.4,
+        "label": "no contact before a handle would leap (the model breaks down)",
+    },
+    "centre": {
         "marker": "s",
         "mfc": style.PAPER,
         "mec": style.CLEAR,
@@ -393,7 +401,8 @@ def draw_stop_times(
 ) -> Axes:
     """The stop time against the pitch, by kind, and when the head would reach the centre.
 
-    Parameters as in :func:`plot_stop_vs_pitch`. Filled dots: a contact; hollow squares:
+    Parameters as in :func:`plot_stop_vs_pitch`. Filled dots: a contact; hollow grey
+    diamonds: no contact before a handle would leap (at the leap's moment); hollow squares:
     no contact (at the moment the head reaches the centre); crosses at 0 s: benches
     overlap from the start (:func:`dragon_lib.stopping.stop_summary`); dashed:
     :func:`dragon_lib.coiling.centre_time`. Returns ``ax``.

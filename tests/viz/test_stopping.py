@@ -118,16 +118,16 @@ def test_stop_vs_pitch_shows_three_kinds():
     by_label = {ln.get_label(): ln for ln in left.get_lines()}
     assert by_label["benches touch"].get_xdata().tolist() == [0.55]
     assert by_label["benches touch"].get_ydata()[0] == pytest.approx(412.473838, abs=1e-6)
-    assert by_label["no contact: head reaches the centre"].get_xdata().tolist() == [0.70]
+    leap = "no contact before a handle would leap (the model breaks down)"
+    assert by_label[leap].get_xdata().tolist() == [0.70]
+    assert by_label[leap].get_ydata().tolist() == [stops[2].leap.t]
     assert by_label["benches overlap already at 0 s"].get_ydata().tolist() == [0.0]
     right = {ln.get_label(): ln for ln in fig.axes[1].get_lines()}
     r = right["benches touch"].get_ydata()[0]
     assert r == pytest.approx(np.hypot(*stops[1].xy[0]))
     assert "benches overlap already at 0 s" not in right
     summary = stop_summary(stops)
-    np.testing.assert_array_equal(
-        right["no contact: head reaches the centre"].get_ydata(), summary.head_radius_m[2:]
-    )
+    np.testing.assert_array_equal(right[leap].get_ydata(), summary.head_radius_m[2:])
     # the two panels, each on its own axes
     _, (ax_t, ax_r) = plt.subplots(1, 2)
     assert cp.draw_stop_times(ax_t, pitches, stops) is ax_t
