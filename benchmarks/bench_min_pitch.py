@@ -6,7 +6,8 @@ start (turn 16) to the disc, no non-adjacent pair of benches overlaps (a boolean
 separating-axis test of all 24,753 pairs, vectorised over pairs and blocks of moments).
 Ten halvings give the pitch to 3e-4 m, and a contact shorter than a step can slip
 through. ``dragon_lib.min_pitch`` decides feasibility over the whole path with a
-certified rate bound and roots a continuous separation to about 1e-12 m.
+rate bound between samples (itself sampled, with a 25 % margin) and roots a continuous
+separation to about 1e-12 m.
 
 Run: ``.venv/bin/python benchmarks/bench_min_pitch.py``
 """

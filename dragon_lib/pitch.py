@@ -19,7 +19,7 @@ bench :math:`m` behind it", for :math:`\theta` in the union of the angles the bo
 handles pass; the head bench sweeps another as the head moves. Two one-parameter scans
 (the head's path, and one body handle's sweep) cover every pair at every moment.
 
-**No window slips between samples.** Each scan samples its parameter (the front
+**Between the samples.** Each scan samples its parameter (the front
 handle's arc length :math:`\sigma`) every :data:`_STEP_M` and bounds how fast each
 pair's clearance can change. The benches are rigid: bench :math:`X` moves with the
 velocity field :math:`v_X(q) = v_{X,c} + \omega_X J (q - c_X)` (centre velocity, turn
@@ -39,10 +39,12 @@ corner speeds). Where two samples :math:`h` apart have separations :math:`c_0, c
 :math:`(c_0 + c_1 - L h)/2`. Steps where this bound does not clear the smallest
 separation seen so far (less :data:`_TOL_M`; and zero, while that is positive) are
 halved, a branch and bound, down to :data:`_MIN_WIDTH_M`; what remains is polished by
-bounded Brent minimisation. A positive result is therefore a certified check that no two
-benches touch anywhere on the path, up to the rate bound, which is taken at the ends of
-each step with a 25 % margin for its change within the step (steps are at most 0.5 m,
-and the velocities change over metres).
+bounded Brent minimisation. A positive result is therefore a check between samples that
+no two benches touch anywhere on the path, as good as the rate bound. That bound is
+*sampled*: it is taken at the ends of each step (and at the midpoints as steps are
+halved), with a 25 % margin for its change within the step (steps are at most 0.5 m, and
+the velocities change over metres). It is not yet a proof: nothing bounds the rate
+between the points where it is taken.
 
 **The root.** :func:`min_pitch` walks the pitch up in steps of ``scan_step_m`` until the
 path is feasible, finds the root of the separation of the pair that is critical there (a
@@ -244,8 +246,8 @@ def _threshold(best: float) -> float:
     """Steps whose lower bound exceeds this cannot hold a smaller separation worth finding.
 
     Within ``_TOL_M`` of the best value found, except that a step is only dropped for
-    being clear (bound > 0) while the best is still positive: so a positive result is a
-    proof that every pair stays apart.
+    being clear (bound > 0) while the best is still positive: so a positive result means
+    every pair stays apart, as far as the (sampled) rate bound holds.
     """
     if 0 < best < _TOL_M:
         return 0.0

@@ -331,7 +331,8 @@ class UTurnClearance:
 
     @property
     def clear(self) -> bool:
-        """True if the certified lower bound is positive: no two benches ever touch."""
+        """True if the lower bound is positive: no two benches touch, as far as the
+        sampled rate bound holds (see :func:`u_turn_clearance`)."""
         return self.lower_bound_m > 0
 
 
@@ -350,9 +351,10 @@ def u_turn_clearance(
     tail has left the S-curve; at each sample every pair of non-adjacent benches within
     0.5 m is measured (:func:`dragon_lib.collision.min_separation`). Between two samples a
     pair's clearance changes by at most the step times twice the fastest corner speed, so
-    ``lower_bound_m > 0`` certifies that the benches stay apart throughout (up to that
-    speed bound, taken at the samples with a 25 % margin). ``value_m`` is the smallest
-    sampled separation; the true closest approach lies between the two.
+    ``lower_bound_m > 0`` shows that the benches stay apart throughout, as far as that
+    speed bound holds: it is *sampled* (taken at the samples, with a 25 % margin), so this
+    is a strong check between samples, not a proof. ``value_m`` is the smallest sampled
+    separation; the true closest approach lies between the two.
 
     Raises
     ------
@@ -426,7 +428,8 @@ def sampled_separation(
     after_m: float = 30.0,
     step_m: float = 0.25,
 ) -> SampledSeparation:
-    """The smallest separation of any two non-adjacent benches, sampled (not certified).
+    """The smallest separation of any two non-adjacent benches, sampled only (no bound
+    between samples).
 
     Parameters
     ----------
@@ -444,7 +447,7 @@ def sampled_separation(
     SampledSeparation
         The smallest value on the grid (:func:`dragon_lib.collision.min_separation`,
         margin 0.5 m), where and which pair. Between samples and outside the window
-        nothing is proved: :func:`u_turn_clearance` certifies a whole motion.
+        nothing is said: :func:`u_turn_clearance` bounds a whole motion between samples.
 
     Notes
     -----

@@ -224,7 +224,7 @@ def test_min_pitch_says_when_no_collision_limits_the_pitch():
 
 @pytest.mark.parametrize("front", ["head", "body"])
 def test_rate_bound_holds_against_finite_differences(front):
-    """The certificate's premise: |d clearance / d sigma| <= L for every pair that is apart,
+    """The premise of the check between samples: |d clearance / d sigma| <= L for every pair apart,
     checked by central differences of the exact clearance (corner-to-edge distance)."""
     from dragon_lib.collision import clearance, outlines
     from dragon_lib.pitch import _benches, _pair_values

@@ -442,19 +442,19 @@ def draw_entry_separation(
     ax: Axes,
     radii: Sequence[float],
     separations: Sequence[SampledSeparation],
-    certified: Sequence[tuple[float, UTurnClearance]] = (),
+    bounded: Sequence[tuple[float, UTurnClearance]] = (),
 ) -> Axes:
     """Panel (b): the smallest sampled separation against the entry radius (line
-    ``"sampled"``), cm, and each certified clearance as its value with a bar down to its
-    lower bound."""
+    ``"sampled"``), cm, and each whole-motion clearance (:func:`dragon_lib.u_turn_clearance`)
+    as its value with a bar down to its lower bound."""
     value = np.array([s.value_m for s in separations])
     ax.plot(radii, 100 * value, "o-", color=style.CLEARANCE, ms=4, lw=1.3, label="sampled")
     ax.axhline(0, color=style.GUIDE, lw=0.8)
-    for r, c in certified:
+    for r, c in bounded:
         ax.plot([r, r], [100 * c.lower_bound_m, 100 * c.value_m], color=style.CLEAR, lw=2.2)
         ax.plot(r, 100 * c.value_m, "s", color=style.CLEAR, ms=6)
-    if certified:
-        ax.plot([], [], "s-", color=style.CLEAR, label="certified: value and lower bound")
+    if bounded:
+        ax.plot([], [], "s-", color=style.CLEAR, label="whole motion: value and lower bound")
     ax.set_ylabel("smallest separation (cm)")
     ax.set_title(
         "(b) Cost 1: how close two non-adjacent benches come (sampled)",
@@ -498,7 +498,7 @@ def plot_deeper_entry(
     break_bracket: tuple[float, float],
     head_peaks: tuple[Sequence[float], Sequence[float]],
     dragon_peaks: tuple[Sequence[float], Sequence[float]] = ((), ()),
-    certified: Sequence[tuple[float, UTurnClearance]] = (),
+    bounded: Sequence[tuple[float, UTurnClearance]] = (),
     pitch: float = U_TURN_PITCH_M,
     ratio: float = RATIO,
     contest_radius_m: float = TURN_RADIUS_M,
@@ -518,9 +518,10 @@ def plot_deeper_entry(
         :func:`dragon_lib.uturn.head_peak_ratios` at radii above the bracket.
     dragon_peaks : (radii, ratios)
         Peak ratios of the whole dragon (:func:`dragon_lib.max_head_speed`), drawn as dots.
-    certified : sequence of (radius, UTurnClearance)
-        Certified whole-motion clearances (:func:`dragon_lib.uturn.u_turn_clearance`),
-        drawn as the value with a bar down to the lower bound.
+    bounded : sequence of (radius, UTurnClearance)
+        Whole-motion clearances bounded between samples
+        (:func:`dragon_lib.uturn.u_turn_clearance`), drawn as the value with a bar down to
+        the lower bound.
     pitch, ratio : float
         The path.
     contest_radius_m : float
@@ -547,7 +548,7 @@ def plot_deeper_entry(
     ax_s = fig.add_subplot(3, 1, 2, sharex=ax_l)
     ax_v = fig.add_subplot(3, 1, 3)
     draw_entry_length(ax_l, (lo_r, hi_r), pitch=pitch, ratio=ratio)
-    draw_entry_separation(ax_s, radii, separations, certified)
+    draw_entry_separation(ax_s, radii, separations, bounded)
     draw_entry_peaks(ax_v, head_peaks, dragon_peaks)
     peak_r = float(np.max(head_peaks[0]))
     v_lo = break_bracket[0] - 0.25 * (peak_r - break_bracket[0])

@@ -110,14 +110,14 @@ def test_ratio_family_lengths_are_flat():
 def test_deeper_entry_figure_plots_what_it_is_given():
     radii = [3.5, 4.5]
     seps = [sampled_separation(r, before_m=0.0, after_m=5.0, step_m=1.0) for r in radii]
-    certified = UTurnClearance(0.28, 30.0, (0, 16), 0.17, (-100.0, 383.0))
+    bounded = UTurnClearance(0.28, 30.0, (0, 16), 0.17, (-100.0, 383.0))
     fig = up.plot_deeper_entry(
         seps,
         radii,
         break_bracket=(4.26, 4.27),
         head_peaks=([4.3, 4.5], [2.0, 1.5]),
         dragon_peaks=([4.5], [1.6]),
-        certified=[(4.5, certified)],
+        bounded=[(4.5, bounded)],
     )
     ax_l, ax_s, ax_v = fig.axes
     length = _by_label(ax_l)["S-curve length"]
