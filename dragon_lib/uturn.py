@@ -30,7 +30,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.optimize import brentq
 
-from .chain import path_chain
+from .chain import leap_angle, path_chain
 from .coiling import Motion
 from .collision import bench_boxes, min_separation
 from .contest import HEAD_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
@@ -48,6 +48,7 @@ __all__ = [
     "chain_breaks",
     "chain_jump",
     "chain_leaps",
+    "coil_in_leap_radius",
     "check_reachable",
     "handle_track",
     "head_peak_ratios",
@@ -118,15 +119,30 @@ def _touch_offset(path: UTurnPath, d: float) -> float:
 
 
 def chain_leaps(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON) -> bool:
-    """Whether some handle must leap on this S-curve (no continuous motion exists).
+    """Whether some handle must leap on this path (no continuous motion exists).
 
-    The exact condition for arc 2 (chapter "The U-turn"): a handle leaps when the circle
-    of one spacing :math:`d` about the handle ahead, moving on along the coil-out spiral,
-    first touches arc 2 past the junction T: a new, nearer point one spacing behind
-    appears there at once. Possible only when :math:`2 r_2 < d`; checked for every
-    distinct spacing of ``dragon``.
+    Two exact conditions, checked for every distinct spacing :math:`d` of ``dragon``:
+
+    * arc 2 (chapter "The U-turn"): a handle leaps when the circle of one spacing about the
+      handle ahead, moving on along the coil-out spiral, first touches arc 2 past the
+      junction T: a new, nearer point one spacing behind appears there at once. Possible
+      only when :math:`2 r_2 < d`;
+    * the coil-in spiral, before the S-curve: a bench whose front handle comes in to
+      :func:`coil_in_leap_radius` while both its handles are still on the spiral leaps
+      there, as in question 2 (:func:`dragon_lib.chain.leap_angle`). Possible only when
+      the entry radius is below it (about 1 m for the contest's dragon at pitch 1.7 m).
     """
+    if coil_in_leap_radius(path, dragon) > path.turn_radius_m:
+        return True
     return any(_touch_offset(path, float(d)) > 0 for d in np.unique(dragon.spacings_m))
+
+
+def coil_in_leap_radius(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON) -> float:
+    """The largest front-handle radius at which a bench of ``dragon`` would leap on the
+    path's coil-in spiral (:func:`dragon_lib.chain.leap_angle`), m; 0 if none would."""
+    b = path.pitch_m / (2 * math.pi)
+    angles = [leap_angle(b, float(d)) for d in np.unique(dragon.spacings_m)]
+    return max((b * a for a in angles if a is not None), default=0.0)
 
 
 _REACHABLE = (
@@ -146,6 +162,13 @@ def _unreachable(path: UTurnPath, why: str) -> ValueError:
 def check_reachable(path: UTurnPath, dragon: Dragon) -> None:
     """Raise the one-form ValueError if some handle must leap on ``path`` (:func:`chain_leaps`):
     the S-curve is too tight for the chain to follow it continuously."""
+    leap_r = coil_in_leap_radius(path, dragon)
+    if leap_r > path.turn_radius_m:
+        raise _unreachable(
+            path,
+            f"on the coil-in spiral, with its front handle {leap_r:.4g} m from the centre, "
+            "before the S-curve, a bench's rear handle would leap across a turn",
+        )
     if chain_leaps(path, dragon):
         r2 = path.radii[1]
         raise _unreachable(

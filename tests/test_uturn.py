@@ -349,3 +349,21 @@ def test_head_peak_ratios_are_the_front_of_the_dragon():
     assert m.speed[:, :3].max() <= ratio + 1e-9
     assert m.speed[:, :3].max() > ratio - 1e-3
     assert ratio < max_head_speed().peak_ratio  # body benches further back peak higher
+
+
+def test_a_leap_on_the_coil_in_spiral_before_the_s_curve_is_caught():
+    """Entering at 0.9 m with a tiny first arc (k = 0.05): arc 2 is wide enough, but the
+    head bench would leap on the coil-in spiral first, at 0.977 m (as in question 2)."""
+    from dragon_lib.chain import leap_angle
+    from dragon_lib.uturn import _touch_offset, chain_leaps, coil_in_leap_radius
+
+    path = dragon_lib.UTurnPath(1.7, 0.9, 0.05)
+    assert all(_touch_offset(path, float(d)) <= 0 for d in (2.86, 1.65))  # arc 2 alone: fine
+    b = 1.7 / (2 * math.pi)
+    assert coil_in_leap_radius(path) == pytest.approx(b * leap_angle(b, 2.86), rel=1e-15)
+    assert 0.9 < coil_in_leap_radius(path) < 1.0 and chain_leaps(path)
+    with pytest.raises(ValueError, match=r"on the coil-in spiral, with its front handle 0\.9767 m"):
+        dragon_lib.max_head_speed(turn_radius=0.9, ratio=0.05)
+    with pytest.raises(ValueError, match="would leap across a turn"):
+        dragon_lib.u_turn_clearance(turn_radius=0.9, ratio=0.05)
+    assert not chain_leaps(dragon_lib.UTurnPath())  # the contest's path: no leap anywhere
