@@ -219,7 +219,7 @@ def leap_angle(b: float, d: float) -> float | None:
     # Beyond radius d the top (>= F(pi) = b^2 (2 theta1 + pi)^2 - d^2) is above d: start
     # one pitch outside the estimate, or there, and walk in by 0.05 rad to a sign change.
     pitch = 2 * math.pi * b
-    hi = min(d / b, max((0.5 * (d - 0.5 * pitch) + pitch) / b, 0.0))
+    hi = min(d / b, (0.5 * (d - 0.5 * pitch) + pitch) / b)  # > 0, as d and the pitch are
     if not height(hi) > 0:
         hi = d / b
     step = 0.05

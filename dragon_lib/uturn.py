@@ -132,8 +132,11 @@ def chain_leaps(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON) -> bool:
       there, as in question 2 (:func:`dragon_lib.chain.leap_angle`). Possible only when
       the entry radius is below it (about 1 m for the contest's dragon at pitch 1.7 m).
     """
-    if coil_in_leap_radius(path, dragon) > path.turn_radius_m:
-        return True
+    return coil_in_leap_radius(path, dragon) > path.turn_radius_m or _arc_2_leaps(path, dragon)
+
+
+def _arc_2_leaps(path: UTurnPath, dragon: Dragon) -> bool:
+    """The arc-2 condition of :func:`chain_leaps`, for every distinct spacing."""
     return any(_touch_offset(path, float(d)) > 0 for d in np.unique(dragon.spacings_m))
 
 
@@ -169,7 +172,7 @@ def check_reachable(path: UTurnPath, dragon: Dragon) -> None:
             f"on the coil-in spiral, with its front handle {leap_r:.4g} m from the centre, "
             "before the S-curve, a bench's rear handle would leap across a turn",
         )
-    if chain_leaps(path, dragon):
+    if _arc_2_leaps(path, dragon):
         r2 = path.radii[1]
         raise _unreachable(
             path,

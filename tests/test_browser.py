@@ -564,12 +564,11 @@ def test_the_zip_opens_from_any_folder(browser, tmp_path):
     before = tab.evaluate("__dragon.state(0)")
     tab.evaluate("__dragon.handle(0, 0)")
     _key(tab, "ArrowRight", 39)
+    # the page may still be settling on a loaded machine: up to 5 s
+    _wait_for(
+        tab, f"__dragon.state(0).then(s => s.indices[0] !== {before['indices'][0]})", timeout=5
+    )
     after = tab.evaluate("__dragon.state(0)")
-    for _ in range(50):  # the page may still be settling on a loaded machine: up to 5 s
-        if after["indices"] != before["indices"]:
-            break
-        time.sleep(0.1)
-        after = tab.evaluate("__dragon.state(0)")
     assert after["indices"] == [before["indices"][0] + 1] and after["text"] != before["text"], (
         f"before {before['indices']}, after {after['indices']}"
     )
