@@ -177,6 +177,11 @@ def test_body_pairs_through_the_one_parameter_reduction():
 def test_path_scan_never_above_a_naive_scan(pitch, n, head, radius):
     dragon = dragon_lib.Dragon(n_benches=n, head_length_m=head)
     start_turn = radius / pitch + 3
+    leap = dragon_lib.first_leap(pitch, dragon=dragon, start_turn=start_turn)
+    if leap is not None and leap.head_radius_m >= radius:  # a long head leaps before the disc
+        with pytest.raises(ValueError, match="would leap across a turn"):
+            path_clearance(pitch, radius, dragon=dragon, start_turn=start_turn, cap_m=1.0)
+        return
     scan = path_clearance(pitch, radius, dragon=dragon, start_turn=start_turn, cap_m=1.0)
     naive = _naive_min(pitch, radius, dragon, start_turn, step_m=0.05)
     assert scan.value_m <= min(naive.min(), 1.0) + 1e-12
