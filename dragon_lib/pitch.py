@@ -122,9 +122,9 @@ __all__ = [
 
 _STEP_M = 0.5  # coarse step of each scan, m of the front handle's path
 _MIN_WIDTH_M = 1e-3  # steps are halved down to this; then the valley is polished
-_SAFETY = 1.25  # margin on the rate bound, for its change within a step
 _CAP_M = 0.1  # separations above this are not resolved (reported as at least this)
 _TOL_M = 1e-4  # steps are not halved further once they cannot beat the best by this
+_FLOOR_M = 1e-8  # a step not yet proved clear is halved down to this width (then: unproved)
 
 
 # --------------------------------------------------------------------------- checks
@@ -168,6 +168,7 @@ class _Benches(NamedTuple):
     turn_rate: np.ndarray  # (n, nb), rad per m
     rho: np.ndarray  # (nb,), half-diagonal, m
     corner_speed: np.ndarray  # (n, nb), the fastest corner's speed, m per m
+    theta: np.ndarray  # (n, nb + 1), every handle's polar angle, rad
 
 
 def _benches(
@@ -186,7 +187,7 @@ def _benches(
     rho = np.hypot(0.5 * spacings + dragon.hole_offset_m, 0.5 * dragon.width_m)
     centre_velocity = 0.5 * (front + rear)
     fastest = np.linalg.norm(centre_velocity, axis=-1) + np.abs(turn) * rho
-    return _Benches(boxes, centre_velocity, turn, rho, fastest)
+    return _Benches(boxes, centre_velocity, turn, rho, fastest, theta)
 
 
 def _corner_rate(delta, dw, box, k, m):
@@ -234,11 +235,99 @@ def _separations(st: _Benches, k: np.ndarray, m: np.ndarray) -> np.ndarray:
     return box_separation(a, b)
 
 
+# ------------------------------------------------------- the certificate between samples
+
+
+def monotone_benches(theta: np.ndarray) -> np.ndarray:
+    r"""Which benches of a spiral chain are in the regime where the proof between samples
+    holds, from their handles' polar angles ``theta`` (..., n_handles) at one moment.
+
+    Bench :math:`k` (front handle at :math:`\theta_1 = \theta_k`, rear at
+    :math:`\theta_2 = \theta_1 + \Delta`) qualifies when :math:`0 < \Delta < \pi` and
+    either :math:`\Delta \le \pi/2` and :math:`\theta_1 \ge 1`, or
+    :math:`\sin\Delta > 1/\theta_1 + 1/\theta_2`. Both make
+    :math:`f = \theta_2\cos\Delta + \theta_1\theta_2\sin\Delta - \theta_1 > 0` (with
+    :math:`\cos\Delta \ge 1 - 2\Delta/\pi` and :math:`\sin\Delta \ge 2\Delta/\pi` on
+    :math:`[0, \pi/2]`, :math:`f \ge \Delta + \tfrac{2\Delta}{\pi}\theta_2(\theta_1 - 1)`; beyond,
+    :math:`f \ge \theta_1\theta_2\sin\Delta - \theta_1 - \theta_2`), and :math:`2b^2 f` is
+    :math:`\partial F/\partial\Delta - \partial F/\partial\theta_1` for the chord constraint
+    :math:`F` of :mod:`dragon_lib.chain`. With
+    :math:`\partial F/\partial\theta_1 = 4b^2(2\theta_1+\Delta)\sin^2\tfrac{\Delta}{2} > 0`
+    and :math:`\partial F/\partial\Delta > 0` on :math:`(0, \pi)`, the rear handle then turns
+    the same way as the front one, and more slowly:
+
+    .. math:: 0 < \frac{d\theta_2}{d\theta_1} = 1 - \frac{\partial F/\partial\theta_1}
+              {\partial F/\partial\Delta} < 1 .
+
+    Moving outwards (:math:`\theta_1` up) :math:`\Delta` only shrinks and the angles only
+    grow, so a bench that qualifies at one moment qualifies at every moment further out.
+    """
+    theta = np.asarray(theta, dtype=float)
+    t1, t2 = theta[..., :-1], theta[..., 1:]
+    delta = t2 - t1
+    with np.errstate(divide="ignore"):
+        wide = np.sin(delta) > 1.0 / t1 + 1.0 / t2
+    return (delta > 0) & (delta < math.pi) & (((delta <= 0.5 * math.pi) & (t1 >= 1.0)) | wide)
+
+
+def bench_reach(spacings: np.ndarray, dragon: Dragon) -> np.ndarray:
+    r"""The factor :math:`\kappa` of each bench: when its handles move by :math:`\Delta P` and
+    :math:`\Delta Q` (a rigid motion of the bench), no point of the bench moves further
+    than :math:`\kappa\,(|\Delta P| + |\Delta Q|)`.
+
+    A point of the board is :math:`X = (1-\alpha)P + \alpha Q + \beta\,n` with
+    :math:`n = J(Q-P)/d`, :math:`-e/d \le \alpha \le 1 + e/d` (``e`` the hole offset) and
+    :math:`|\beta| \le w` (half the width). So
+    :math:`\Delta X = ((1-\alpha)I - \tfrac{\beta}{d}J)\,\Delta P + (\alpha I + \tfrac{\beta}{d}J)\,\Delta Q`,
+    and :math:`|aI + cJ| = \sqrt{a^2 + c^2}`: the largest coefficient, at a corner, is
+    :math:`\kappa = \sqrt{(1 + e/d)^2 + (w/d)^2}`. Sharp: turning the bench about one handle
+    moves the far corners by exactly :math:`\kappa\,|\Delta Q|`.
+    """
+    d = np.asarray(spacings, dtype=float)
+    return np.hypot(1.0 + dragon.hole_offset_m / d, 0.5 * dragon.width_m / d)
+
+
+def handle_drift(b: float, theta_a: np.ndarray, theta_b: np.ndarray) -> np.ndarray:
+    r"""A bound on how far each handle moves between two moments, seen in the frame that
+    turns with handle 0 (column 0), m.
+
+    ``theta_a``, ``theta_b`` (..., k): the handles' polar angles at the two moments; in
+    between every angle :math:`\theta_j` and every :math:`\psi_j = \theta_j - \theta_0` moves
+    monotonically (:func:`monotone_benches`), so at any two moments in between, handle
+    :math:`j`, at :math:`b\theta_j e^{i\psi_j}` in that frame, is at most
+    :math:`b\,|\Delta\theta_j| + r_{\max}|\Delta\psi_j|` apart, and these add up along
+    the way to the totals returned here.
+    """
+    theta_a, theta_b = np.asarray(theta_a, float), np.asarray(theta_b, float)
+    psi = np.abs((theta_b - theta_b[..., :1]) - (theta_a - theta_a[..., :1]))
+    return b * (np.abs(theta_b - theta_a) + np.maximum(theta_a, theta_b) * psi)
+
+
+def _pair_drift(b, reach, m, ta, tb):
+    """Bound on the pair's displacement in the turning frame between two moments: ``ta``,
+    ``tb`` (n, 4) are the angles of handles 0, 1, m, m + 1 then."""
+    dz = handle_drift(b, ta, tb)
+    return reach[0] * (dz[:, 0] + dz[:, 1]) + reach[m] * (dz[:, 2] + dz[:, 3])
+
+
+def step_lower_bound(s0, s1, drift):
+    r"""The clearance between two samples is at least :math:`\tfrac12(s_0 + s_1 - D)`.
+
+    ``s0``, ``s1``: lower bounds of the clearance at the two ends (separating-axis values,
+    or bounding-circle gaps); ``drift``: :math:`D`, the most the two benches can move
+    relative to each other over the whole step (:func:`bench_reach` times
+    :func:`handle_drift`, summed over both benches). At a moment in between, the moves
+    :math:`D_0` from the start and :math:`D_1` to the end add up to at most :math:`D`, and
+    the clearance is at least :math:`s_0 - D_0` and at least :math:`s_1 - D_1`.
+    """
+    return 0.5 * (s0 + s1 - drift)
+
+
 class _Valley(NamedTuple):
     value: float  # smallest separation found, m
     sigma: float  # where: the front handle's arc length, m
     m: int  # the pair (front bench, bench m behind it)
-    lower_bound: float  # everywhere not polished, every pair's clearance exceeds this
+    lower_bound: float  # a proved lower bound of every pair's clearance (-inf: none)
     evaluations: int  # pair evaluations made
 
 
@@ -246,8 +335,8 @@ def _threshold(best: float) -> float:
     """Steps whose lower bound exceeds this cannot hold a smaller separation worth finding.
 
     Within ``_TOL_M`` of the best value found, except that a step is only dropped for
-    being clear (bound > 0) while the best is still positive: so a positive result means
-    every pair stays apart, as far as the (sampled) rate bound holds.
+    being clear (bound > 0) while the best is still positive: so a positive result comes
+    with a proof that every pair stays apart.
     """
     if 0 < best < _TOL_M:
         return 0.0
@@ -265,6 +354,7 @@ def _scan(
     cap: float,
     best: float = math.inf,
     quick: bool = False,
+    prove: bool = True,
 ) -> _Valley | None:
     """Smallest separation of pairs (front bench, bench ``m`` behind), ``m >= 2``, as the
     front handle sweeps arc lengths ``[lo, hi]`` (a branch and bound, see module doc).
@@ -273,6 +363,8 @@ def _scan(
     constant between consecutive ``breaks``. Separations above ``cap`` are not resolved;
     ``best`` is a separation already found elsewhere (steps that cannot beat it are dropped).
     ``quick``: return at the first sampled overlap (its value is then only a witness).
+    ``prove``: where the best is positive, halve the steps not yet proved clear below
+    ``_MIN_WIDTH_M`` (down to ``_FLOOR_M``) to complete the proof.
     """
     nb = spacings.size
     ms = np.arange(2, nb)
@@ -283,20 +375,26 @@ def _scan(
     nodes = np.unique(np.concatenate([np.linspace(lo, hi, n), inner]))
     nodes = nodes[np.r_[True, np.diff(nodes) > 1e-9]]
     st = _benches(spiral, nodes, spacings, dragon)
-    # Stage 1, on the grid: bounding circles (a lower bound of the clearance) and the sum
-    # of the two benches' fastest corner speeds (a bound on its rate).
+    b_sp, reach = spiral.b, bench_reach(spacings, dragon)
+    # The proof holds for pair (0, m) when benches 0..m are in the monotone regime at the
+    # innermost sample (then at every sample further out).
+    provable = np.cumprod(monotone_benches(st.theta[0])).astype(bool)
+    # Stage 1, on the grid: bounding circles (a lower bound of the clearance) and the
+    # pair's drift over the step, for every pair.
     centre = st.boxes.centre
     gap = np.linalg.norm(centre[:, 2:] - centre[:, :1], axis=-1) - st.rho[0] - st.rho[2:]
-    speed = st.corner_speed[:, :1] + st.corner_speed[:, 2:]
-    h = np.diff(nodes)[:, None]
-    bound = 0.5 * (gap[:-1] + gap[1:] - _SAFETY * np.maximum(speed[:-1], speed[1:]) * h)
+    dz = handle_drift(b_sp, st.theta[:-1], st.theta[1:])
+    drift = reach[0] * (dz[:, :1] + dz[:, 1:2]) + reach[2:] * (dz[:, 2:nb] + dz[:, 3:])
+    bound = step_lower_bound(gap[:-1], gap[1:], drift)
     mid = 0.5 * (nodes[:-1] + nodes[1:])
     keep = (bound <= cap) & valid(mid[:, None], ms[None, :])
     kk, col = np.nonzero(keep)
     mm = ms[col]
-    rate = _SAFETY * np.maximum(_pair_values(st, kk, mm)[1], _pair_values(st, kk + 1, mm)[1])
-    # Stage 2: separations at both ends and the pair's own rate bound; then halve steps.
+    # Stage 2: separations at both ends and the pair's own drift; then halve steps.
     s0, s1 = _separations(st, kk, mm), _separations(st, kk + 1, mm)
+    four = np.stack([np.zeros_like(mm), np.ones_like(mm), mm, mm + 1], -1)
+    ta, tb = st.theta[kk[:, None], four], st.theta[kk[:, None] + 1, four]
+    ok = provable[mm]
     a, b = nodes[kk], nodes[kk + 1]
     evaluations = 2 * int(kk.size)
     seen = [(a, mm, s0), (b, mm, s1)]
@@ -307,29 +405,39 @@ def _scan(
     lower = cap
     runs = []  # steps that could not be cleared down to the smallest width
     while a.size:
-        bound = 0.5 * (s0 + s1 - rate * (b - a))
-        prune = bound > _threshold(best)
-        lower = min(lower, float(bound[prune].min(initial=cap)))
-        small = ~prune & ((b - a) <= _MIN_WIDTH_M)
+        bound = step_lower_bound(s0, s1, _pair_drift(b_sp, reach, mm, ta, tb))
+        limit = _threshold(best)
+        prune = bound > limit
+        width = b - a
+        # Narrow steps stop here, unless the best is positive and the step cannot yet be
+        # proved clear: those are halved on (down to _FLOOR_M) to complete the proof.
+        narrow = width <= _MIN_WIDTH_M
+        unproved = prove & ok & (bound <= 0) & (best > 0) & (width > _FLOOR_M)
+        small = ~prune & narrow & ~unproved
+        lower = min(lower, float(bound[prune | small].min(initial=cap)))
         runs.append((a[small], b[small], mm[small]))
         live = ~prune & ~small
-        a, b, s0, s1, mm, rate = a[live], b[live], s0[live], s1[live], mm[live], rate[live]
+        a, b, s0, s1, mm, ok = a[live], b[live], s0[live], s1[live], mm[live], ok[live]
+        ta, tb = ta[live], tb[live]
         if a.size == 0:
             break
         c = 0.5 * (a + b)
         st_mid = _benches(spiral, c, spacings[: int(mm.max()) + 1], dragon)
         idx = np.arange(c.size)
         sc = _separations(st_mid, idx, mm)
-        rate = np.maximum(rate, _SAFETY * _pair_values(st_mid, idx, mm)[1])
+        tc = st_mid.theta[idx[:, None], np.stack([0 * mm, 0 * mm + 1, mm, mm + 1], -1)]
         evaluations += c.size
         seen.append((c, mm, sc))
         best = min(best, float(sc.min()))
         a, b = np.concatenate([a, c]), np.concatenate([c, b])
         s0, s1 = np.concatenate([s0, sc]), np.concatenate([sc, s1])
-        mm, rate = np.concatenate([mm, mm]), np.concatenate([rate, rate])
+        ta, tb = np.concatenate([ta, tc]), np.concatenate([tc, tb])
+        mm, ok = np.concatenate([mm, mm]), np.concatenate([ok, ok])
     sigma = np.concatenate([x[0] for x in seen])
     pair = np.concatenate([x[1] for x in seen])
     value = np.concatenate([x[2] for x in seen])
+    if not provable[2:].all() and np.any(valid(mid[:, None], ms[None, :])[:, ~provable[2:]]):
+        lower = -math.inf  # some pair that exists lies outside the proof's regime
     if value.size == 0 or value.min() >= cap:
         return _Valley(cap, math.nan, -1, lower, evaluations)
     # Polish (bounded Brent) every run of steps that could not be cleared, and the valley
@@ -396,7 +504,10 @@ class PathClearance:
     xy : numpy.ndarray, shape (n_handles, 2)
         Every handle at that moment, m.
     lower_bound_m : float
-        Everywhere else on the path every pair's clearance exceeds this, m.
+        A proved lower bound of every pair's clearance at every moment of the path, m
+        (see the module doc): positive only when no two benches touch anywhere on the
+        path. ``-inf`` when some bench lies outside the regime where the proof holds
+        (:func:`monotone_benches`).
     evaluations : int
         Pair evaluations made (for the benchmarks).
     """
@@ -415,8 +526,15 @@ class PathClearance:
 
     @property
     def feasible(self) -> bool:
-        """True if no two benches overlap anywhere on the path."""
+        """True if the smallest separation found is positive (no overlap was found)."""
         return self.value_m > 0
+
+    @property
+    def proved(self) -> bool:
+        """True if it is proved that no two benches touch anywhere on the path: the
+        lower bound is positive. A clearance smaller than about 1e-9 m cannot be proved
+        (steps are not halved below ``_FLOOR_M``)."""
+        return self.lower_bound_m > 0
 
 
 def _membership(lo: np.ndarray, hi: np.ndarray, n_benches: int):
@@ -493,7 +611,9 @@ def _check_no_leap(pitch, head_radius_m, dragon, start_turn=START_TURN, name="tu
         )
 
 
-def _path_clearance(pitch, turn_radius, dragon, start_turn, cap_m, quick=False) -> PathClearance:
+def _path_clearance(
+    pitch, turn_radius, dragon, start_turn, cap_m, quick=False, prove=True
+) -> PathClearance:
     _check_no_leap(pitch, turn_radius, dragon, start_turn)
     spiral = Spiral(pitch)
     spacings = dragon.spacings_m
@@ -510,6 +630,7 @@ def _path_clearance(pitch, turn_radius, dragon, start_turn, cap_m, quick=False) 
         lambda s, m: np.ones(np.broadcast_shapes(np.shape(s), np.shape(m)), bool),
         cap_m,
         quick=quick,
+        prove=prove,
     )
     nb = dragon.n_benches
     body = None
@@ -527,6 +648,7 @@ def _path_clearance(pitch, turn_radius, dragon, start_turn, cap_m, quick=False) 
             cap_m,
             best=head.value if head is not None else math.inf,
             quick=quick,
+            prove=prove,
         )
     found = [v for v in (head, body) if v is not None and v.m >= 0]
     lower = min([cap_m] + [v.lower_bound for v in (head, body) if v is not None])
@@ -939,12 +1061,22 @@ class MinPitch:
         ``benches``, ``contact``, ``contact_point``, ``xy``).
     scanned : tuple of (float, float)
         The pitches tried while bracketing the root, with their ``value_m``.
+    proof : PathClearance
+        The whole path at ``proved_pitch_m``, the answer rounded up to the micrometre (at
+        least 0.5 um above it): ``proof.proved`` is True, no two benches touch there.
     """
 
     pitch_m: float
     turn_radius_m: float
     critical: PathClearance = field(repr=False)
     scanned: tuple[tuple[float, float], ...] = field(repr=False, default=())
+    proof: PathClearance | None = field(repr=False, default=None)
+
+    @property
+    def proved_pitch_m(self) -> float:
+        """The pitch at which the path is proved clear, m (NaN if the proof failed)."""
+        p = self.proof
+        return p.pitch_m if p is not None and p.proved else math.nan
 
     def describe(self) -> str:
         """One sentence for a person."""
@@ -1063,8 +1195,8 @@ def min_pitch(
     lo, hi = _pitch_range(pitch_range, dragon, turn_radius, start_turn)
     _check_path(lo, turn_radius, start_turn)
 
-    def full(p: float, quick: bool = False) -> PathClearance:
-        return _path_clearance(p, turn_radius, dragon, start_turn, _CAP_M, quick=quick)
+    def full(p: float, quick: bool = False, prove: bool = False) -> PathClearance:
+        return _path_clearance(p, turn_radius, dragon, start_turn, _CAP_M, quick, prove)
 
     # Walk up to the first feasible pitch; below it only the sign matters (quick).
     walked = {}
@@ -1099,7 +1231,9 @@ def min_pitch(
         if critical.feasible:
             break
         a, clear = p_star, full(b)  # another valley is lower at p_star: bracket again
-    return MinPitch(float(p_star), turn_radius, critical, tuple(scanned))
+    # The proof, a little above the root (at the root itself the clearance is 0).
+    proof = full(math.ceil((p_star + 5e-7) * 1e6) / 1e6, prove=True)
+    return MinPitch(float(p_star), turn_radius, critical, tuple(scanned), proof)
 
 
 class _Tracked:
