@@ -47,7 +47,7 @@ from .dragon import CONTEST_DRAGON
 from .head_speed import HeadSpeed, max_head_speed
 from .paths import UTurnPath
 from .pitch import MinPitch, boundary_pitch, min_pitch
-from .stopping import CollisionStop, collision_stop
+from .stopping import CollisionStop, FirstContactProof, collision_stop, prove_first_contact
 from .uturn import check_reachable, u_turn
 from .validation import (
     check_output_dir,
@@ -112,6 +112,8 @@ class Answers:
         Q4: every handle at :data:`~dragon_lib.contest.U_TURN_TIMES_S` of the U-turn.
     q5 : HeadSpeed
         Q5: the largest head speed with every handle at or below ``speed_limit_m_s``.
+    q2_proof : FirstContactProof or None
+        Q2: the proof that no benches touch before the contact (None if none touch).
     """
 
     pitch_m: float
@@ -127,6 +129,7 @@ class Answers:
     boundary_pitch_m: float
     turn: Motion
     q5: HeadSpeed
+    q2_proof: FirstContactProof | None = None
 
     def to_json(self) -> dict:
         """The answers as a JSON-ready dict of plain floats, lists and strings (full
@@ -154,7 +157,7 @@ class Answers:
                 "handles": handles,
             },
             "stop_time_s": self.stop.t if self.stop.collides else None,
-            "q2": _state_json(self.stop),
+            "q2": _state_json(self.stop, self.q2_proof),
             **_min_pitch_json(self.q3, self.boundary_pitch_m),
             **_u_turn_json(self.turn, self.q5, self.u_turn_pitch_m, self.ratio, self.turn_radius_m),
         }
@@ -207,6 +210,7 @@ def solve(
         q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
     with progress(STEPS[1], 2, 5):
         stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
+        q2_proof = prove_first_contact(stop) if stop.collides else None
     with progress(STEPS[2], 3, 5):
         q3 = min_pitch(turn_radius, start_turn=start_turn)
         boundary = boundary_pitch(turn_radius)
@@ -228,6 +232,7 @@ def solve(
         boundary,
         turn,
         q5,
+        q2_proof,
     )
 
 
@@ -304,11 +309,12 @@ def _min_pitch_json(q3: MinPitch, boundary_pitch_m: float) -> dict:
             "benches": list(c.benches),
             "contact": {**c.contact._asdict(), "point_m": c.contact_point.tolist()},
             "boundary_only_pitch_m": boundary_pitch_m,
+            "proved_pitch_m": q3.proved_pitch_m,
         },
     }
 
 
-def _state_json(stop: CollisionStop) -> dict:
+def _state_json(stop: CollisionStop, proof: FirstContactProof | None = None) -> dict:
     """The dragon when coiling in must stop: key handles, contact, full precision."""
     names = key_handle_names(stop.motion.dragon, "en")
     out = {
@@ -328,6 +334,8 @@ def _state_json(stop: CollisionStop) -> dict:
     }
     if stop.collides:
         out["contact"] = {**stop.contact._asdict(), "point_m": stop.contact_point.tolist()}
+    if proof is not None:
+        out["proof"] = {k: proof._asdict()[k] for k in ("proved", "until_s", "margin_s")}
     if stop.leap is not None:  # no contact first: where the model stops describing a dance
         out["leap"] = asdict(stop.leap)
     return out

@@ -331,11 +331,24 @@ def _print_answers(args: argparse.Namespace) -> None:
     print(position_table(q1))
     print()
     print(speed_table(q1))
-    print(f"\nQ2  when coiling in must stop: {stop.describe()}\n")
+    print(f"\nQ2  when coiling in must stop: {stop.describe()}")
+    proof = solved.q2_proof
+    if proof is not None:
+        print(
+            "    (proved: no two benches touch at any moment before "
+            f"{proof.until_s:.6f} s, {proof.margin_s:g} s before the contact)"
+            if proof.proved
+            else f"    (not proved: the check between samples could not clear {proof.until_s:.6f} s)"
+        )
+    print()
     print(position_table(stop.motion))
     print()
     print(speed_table(stop.motion))
     print(f"\nQ3  {q3.describe()}")
+    if q3.proof is not None and q3.proof.proved:
+        print(
+            f"    (proved: at {q3.proved_pitch_m:.6f} m no two benches touch anywhere on the way in)"
+        )
     print(
         f"    (checking only the moment the head reaches the disc would give "
         f"{boundary:.9f} m, which is too small)"

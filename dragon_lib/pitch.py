@@ -19,32 +19,37 @@ bench :math:`m` behind it", for :math:`\theta` in the union of the angles the bo
 handles pass; the head bench sweeps another as the head moves. Two one-parameter scans
 (the head's path, and one body handle's sweep) cover every pair at every moment.
 
-**Between the samples.** Each scan samples its parameter (the front
-handle's arc length :math:`\sigma`) every :data:`_STEP_M` and bounds how fast each
-pair's clearance can change. The benches are rigid: bench :math:`X` moves with the
-velocity field :math:`v_X(q) = v_{X,c} + \omega_X J (q - c_X)` (centre velocity, turn
-rate, :math:`J` the quarter turn; rates per metre of :math:`\sigma`). While benches
-:math:`A` and :math:`B` are apart, their distance changes at the rate
-:math:`n \cdot (v_B - v_A)(q)`, with :math:`n` the unit vector between their nearest
-points and :math:`q` the nearest point of :math:`B`. :math:`v_B - v_A` is affine in
-:math:`q`, so its length over the rectangle :math:`B` is largest at a corner:
+**Between the samples: a proof.** Each scan samples its parameter (the front handle's
+arc length :math:`\sigma`) every :data:`_STEP_M` and bounds, for each pair, how far the two
+benches can move relative to each other between two samples. Three facts:
 
-.. math:: \Bigl|\frac{dc}{d\sigma}\Bigr| \le L = \min\Bigl(\max_{q \in \text{corners}(B)} |w(q)|,\;
-          \max_{q \in \text{corners}(A)} |w(q)|\Bigr), \qquad w = v_B - v_A .
+1. *The handles turn one way, each more slowly than the one ahead*
+   (:func:`monotone_benches`): while every bench spans less than half a turn of the
+   spiral (a condition on the angles, checked once at the innermost sample; it then holds
+   at every sample further out), :math:`0 < d\theta_{k+1}/d\theta_k < 1`. So between two
+   samples every handle's polar angle :math:`\theta_j`, and every
+   :math:`\psi_j = \theta_j - \theta_0`, moves monotonically from its value at one
+   sample to its value at the next.
+2. *In the frame that turns with the pair's front handle*, handle :math:`j` sits at
+   :math:`b\theta_j e^{i\psi_j}`, so between the samples it moves at most
+   :math:`b|\Delta\theta_j| + r_{\max}|\Delta\psi_j|` (:func:`handle_drift`): exact
+   differences of sampled angles, no rate taken anywhere. Benches on neighbouring turns
+   move almost as one rigid coil, so in that frame they barely move.
+3. *A rigid bench's points move at most* :math:`\kappa(|\Delta P| + |\Delta Q|)` when its
+   handles move by :math:`\Delta P, \Delta Q`, with
+   :math:`\kappa = \sqrt{(1 + e/d)^2 + (w/d)^2}` (:func:`bench_reach`; sharp).
 
-Benches side by side on neighbouring turns move almost as one rigid coil, so :math:`L`
-is small (about 0.1 for the contest's critical pair, against 2.5 for the sum of the
-corner speeds). Where two samples :math:`h` apart have separations :math:`c_0, c_1`
-(lower bounds of the clearance), the clearance in between is at least
-:math:`(c_0 + c_1 - L h)/2`. Steps where this bound does not clear the smallest
-separation seen so far (less :data:`_TOL_M`; and zero, while that is positive) are
-halved, a branch and bound, down to :data:`_MIN_WIDTH_M`; what remains is polished by
-bounded Brent minimisation. A positive result is therefore a check between samples that
-no two benches touch anywhere on the path, as good as the rate bound. That bound is
-*sampled*: it is taken at the ends of each step (and at the midpoints as steps are
-halved), with a 25 % margin for its change within the step (steps are at most 0.5 m, and
-the velocities change over metres). It is not yet a proof: nothing bounds the rate
-between the points where it is taken.
+A turn of the frame moves both benches alike and changes no distance, so the pair's
+clearance at a moment between samples :math:`h` apart with separations :math:`s_0, s_1`
+(lower bounds of the clearance) is at least :math:`\tfrac12(s_0 + s_1 - D)`, where
+:math:`D` is the sum of both benches' bounds over the whole step
+(:func:`step_lower_bound`). Steps where this does not clear the smallest separation seen so
+far (less :data:`_TOL_M`; and zero, while that is positive) are halved, a branch and
+bound, down to :data:`_MIN_WIDTH_M`, and while the smallest separation is positive the
+steps not yet proved clear are halved further, down to :data:`_FLOOR_M`. So
+``lower_bound_m > 0`` (``PathClearance.proved``) is a proof that no two benches touch at
+any moment of the path, up to float64 rounding of the samples' own values. What is left is
+polished by bounded Brent minimisation, to report the smallest separation and where.
 
 **The root.** :func:`min_pitch` walks the pitch up in steps of ``scan_step_m`` until the
 path is feasible, finds the root of the separation of the pair that is critical there (a
@@ -85,10 +90,10 @@ from .collision import (
     clearance,
     contact_features,
     min_separation,
+    outlines,
 )
 from .contest import HEAD_SPEED_M_S, START_TURN, TURN_RADIUS_M
 from .dragon import CONTEST_DRAGON, Dragon
-from .kinematics import spiral_path_rates, spiral_velocities
 from .paths import Spiral
 from .validation import (
     MAX_TURNS,
@@ -117,7 +122,12 @@ __all__ = [
     "min_pitch",
     "motion_at_radius",
     "path_clearance",
-    "rate_bounds",
+    "StepProof",
+    "bench_reach",
+    "handle_drift",
+    "monotone_benches",
+    "step_lower_bound",
+    "step_proof",
 ]
 
 _STEP_M = 0.5  # coarse step of each scan, m of the front handle's path
@@ -158,16 +168,10 @@ def _check_radii(head_radius_m) -> np.ndarray:
 
 
 class _Benches(NamedTuple):
-    """Benches of a chain at ``n`` parameter values, with their rates of motion.
-
-    Rates are per metre of the front handle's arc length (``d/d sigma``).
-    """
+    """Benches of a chain at ``n`` parameter values."""
 
     boxes: Boxes  # fields (n, nb, ...)
-    centre_velocity: np.ndarray  # (n, nb, 2)
-    turn_rate: np.ndarray  # (n, nb), rad per m
     rho: np.ndarray  # (nb,), half-diagonal, m
-    corner_speed: np.ndarray  # (n, nb), the fastest corner's speed, m per m
     theta: np.ndarray  # (n, nb + 1), every handle's polar angle, rad
 
 
@@ -178,54 +182,8 @@ def _benches(
     ``theta``), with ``spacings``."""
     front = spiral.theta_at(sigma) if theta is None else np.asarray(theta, dtype=float)
     theta, xy = spiral_chain(front, spiral.b, spacings)
-    velocity = spiral_velocities(spiral, theta, spiral_path_rates(theta, 1.0))
-    boxes = bench_boxes(xy, dragon)
-    front, rear = velocity[:, :-1], velocity[:, 1:]
-    u = boxes.u
-    dv = front - rear
-    turn = (u[..., 0] * dv[..., 1] - u[..., 1] * dv[..., 0]) / spacings
     rho = np.hypot(0.5 * spacings + dragon.hole_offset_m, 0.5 * dragon.width_m)
-    centre_velocity = 0.5 * (front + rear)
-    fastest = np.linalg.norm(centre_velocity, axis=-1) + np.abs(turn) * rho
-    return _Benches(boxes, centre_velocity, turn, rho, fastest, theta)
-
-
-def _corner_rate(delta, dw, box, k, m):
-    """Largest ``|delta + dw J e|`` over the corner offsets ``e`` of bench ``m`` at ``k``."""
-    u = box.u[k, m]
-    n = np.stack([-u[..., 1], u[..., 0]], -1)
-    hu = box.half_length[k, m, None] * u
-    wn = box.half_width[k, m, None] * n
-    out = np.zeros(k.shape)
-    for e in (hu + wn, hu - wn, -hu + wn, -hu - wn):
-        je = np.stack([-e[..., 1], e[..., 0]], -1)
-        out = np.maximum(out, np.linalg.norm(delta + dw[..., None] * je, axis=-1))
-    return out
-
-
-def _pair_values(st: _Benches, k: np.ndarray, m: np.ndarray):
-    """Bounding-circle gap and clearance-rate bound of pairs (bench 0, bench ``m``) at
-    samples ``k`` (m, and m per m of the front handle's path).
-
-    While two rigid benches A and B are apart, their distance changes at the rate
-    ``n . w(q)``: ``w = v_B - v_A`` is the difference of their velocity fields, ``n`` the
-    unit vector between the nearest points and ``q`` the nearest point of B (the change
-    of ``q - p`` itself is along ``n`` and drops out). ``w`` is affine in ``q``, so its
-    largest length over B is at a corner of B; the bound is the smaller of that and the
-    same over the corners of A.
-    """
-    bx = st.boxes
-    c0, cm = bx.centre[k, 0], bx.centre[k, m]
-    dc = cm - c0
-    gap = np.linalg.norm(dc, axis=-1) - st.rho[0] - st.rho[m]
-    w0, wm = st.turn_rate[k, 0], st.turn_rate[k, m]
-    dv = st.centre_velocity[k, m] - st.centre_velocity[k, 0]
-    jdc = np.stack([-dc[..., 1], dc[..., 0]], -1)
-    dw = wm - w0
-    zero = np.zeros_like(k)
-    on_b = _corner_rate(dv - w0[..., None] * jdc, dw, bx, k, m)
-    on_a = _corner_rate(dv - wm[..., None] * jdc, dw, bx, k, zero)
-    return gap, np.minimum(on_a, on_b)
+    return _Benches(bench_boxes(xy, dragon), rho, theta)
 
 
 def _separations(st: _Benches, k: np.ndarray, m: np.ndarray) -> np.ndarray:
@@ -713,41 +671,94 @@ def _path_result(spiral, turn_radius, dragon, theta_head, pair, value, lower, ev
 # ---------------------------------------------------------------------- for the figures
 
 
-def rate_bounds(
-    pitch: float, head_radius_m: float, bench: int, *, dragon: Dragon = CONTEST_DRAGON
-) -> tuple[float, float]:
-    """The two bounds on how fast the clearance of the head bench and ``bench`` can change.
+class StepProof(NamedTuple):
+    """One pair over one step of a scan, for the figure of the proof (:func:`step_proof`)."""
 
-    Parameters
-    ----------
-    pitch : float
-        Spiral pitch, m.
-    head_radius_m : float
-        The head's front handle's distance from the centre, m.
-    bench : int
-        The other bench (2 <= bench < ``dragon.n_benches``: not the head's neighbour).
-    dragon : Dragon
-        The dragon.
+    sigma_m: np.ndarray  # (n,) the head's arc length at dense moments, m
+    clearance_m: np.ndarray  # (n,) the pair's exact clearance then, m
+    levels: tuple  # per halving: (nodes (k + 1,), the proved lower bound of each step (k,))
+    fixed: np.ndarray  # (5, 2, 4, 2) corners of the two benches at 5 moments, m
+    turning: np.ndarray  # (5, 2, 4, 2) the same in the frame turning with the head
+    drift_m: float  # D over the whole step: the most the pair can move relative to each other
+    moved_m: float  # the most a corner moves over the step in the fixed frame, m
+    moved_turning_m: float  # and in the turning frame, m
 
-    Returns
-    -------
-    tight, crude : float
-        Per metre of the head's path, m/m: the bound the scans use (the relative velocity
-        field at the corners, the chapter's equation eq-q3-rate) and the cruder sum of the
-        two benches' fastest corner speeds.
 
-    Notes
-    -----
+def step_proof(
+    pitch: float,
+    head_radius_m: float,
+    bench: int,
+    *,
+    step_m: float = _STEP_M,
+    halvings: int = 3,
+    dragon: Dragon = CONTEST_DRAGON,
+    n: int = 401,
+) -> StepProof:
+    """The proof between samples for the pair (head bench, ``bench``), on one step of the
+    head scan centred on the head at ``head_radius_m``, and on its halves.
+
+    Returns the pair's exact clearance at ``n`` moments of the step (a direct evaluation,
+    for comparison), the lower bound that :func:`step_lower_bound` proves on each step after
+    0, 1, ..., ``halvings`` halvings, and the two benches' outlines at five moments, in the
+    fixed frame and in the frame turning with the head (what :func:`handle_drift` bounds).
     Quoted in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
     spiral = Spiral(check_pitch(pitch))
     r = check_positive("head_radius_m", head_radius_m, "m")
     bench = check_integer("bench", bench, low=2, high=dragon.n_benches - 1)
-    st = _benches(spiral, None, dragon.spacings_m[: bench + 1], dragon, theta=[r / spiral.b])
-    k, m = np.array([0]), np.array([bench])
-    tight = float(_pair_values(st, k, m)[1][0])
-    crude = float(st.corner_speed[0, 0] + st.corner_speed[0, bench])
-    return tight, crude
+    step_m = check_positive("step_m", step_m, "m")
+    halvings = check_integer("halvings", halvings, low=0, high=12)
+    centre = float(spiral.arc_length(r / spiral.b))
+    check_with(
+        "step_m",
+        step_m,
+        f"0 < step_m < 2 * (the head's arc length, {centre:.6g} m)",
+        lambda h: h < 2 * centre,
+        "m",
+    )
+    spacings = dragon.spacings_m[: bench + 1]
+    reach = bench_reach(spacings, dragon)
+    lo, hi = centre - 0.5 * step_m, centre + 0.5 * step_m
+    sigma = np.linspace(lo, hi, n)
+    st = _benches(spiral, sigma, spacings, dragon)
+    off = dragon.hole_offset_m
+
+    def corners(one: _Benches) -> np.ndarray:
+        c, u = one.boxes.centre, one.boxes.u
+        half = one.boxes.half_length[..., None] * u
+        return outlines(c + half - off * u, c - half + off * u, off, dragon.width_m)
+
+    rect = corners(st)[:, [0, bench]]
+    exact = clearance(rect[:, 0], rect[:, 1])
+    levels = []
+    m = np.array([bench])
+    for k in range(halvings + 1):
+        nodes = np.linspace(lo, hi, 2**k + 1)
+        at = _benches(spiral, nodes, spacings, dragon)
+        sep = _separations(at, np.arange(nodes.size), np.full(nodes.size, bench))
+        four = at.theta[:, [0, 1, bench, bench + 1]]
+        drift = _pair_drift(spiral.b, reach, np.repeat(m, nodes.size - 1), four[:-1], four[1:])
+        levels.append((nodes, step_lower_bound(sep[:-1], sep[1:], drift)))
+    pick = np.linspace(0, n - 1, 5).round().astype(int)
+    fixed = rect[pick]
+    angle = -st.theta[pick, 0]
+    rot = np.stack(
+        [
+            np.stack([np.cos(angle), -np.sin(angle)], -1),
+            np.stack([np.sin(angle), np.cos(angle)], -1),
+        ],
+        -2,
+    )
+    turning = np.einsum("kij,kbcj->kbci", rot, fixed)
+    four = st.theta[[0, -1]][:, [0, 1, bench, bench + 1]]
+    drift = float(_pair_drift(spiral.b, reach, m, four[:1], four[1:])[0])
+    moved = float(np.linalg.norm(rect - rect[:1], axis=-1).max())
+    angle = -st.theta[:, 0]
+    c, sn = np.cos(angle)[:, None, None], np.sin(angle)[:, None, None]
+    x, y = rect[..., 0], rect[..., 1]
+    turned = np.stack([c * x - sn * y, sn * x + c * y], -1)
+    moved_turning = float(np.linalg.norm(turned - turned[:1], axis=-1).max())
+    return StepProof(sigma, exact, tuple(levels), fixed, turning, drift, moved, moved_turning)
 
 
 def clearance_along_path(

@@ -52,6 +52,7 @@ from .validation import check_number, check_positive, check_with, invalid
 
 __all__ = [
     "CollisionStop",
+    "FirstContactProof",
     "StopSummary",
     "check_contact",
     "collision_stop",
@@ -59,6 +60,7 @@ __all__ = [
     "motion_near",
     "pair_clearance",
     "pair_clearance_text",
+    "prove_first_contact",
     "separation_curve",
     "stop_summary",
     "stops_by_pitch",
@@ -138,6 +140,81 @@ class CollisionStop:
             f"coiling in must stop at {self.t:.6f} s: the {c.corner} corner of the "
             f"{name(c.corner_bench)} touches the {c.edge} of {name(c.edge_bench)}"
         )
+
+
+class FirstContactProof(NamedTuple):
+    """The proof that a stop's contact is the first (:func:`prove_first_contact`).
+
+    Attributes
+    ----------
+    proved : bool
+        True if no two benches touch at any moment from the start to ``until_s``.
+    until_s : float
+        ``stop.t - margin_s``, s.
+    margin_s : float
+        How far before the contact the proof reaches, s (the smallest of the margins
+        tried that could be proved; at the contact itself the clearance is zero).
+    lower_bound_m : float
+        The proved lower bound of every pair's clearance up to ``until_s``, m.
+    evaluations : int
+        Pair evaluations of the proof.
+    """
+
+    proved: bool
+    until_s: float
+    margin_s: float
+    lower_bound_m: float
+    evaluations: int
+
+
+def prove_first_contact(
+    stop: CollisionStop, margins_s: Sequence[float] = (1e-6, 1e-5, 1e-4, 1e-3)
+) -> FirstContactProof:
+    """Prove that no two benches touch before ``stop.t`` (to within a margin).
+
+    ``collision_stop`` finds the contact by sampling and a safeguard for brief contacts;
+    this runs question 3's whole-path check (:func:`dragon_lib.pitch.path_clearance`, a
+    proof between samples: the chapter "The smallest pitch") on the coil-in from the start
+    to the moment ``margin_s`` before the contact, for each margin in turn until one is
+    proved. With the root of the pair's clearance at ``stop.t``, that makes ``stop.t`` the
+    first contact at any instant, to within the margin.
+
+    Raises
+    ------
+    ValueError
+        If the stop is not a contact (``stop.outcome != "contact"``).
+    RuntimeError
+        If the check finds benches overlapping before the contact (never expected: the
+        sampled search would have missed a contact).
+    """
+    from .pitch import path_clearance  # pitch imports coiling, as this module does
+
+    if stop.outcome != "contact":
+        raise invalid(
+            "stop", stop.outcome, 'a stop whose outcome is "contact" (nothing to prove)', ""
+        )
+    motion = stop.motion
+    spiral, dragon = motion.spiral, motion.dragon
+    speed = float(motion.speed[0, 0])  # the head's, m/s
+    here = float(spiral.arc_length(motion.theta[0, 0]))  # the head's arc length at the contact
+    start_turn = float(spiral.theta_at(here + speed * stop.t)) / (2 * math.pi)
+    proof = None
+    for margin in margins_s:
+        margin = check_positive("margins_s", margin, "s")
+        radius = spiral.b * float(spiral.theta_at(here + speed * margin))
+        clear = path_clearance(spiral.pitch_m, radius, dragon=dragon, start_turn=start_turn)
+        if clear.value_m < 0:
+            raise RuntimeError(
+                f"benches overlap before the contact at {stop.t:.6f} s (pitch "
+                f"{spiral.pitch_m!r} m): benches {clear.benches}, the head "
+                f"{clear.head_radius_m:.6f} m from the centre"
+            )
+        proof = FirstContactProof(
+            clear.proved, stop.t - margin, margin, clear.lower_bound_m, clear.evaluations
+        )
+        if proof.proved:
+            break
+    return proof
 
 
 def _motion(t, pitch, dragon, head_speed, start_turn) -> Motion:

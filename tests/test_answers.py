@@ -35,10 +35,13 @@ def test_answers_are_full_precision(solved_with_steps):
     assert data["stop_time_s"] == stop.t  # full precision
     assert data["q2"]["contact"]["edge_bench"] == 8
     assert data["q2"]["handles"][-1]["speed_m_s"] == float(stop.speed[223])
+    proof = data["q2"]["proof"]
+    assert proof["proved"] and proof["until_s"] == stop.t - proof["margin_s"] > stop.t - 1e-4
     q3 = dragon_lib.min_pitch()
     assert data["min_pitch_m"] == q3.pitch_m == data["q3"]["min_pitch_m"]  # full precision
     assert data["q3"]["benches"] == [0, 19] and data["q3"]["contact"]["corner"] == "rear-left"
     assert data["q3"]["boundary_only_pitch_m"] < q3.pitch_m
+    assert data["q3"]["proved_pitch_m"] == q3.proved_pitch_m == 0.450338
     path = dragon_lib.UTurnPath()
     assert data["u_turn_length_m"] == path.length
     assert data["u_turn_radii_m"] == list(path.radii)

@@ -24,7 +24,7 @@ from dragon_lib.pitch import (
     min_pitch,
     motion_at_radius,
     path_clearance,
-    rate_bounds,
+    step_proof,
 )
 
 from reference import next_theta, point
@@ -227,47 +227,6 @@ def test_min_pitch_says_when_no_collision_limits_the_pitch():
     assert path_clearance(1.001 * 20.0 / 16, turn_radius=20.0).feasible
 
 
-@pytest.mark.parametrize("front", ["head", "body"])
-def test_rate_bound_holds_against_finite_differences(front):
-    """The premise of the check between samples: |d clearance / d sigma| <= L for every pair apart,
-    checked by central differences of the exact clearance (corner-to-edge distance)."""
-    from dragon_lib.collision import clearance, outlines
-    from dragon_lib.pitch import _benches, _pair_values
-
-    dragon = dragon_lib.CONTEST_DRAGON
-    spacings = dragon.spacings_m if front == "head" else dragon.spacings_m[1:]
-    spacings = spacings[:60]
-    worst = 0.0
-    for pitch in (0.35, 0.45, 0.55):
-        spiral = dragon_lib.Spiral(pitch)
-        sigma = np.linspace(
-            spiral.arc_length(4.0 / spiral.b), spiral.arc_length(9.0 / spiral.b), 41
-        )
-        h = 1e-5
-        states = [_benches(spiral, sigma + d, spacings, dragon) for d in (-h, 0.0, h)]
-
-        def corners(st):
-            c, u = st.boxes.centre, st.boxes.u
-            half = st.boxes.half_length[..., None] * u
-            return outlines(
-                c + half - dragon.hole_offset_m * u,
-                c - half + dragon.hole_offset_m * u,
-                dragon.hole_offset_m,
-                dragon.width_m,
-            )
-
-        cm, c0, cp = (corners(st) for st in states)
-        k, m = np.meshgrid(np.arange(sigma.size), np.arange(2, spacings.size), indexing="ij")
-        k, m = k.ravel(), m.ravel()
-        value = clearance(c0[k, 0], c0[k, m])
-        slope = (clearance(cp[k, 0], cp[k, m]) - clearance(cm[k, 0], cm[k, m])) / (2 * h)
-        _, rate = _pair_values(states[1], k, m)
-        apart = value > 1e-3
-        assert np.all(np.abs(slope[apart]) <= rate[apart] * (1 + 1e-6) + 1e-7)
-        worst = max(worst, float(np.max(np.abs(slope[apart]) / rate[apart])))
-    assert worst > 0.3  # the bound is not vacuous: some pair uses a good part of it
-
-
 def test_answer_does_not_depend_on_where_the_head_starts(answer):
     for start_turn in (12, 24):
         assert min_pitch(start_turn=start_turn).pitch_m == pytest.approx(answer.pitch_m, abs=1e-12)
@@ -377,8 +336,10 @@ def test_critical_passage_frames(answer):
         (lambda: clearance_curves([0.2]), r"turn_radius = 4.5 m is invalid; valid range: 0 <"),
         (lambda: clearance_curves([0.44], n_zoom=1), r"n_zoom = 1 is invalid"),
         (lambda: clearance_curves([0.44], zoom_m=0), r"zoom_m = 0 m is invalid"),
-        (lambda: rate_bounds(0.45, 4.6, 1), r"bench = 1 is invalid; valid range: integer 2 <="),
-        (lambda: rate_bounds(0.45, 4.6, 2.0), r"bench = 2.0 is invalid"),
+        (lambda: step_proof(0.45, 4.6, 1), r"bench = 1 is invalid; valid range: integer 2 <="),
+        (lambda: step_proof(0.45, 4.6, 2.0), r"bench = 2.0 is invalid"),
+        (lambda: step_proof(0.45, 4.6, 19, step_m=-1), r"step_m = -1 m is invalid"),
+        (lambda: step_proof(0.45, 4.6, 19, step_m=1e4), r"step_m = 10000.0 m is invalid"),
         (lambda: path_clearance(0.2), r"turn_radius = 4.5 m is invalid; valid range: 0 < turn"),
     ],
 )

@@ -207,10 +207,16 @@ def _step_usage(scale=1.0, trials=30):
             k0, k1, mm = np.array([0]), np.array([last]), np.array([m])
             s0, s1 = _separations(st, k0, mm)[0], _separations(st, k1, mm)[0]
             four = np.array([0, 1, m, m + 1])
-            drift = scale * _pair_drift(spiral.b, reach, mm, st.theta[k0][:, four], st.theta[k1][:, four])[0]
+            drift = (
+                scale
+                * _pair_drift(spiral.b, reach, mm, st.theta[k0][:, four], st.theta[k1][:, four])[0]
+            )
             assert step_lower_bound(s0, s1, drift) <= exact.min() + 1e-12 or scale < 1
             drop = 0.5 * (s0 + s1) - exact.min()
-            used = max(used, math.inf if drift == 0 and drop > 0 else drop / (0.5 * drift))
+            if drift == 0:
+                used = max(used, math.inf if drop > 0 else 0.0)
+            else:
+                used = max(used, drop / (0.5 * drift))
     return used
 
 
@@ -254,3 +260,17 @@ def test_min_pitch_proves_the_answer_rounded_up_to_the_micrometre():
     assert answer.proved_pitch_m == math.ceil((answer.pitch_m + 5e-7) * 1e6) / 1e6
     assert answer.proof.proved and answer.proof.lower_bound_m > 0
     assert not path_clearance(answer.pitch_m - 1e-9).feasible  # an overlap just below
+
+
+def test_step_proof_pieces_lie_below_the_exact_clearance_and_rise_as_steps_halve():
+    answer = dragon_lib.min_pitch()
+    proof = dragon_lib.pitch.step_proof(
+        answer.proved_pitch_m, answer.critical.head_radius_m + 0.4, 19, step_m=1.0, halvings=4
+    )
+    for nodes, bound in proof.levels:
+        for k in range(bound.size):
+            inside = (proof.sigma_m >= nodes[k] - 1e-12) & (proof.sigma_m <= nodes[k + 1] + 1e-12)
+            assert bound[k] <= proof.clearance_m[inside].min()
+    firsts = [float(b.min()) for _, b in proof.levels]
+    assert firsts[0] < 0 < firsts[-1] and np.all(np.diff(firsts) > 0)
+    assert proof.moved_turning_m < proof.drift_m < proof.moved_m  # the frame's point

@@ -251,3 +251,43 @@ def test_a_leap_is_its_own_outcome():
     assert dragon_lib.first_leap(3.0, dragon=short, start_turn=2.0) is None
     assert free.outcome == "centre" and free.leap is None
     assert free.describe().startswith("no collision: the head reaches the spiral's centre")
+
+
+# --- the proof that the contact is the first -------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "pitch",
+    [0.425, 0.45, 0.55, 0.6125, pytest.param(0.41, marks=pytest.mark.slow)]
+    + [pytest.param(p, marks=pytest.mark.slow) for p in np.arange(0.4375, 0.63, 0.025)],
+)
+def test_the_contact_is_proved_to_be_the_first(pitch):
+    """The whole-path check between samples (a proof: tests/test_proof.py) finds no contact
+    before the stop, within a few microseconds; 0.425 m is the brief grazing contact."""
+    from dragon_lib.stopping import prove_first_contact
+
+    stop = collision_stop(pitch)
+    proof = prove_first_contact(stop)
+    assert proof.proved and proof.lower_bound_m > 0
+    assert proof.margin_s <= 1e-4 and proof.until_s == stop.t - proof.margin_s
+
+
+def test_a_stop_after_the_true_first_contact_is_caught():
+    """A doctored stop 5 s late: the proof finds the benches overlapping before it."""
+    from dataclasses import replace
+
+    from dragon_lib.stopping import prove_first_contact
+
+    stop = collision_stop()
+    late = replace(stop, t=stop.t + 5.0, motion=dragon_lib.coil_in([stop.t + 5.0]))
+    with pytest.raises(RuntimeError, match=r"benches overlap before the contact at 417\.47"):
+        prove_first_contact(late)
+
+
+def test_only_a_contact_can_be_proved():
+    from dragon_lib.stopping import prove_first_contact
+
+    with pytest.raises(
+        ValueError, match=r"stop = 'leap' is invalid; valid range: a stop whose outcome is \"contact\""
+    ):
+        prove_first_contact(collision_stop(0.7))

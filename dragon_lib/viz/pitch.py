@@ -40,6 +40,7 @@ from ..pitch import (
     CriticalPassage,
     MinPitch,
     PathClearance,
+    StepProof,
     clearance_curve,
     closest_pair,
     critical_passage,
@@ -73,6 +74,7 @@ __all__ = [
     "plot_min_pitch_vs_diameter",
     "plot_pitch_state",
     "plot_separation_vs_pitch",
+    "plot_step_proof",
 ]
 
 # a contact corner: a hollow star
@@ -840,3 +842,70 @@ def animate_critical_passage(
     fig.canvas.draw()  # lay the panels out once, then keep that layout for every frame
     fig.set_layout_engine("none")
     return closed_animation(fig, draw, range(passage.radii_m.size), interval_ms, frame_format)
+
+
+def _draw_step_frames(ax: Axes, corners: np.ndarray, title: str) -> Axes:
+    """The two benches (corners (k, 2, 4, 2)) at k moments, lightest first."""
+    shades = plt.get_cmap(style.SERIES_CMAP)(np.linspace(0.15, 0.85, corners.shape[0]))
+    for k, colour in enumerate(shades):
+        for rect in corners[k]:
+            ax.add_patch(Polygon(rect, closed=True, fill=False, ec=colour, lw=1.2))
+    pts = corners.reshape(-1, 2)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.15 * (hi - lo).max()
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=style.TEXT_PT)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    return ax
+
+
+def plot_step_proof(proof: StepProof) -> Figure:
+    """The proof between two samples, for one pair on one step (computed by
+    :func:`dragon_lib.pitch.step_proof`).
+
+    Top: the head bench and the other bench at five moments of the step (light to dark), in
+    the fixed frame (they move about half a metre) and in the frame that turns with the
+    head's front handle (they barely move: what the drift bound measures). Bottom: the
+    pair's exact clearance over the step (a direct evaluation at every moment) and, for the
+    step and each of its halvings, the lower bound proved on each piece from its two ends
+    alone; a piece is clear once its bound is above zero.
+
+    Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
+    """
+    fig = plt.figure(figsize=(style.WIDGET_IN, 6.4), layout="constrained")
+    top, bottom = fig.subfigures(2, 1, height_ratios=[1.0, 1.0])
+    left, right = top.subplots(1, 2)
+    _draw_step_frames(left, proof.fixed, f"fixed frame: corners move\n{proof.moved_m:.2f} m")
+    _draw_step_frames(
+        right,
+        proof.turning,
+        f"turning with the head: {proof.moved_turning_m:.2f} m\n(bound {proof.drift_m:.2f} m)",
+    )
+    ax = bottom.subplots()
+    x0 = 0.5 * (proof.sigma_m[0] + proof.sigma_m[-1])
+    ax.plot(
+        100 * (proof.sigma_m - x0),
+        100 * proof.clearance_m,
+        color=style.CLEARANCE,
+        lw=2,
+        label="exact clearance, every moment",
+    )
+    shades = plt.get_cmap(style.SERIES_CMAP)(np.linspace(0.1, 0.8, len(proof.levels)))
+    for k, ((nodes, bound), colour) in enumerate(zip(proof.levels, shades, strict=True)):
+        x = 100 * (nodes - x0)
+        ax.hlines(
+            100 * bound,
+            x[:-1],
+            x[1:],
+            color=colour,
+            lw=1.8,
+            label=f"bound, {nodes.size - 1} step{'s' if k else ''}",
+        )
+    ax.axhline(0.0, color=style.ZERO_LINE, lw=0.8)
+    ax.set_xlabel("head's position within the step (cm)")
+    ax.set_ylabel("clearance (cm)")
+    ax.legend(fontsize=style.SMALL_PT, loc="lower right")
+    return fig

@@ -279,3 +279,21 @@ def test_pitch_explorer_has_the_answer_among_its_states():
     curve = pp.clearance_curve(p_star, 4.5, 5.0, n=150)
     assert png == render_png(pp.plot_pitch_state(p_star, r_star, curve=curve, stacked=True))
     plt.close("all")
+
+
+def test_step_proof_figure_draws_the_computed_bounds_and_benches(answer):
+    from dragon_lib.pitch import step_proof
+
+    proof = step_proof(answer.proved_pitch_m, answer.critical.head_radius_m + 0.4, 19, step_m=1.0)
+    fig = pp.plot_step_proof(proof)
+    fixed, turning, curve = fig.axes
+    assert len(fixed.patches) == len(turning.patches) == 10  # two benches at five moments
+    assert np.allclose(fixed.patches[-1].get_xy()[:4], proof.fixed[-1, 1])
+    assert np.allclose(turning.patches[0].get_xy()[:4], proof.turning[0, 0])
+    line = _by_label(curve)["exact clearance, every moment"]
+    assert np.allclose(line.get_ydata(), 100 * proof.clearance_m)
+    segments = [c for c in curve.collections if c.get_label().startswith("bound")]
+    assert len(segments) == len(proof.levels)
+    for seg, (_, bound) in zip(segments, proof.levels, strict=True):
+        assert np.allclose([s[0, 1] for s in seg.get_segments()], 100 * bound)
+    plt.close(fig)
