@@ -844,12 +844,16 @@ def animate_critical_passage(
     return closed_animation(fig, draw, range(passage.radii_m.size), interval_ms, frame_format)
 
 
-def _draw_step_frames(ax: Axes, corners: np.ndarray, title: str) -> Axes:
-    """The two benches (corners (k, 2, 4, 2)) at k moments, lightest first."""
+def _draw_step_frames(ax: Axes, corners: np.ndarray, title: str, names: Sequence[str]) -> Axes:
+    """The two benches (corners (k, 2, 4, 2)) at k moments, lightest first, named at the
+    last moment."""
     shades = plt.get_cmap(style.SERIES_CMAP)(np.linspace(0.15, 0.85, corners.shape[0]))
     for k, colour in enumerate(shades):
         for rect in corners[k]:
             ax.add_patch(Polygon(rect, closed=True, fill=False, ec=colour, lw=1.2))
+    for rect, name in zip(corners[-1], names, strict=True):
+        x, y = rect.mean(axis=0)
+        ax.text(x, y, name, fontsize=style.SMALL_PT, ha="center", va="center", bbox=style.LABEL_BOX)
     pts = corners.reshape(-1, 2)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.15 * (hi - lo).max()
@@ -862,38 +866,40 @@ def _draw_step_frames(ax: Axes, corners: np.ndarray, title: str) -> Axes:
     return ax
 
 
-def plot_step_proof(proof: StepProof) -> Figure:
+def plot_step_proof(proof: StepProof, *, bench: int = 19) -> Figure:
     """The proof between two samples, for one pair on one step (computed by
-    :func:`dragon_lib.pitch.step_proof`).
+    :func:`dragon_lib.pitch.step_proof`; ``bench``: the pair's other bench, for its label).
 
     Top: the head bench and the other bench at five moments of the step (light to dark), in
-    the fixed frame (they move about half a metre) and in the frame that turns with the
-    head's front handle (they barely move: what the drift bound measures). Bottom: the
-    pair's exact clearance over the step (a direct evaluation at every moment) and, for the
-    step and each of its halvings, the lower bound proved on each piece from its two ends
-    alone; a piece is clear once its bound is above zero.
+    the fixed frame (they move about a metre) and in the frame that turns with the head's
+    front handle (they barely move: what the drift bound measures). Bottom: the pair's
+    exact clearance over the step (a direct evaluation at every moment, black) and, for
+    the step and each of its halvings, the lower bound proved on each piece from its two
+    ends alone; a piece is clear once its bound is above zero.
 
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    fig = plt.figure(figsize=(style.WIDGET_IN, 6.4), layout="constrained")
-    top, bottom = fig.subfigures(2, 1, height_ratios=[1.0, 1.0])
+    fig = plt.figure(figsize=(style.WIDGET_IN, 6.8), layout="constrained")
+    top, bottom = fig.subfigures(2, 1, height_ratios=[1.0, 1.1])
     left, right = top.subplots(1, 2)
-    _draw_step_frames(left, proof.fixed, f"fixed frame: corners move\n{proof.moved_m:.2f} m")
+    names = ("head", str(bench))
+    _draw_step_frames(left, proof.fixed, f"fixed frame: corners move\n{proof.moved_m:.2f} m", names)
     _draw_step_frames(
         right,
         proof.turning,
         f"turning with the head: {proof.moved_turning_m:.2f} m\n(bound {proof.drift_m:.2f} m)",
+        names,
     )
     ax = bottom.subplots()
     x0 = 0.5 * (proof.sigma_m[0] + proof.sigma_m[-1])
     ax.plot(
         100 * (proof.sigma_m - x0),
         100 * proof.clearance_m,
-        color=style.CLEARANCE,
-        lw=2,
+        color=style.CURVE,
+        lw=2.2,
         label="exact clearance, every moment",
     )
-    shades = plt.get_cmap(style.SERIES_CMAP)(np.linspace(0.1, 0.8, len(proof.levels)))
+    shades = plt.get_cmap(style.SERIES_CMAP)(np.linspace(0.1, 0.85, len(proof.levels)))
     for k, ((nodes, bound), colour) in enumerate(zip(proof.levels, shades, strict=True)):
         x = 100 * (nodes - x0)
         ax.hlines(
@@ -907,5 +913,11 @@ def plot_step_proof(proof: StepProof) -> Figure:
     ax.axhline(0.0, color=style.ZERO_LINE, lw=0.8)
     ax.set_xlabel("head's position within the step (cm)")
     ax.set_ylabel("clearance (cm)")
-    ax.legend(fontsize=style.SMALL_PT, loc="lower right")
+    ax.legend(
+        fontsize=style.SMALL_PT,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.22),
+        ncol=3,
+        frameon=False,
+    )
     return fig
