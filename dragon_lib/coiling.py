@@ -79,6 +79,10 @@ class Motion:
         The path.
     dragon : Dragon
         The dragon.
+    leaps : bool
+        True for states of a path on which some handle must leap, so that no continuous
+        motion passes through them (only from ``dragon_lib.u_turn(..., allow_leaps=True)``:
+        :func:`coil_in` refuses moments at or past the leap).
 
     The velocity vectors, ``.velocity`` (n, n_handles, 2) in m/s, are computed on
     first use.
@@ -91,6 +95,7 @@ class Motion:
     theta: np.ndarray
     spiral: Spiral = field(repr=False)
     dragon: Dragon = field(repr=False)
+    leaps: bool = False
 
     @property
     def path(self):

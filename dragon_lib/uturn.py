@@ -184,6 +184,11 @@ def check_reachable(path: UTurnPath, dragon: Dragon) -> None:
 class _Continuity:
     """Watches a scan of the head's position for a handle that leaps along the path.
 
+    A second, sampled line of defence: :func:`chain_leaps` decides exactly, for the whole
+    path, whether a handle must leap, and the scans refuse such paths before they start
+    (:func:`check_reachable`); this check would catch a kind of leap those conditions
+    missed, where it shows between two samples.
+
     Each handle sits at the nearest point one spacing behind the handle ahead. When the
     S-curve is too tight for a bench (arc 2 narrower than the head bench, say), a nearer
     point appears and the handle behind leaps to it: no continuous motion follows the
@@ -245,6 +250,7 @@ def u_turn(
     turn_radius: float = TURN_RADIUS_M,
     head_speed: float = HEAD_SPEED_M_S,
     dragon: Dragon = CONTEST_DRAGON,
+    allow_leaps: bool = False,
 ) -> Motion:
     """Positions and speeds of all handles through the U-turn (contest Q4).
 
@@ -263,6 +269,11 @@ def u_turn(
         The head's constant speed along the path, m/s (> 0). Contest: 1.
     dragon : Dragon
         The dragon (default: the contest's).
+    allow_leaps : bool
+        If the S-curve is too tight for the dragon (some handle must leap: no continuous
+        motion exists, :func:`chain_leaps`), raise (the default), or, with True, return
+        the states anyway with ``Motion.leaps`` True (for studying such paths: the
+        chapter's widget draws them with a warning).
 
     Returns
     -------
@@ -276,16 +287,18 @@ def u_turn(
     ------
     ValueError
         For a non-positive or non-finite pitch, ratio, radius or head speed, a NaN or
-        infinite time, or a time so early that the head is past the coil-in spiral's
-        centre or the tail beyond turn ``MAX_TURNS``.
+        infinite time, a time so early that the head is past the coil-in spiral's
+        centre or the tail beyond turn ``MAX_TURNS``, or (unless ``allow_leaps``) an
+        S-curve the chain cannot follow continuously.
 
     Notes
     -----
     Each moment is solved on its own: every handle at the nearest point one spacing
     behind the handle ahead. If the S-curve is too tight for the benches (for the
     contest's dragon: an entry radius below about 4.270 m, or a ratio above about 2.160),
-    that nearest point jumps at some moments and the motion is not continuous;
-    :func:`max_head_speed` and :func:`u_turn_clearance` detect this and raise.
+    that nearest point jumps at some moments and the motion is not continuous: the
+    exact conditions of :func:`chain_leaps` decide it for the whole path at once, for
+    every moment, sampled or not.
 
     Examples
     --------
@@ -296,6 +309,9 @@ def u_turn(
     """
     path = _path(pitch, ratio, turn_radius)
     head_speed = check_positive("head_speed", head_speed, "m/s")
+    leaps = chain_leaps(path, dragon)
+    if leaps and not allow_leaps:
+        check_reachable(path, dragon)  # raises, saying why
     t = np.atleast_1d(np.asarray(times, dtype=float))
     if t.ndim != 1:
         raise invalid("times.shape", t.shape, "() or (n,): a scalar or a 1-d array")
@@ -310,7 +326,16 @@ def u_turn(
             "s",
         )
     q, xy, rates = _state(path, head_speed * t, dragon, head_speed)
-    return Motion(t=t, xy=xy, speed=np.abs(rates), ds_dt=rates, theta=q, spiral=path, dragon=dragon)
+    return Motion(
+        t=t,
+        xy=xy,
+        speed=np.abs(rates),
+        ds_dt=rates,
+        theta=q,
+        spiral=path,
+        dragon=dragon,
+        leaps=leaps,
+    )
 
 
 def tail_exit_arc_m(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON) -> float:
@@ -485,7 +510,7 @@ def sampled_separation(
     after_m = check_number("after_m", after_m, "m", low=0.0)
     step_m = check_positive("step_m", step_m, "m")
     s = np.arange(-before_m, path.length + after_m + 0.5 * step_m, step_m)
-    motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
+    motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon, allow_leaps=True)
     g, i, j = min_separation(bench_boxes(motion.xy, dragon), 0.5)
     k = int(np.argmin(g))
     return SampledSeparation(
@@ -554,7 +579,7 @@ def chain_jump(
     step_m = check_positive("step_m", step_m, "m")
     span = float(dragon.spacings_m.sum())
     s = np.arange(-span, path.length + 2 * span, step_m)
-    motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
+    motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon, allow_leaps=True)
     arc = path.arc_length(motion.theta)
     rate = np.minimum(np.abs(motion.ds_dt[1:]), np.abs(motion.ds_dt[:-1]))
     suspects = np.argwhere(np.abs(np.diff(arc, axis=0)) > 1.5 * step_m * rate + 1e-9)
@@ -564,7 +589,7 @@ def chain_jump(
         arc_a, arc_b = float(arc[k, h]), float(arc[k + 1, h])
         while b - a > 1e-9:
             mid = 0.5 * (a + b)
-            arc_m = float(path.arc_length(u_turn([mid], **kw).theta[0, h]))
+            arc_m = float(path.arc_length(u_turn([mid], **kw, allow_leaps=True).theta[0, h]))
             if abs(arc_m - arc_a) >= abs(arc_b - arc_m):
                 b, arc_b = mid, arc_m
             else:
@@ -613,7 +638,7 @@ def handle_track(
     handle = check_integer("handle", handle, low=0, high=dragon.n_handles - 1)
     step_m = check_positive("step_m", step_m, "m")
     s = np.arange(0.0, path.length + float(dragon.spacings_m.sum()), step_m)
-    motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
+    motion = u_turn(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon, allow_leaps=True)
     return s, path.arc_length(motion.theta[:, handle])
 
 

@@ -288,6 +288,7 @@ def test_only_a_contact_can_be_proved():
     from dragon_lib.stopping import prove_first_contact
 
     with pytest.raises(
-        ValueError, match=r"stop = 'leap' is invalid; valid range: a stop whose outcome is \"contact\""
+        ValueError,
+        match=r"stop = 'leap' is invalid; valid range: a stop whose outcome is \"contact\"",
     ):
         prove_first_contact(collision_stop(0.7))

@@ -271,7 +271,7 @@ def test_sampled_separation_matches_a_direct_computation():
     sep = sampled_separation(4.0, before_m=2.0, after_m=20.0, step_m=0.5)
     path = UTurnPath(turn_radius_m=4.0)
     s = np.arange(-2.0, path.length + 20.0 + 0.25, 0.5)
-    m = u_turn(s, turn_radius=4.0)
+    m = u_turn(s, turn_radius=4.0, allow_leaps=True)
     g, i, j = min_separation(bench_boxes(m.xy), 0.5)
     k = int(np.argmin(g))
     assert sep.value_m == g[k] and sep.head_arc_m == s[k] and sep.benches == (i[k], j[k])
@@ -287,7 +287,7 @@ def test_chain_jump_at_a_tight_turn_and_not_at_the_contest():
     assert a1 - a0 > 0.5  # a leap of more than half a metre in 2 mm of the head's travel
     # the two states are genuine: the rear handle on the path, a spacing behind the head
     path = UTurnPath(turn_radius_m=4.2)
-    m = u_turn([s0, s1], turn_radius=4.2, dragon=HEAD_BENCH)
+    m = u_turn([s0, s1], turn_radius=4.2, dragon=HEAD_BENCH, allow_leaps=True)
     np.testing.assert_allclose(path.arc_length(m.theta[:, 1]), [a0, a1])
     np.testing.assert_allclose(np.linalg.norm(m.xy[:, 0] - m.xy[:, 1], axis=1), 2.86, atol=1e-9)
 
@@ -297,7 +297,7 @@ def test_handle_track_is_the_chain_on_a_grid():
     path = UTurnPath(turn_radius_m=4.2)
     span = float(HEAD_BENCH.spacings_m.sum())  # one dragon length past the S-curve
     np.testing.assert_array_equal(s, np.arange(0.0, path.length + span, 0.01))
-    m = u_turn(s[::50], turn_radius=4.2, dragon=HEAD_BENCH)
+    m = u_turn(s[::50], turn_radius=4.2, dragon=HEAD_BENCH, allow_leaps=True)
     np.testing.assert_allclose(arc[::50], path.arc_length(m.theta[:, 1]), rtol=0, atol=1e-12)
     # at 4.2 m the rear handle leaps where chain_jump finds it; at 4.5 m it moves smoothly
     jump = chain_jump(4.2)
@@ -367,3 +367,15 @@ def test_a_leap_on_the_coil_in_spiral_before_the_s_curve_is_caught():
     with pytest.raises(ValueError, match="would leap across a turn"):
         dragon_lib.u_turn_clearance(turn_radius=0.9, ratio=0.05)
     assert not chain_leaps(dragon_lib.UTurnPath())  # the contest's path: no leap anywhere
+
+
+def test_u_turn_refuses_a_path_with_a_leap_unless_allowed():
+    """R = 4.2 m: arc 2 is too tight for the head bench. The states exist only on request,
+    flagged; the contest's path is not flagged."""
+    with pytest.raises(
+        ValueError, match=r"\(turn_radius, ratio\) = \(4\.2, 2\.0\) is invalid.*arc 2"
+    ):
+        u_turn([0.0], turn_radius=4.2)
+    m = u_turn([0.0, 5.0], turn_radius=4.2, allow_leaps=True)
+    assert m.leaps and m.xy.shape == (2, 224, 2)
+    assert not u_turn([0.0]).leaps and not dragon_lib.coil_in([0.0]).leaps

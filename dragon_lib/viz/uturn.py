@@ -628,7 +628,7 @@ def draw_jump(
     h = jump.handle
     path = UTurnPath(pitch, turn_radius, ratio)
     kw = {"pitch": pitch, "ratio": ratio, "turn_radius": turn_radius, "dragon": dragon}
-    m = u_turn(np.array(jump.head_arc_m), **kw)
+    m = u_turn(np.array(jump.head_arc_m), **kw, allow_leaps=True)
     draw_pieces(ax, path, 1.0, lw=1.5, zorder=1)
     for k, alpha in ((0, 0.35), (1, 1.0)):
         draw_benches(ax, bench_outlines(m.xy[k], dragon), alpha=alpha)
@@ -723,7 +723,9 @@ def draw_u_turn_moment(
     state is unreachable (:func:`dragon_lib.uturn.chain_breaks`). Parameters as in
     :func:`plot_u_turn_moment`."""
     path = UTurnPath(pitch, turn_radius, ratio)
-    motion = u_turn([t_s], pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
+    motion = u_turn(
+        [t_s], pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon, allow_leaps=True
+    )
     draw_construction(ax, path, motion=motion, space_radius_m=space_radius_m, extent_m=extent_m)
     g, i, j = min_separation(bench_boxes(motion.xy, dragon), 0.5)
     fastest = int(np.argmax(motion.speed[0]))

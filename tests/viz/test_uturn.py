@@ -143,7 +143,7 @@ def test_chain_break_figure():
     assert set(lines) >= {"R = 4.5 m", "R = 4.2 m"}
     jump = chain_jump(4.2)
     (reach,) = [p for p in view.patches if p.get_gid() == "reach"]
-    m = u_turn([jump.head_arc_m[1]], turn_radius=4.2, dragon=HEAD_BENCH)
+    m = u_turn([jump.head_arc_m[1]], turn_radius=4.2, dragon=HEAD_BENCH, allow_leaps=True)
     np.testing.assert_allclose(reach.center, m.xy[0, 0])
     assert reach.get_radius() == pytest.approx(2.86)
     assert f"{jump.handle_arc_m[1] - jump.handle_arc_m[0]:.2f} m" in view.get_title()
