@@ -47,7 +47,7 @@ from .dragon import CONTEST_DRAGON
 from .head_speed import HeadSpeed, max_head_speed
 from .paths import UTurnPath
 from .pitch import MinPitch, boundary_pitch, min_pitch
-from .stopping import CollisionStop, FirstContactProof, collision_stop, prove_first_contact
+from .stopping import CollisionStop, FirstContactProof, collision_stop
 from .uturn import check_reachable, u_turn
 from .validation import (
     check_output_dir,
@@ -210,7 +210,7 @@ def solve(
         q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
     with progress(STEPS[1], 2, 5):
         stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
-        q2_proof = prove_first_contact(stop) if stop.collides else None
+        q2_proof = stop.proof
     with progress(STEPS[2], 3, 5):
         q3 = min_pitch(turn_radius, start_turn=start_turn)
         boundary = boundary_pitch(turn_radius)

@@ -224,6 +224,31 @@ def _parser() -> argparse.ArgumentParser:
     )
     progress_options(p_export)
 
+    p_sens = sub.add_parser(
+        "sensitivity",
+        help="how each answer moves with the model's parameters, and where it jumps",
+        description="For each answer and each parameter (board width, hole offset, head and "
+        "body board lengths, pitch, head speed, start turn, disc radius, arc ratio): the "
+        "derivative, the nearest parameter values where the answer jumps (a near miss "
+        "becomes the contact), the near misses with their margins, and, from stated "
+        "tolerances of a real dance, how many printed decimals survive. About 20 s.",
+    )
+    common(p_sens)
+    turn_radius_option(p_sens, "Q3, Q4 and Q5")
+    u_turn_options(p_sens)
+    p_sens.add_argument(
+        "--question",
+        dest="questions",
+        type=int,
+        action="append",
+        choices=range(1, 6),
+        metavar="Q",
+        help="only this question (1-5); repeat for several (default all five)",
+    )
+    p_sens.add_argument(
+        "--json", action="store_true", help="print one JSON list at full float precision"
+    )
+
     from .viz.export import ANIMATION_NAMES, FIGURE_NAMES, NAMES, STILL_FORMATS
 
     p_figures = sub.add_parser(
@@ -444,11 +469,69 @@ def _figures(args: argparse.Namespace) -> None:
         )
 
 
+def _print_sensitivity(args: argparse.Namespace) -> None:
+    from .dragon import CONTEST_DRAGON
+    from .sensitivity import PARAMETERS, TOLERANCES, Settings, sensitivity
+
+    settings = Settings(
+        CONTEST_DRAGON,
+        args.pitch,
+        args.head_speed,
+        args.start_turn,
+        args.turn_radius,
+        args.u_turn_pitch,
+        args.ratio,
+    )
+    found = sensitivity(tuple(args.questions or range(1, 6)), settings)
+    if args.json:
+        print(json.dumps([a.to_json() for a in found], ensure_ascii=False))
+        return
+    for a in found:
+        head = f"Q{a.question}  {a.answer}"
+        if a.question != 1:
+            head += f" = {a.value:.{a.decimals}f} {a.unit}"
+        print(head)
+        print(
+            f"    {'parameter':<34} {'value':>8} {'derivative':>13} {'tolerance':>10} {'effect':>10}  jumps"
+        )
+        for e in a.effects:
+            what = PARAMETERS[e.parameter][1]
+            unit = f"{a.unit}/{e.unit}" if e.unit else a.unit
+            jumps = "; ".join(
+                f"at {x:.6g} {e.unit} ({'benches' if len(n.what) == 2 else 'handle'} "
+                f"{', '.join(map(str, n.what))})"
+                for x, n in e.jumps
+            )
+            tol = TOLERANCES[e.parameter]
+            print(
+                f"    {what:<34} {e.value:>8.4g} {e.derivative:>+13.5g} {tol:>10g} "
+                f"{abs(e.derivative) * tol:>10.3g}  {jumps or '-'}  ({unit})"
+            )
+        for n in a.near_misses:
+            kind = "benches" if len(n.what) == 2 else "handle"
+            print(
+                f"    near miss: {kind} {', '.join(map(str, n.what))} at {n.where:.6g}, margin {n.margin:.4g}"
+            )
+        within = a.jumps_within()
+        print(
+            f"    spread within the tolerances: {a.spread():.3g} {a.unit}; decimals a dance "
+            f"could trust: {a.trusted_decimals()} of {a.decimals}"
+            + (f" (a jump lies within tolerance: {within[0][0]})" if within else "")
+            + "\n"
+        )
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     args = _parser().parse_args(argv)
     try:
-        {"answers": _print_answers, "export": _export, "figures": _figures}[args.command](args)
+        commands = {
+            "answers": _print_answers,
+            "export": _export,
+            "figures": _figures,
+            "sensitivity": _print_sensitivity,
+        }
+        commands[args.command](args)
     except ValueError as error:
         print(f"python -m dragon_lib: error: {error}", file=sys.stderr)
         return 2

@@ -48,6 +48,7 @@ from .collision import (
 )
 from .contest import HEAD_SPEED_M_S, PITCH_M, START_TURN
 from .dragon import CONTEST_DRAGON, Dragon
+from .paths import Spiral
 from .validation import check_number, check_positive, check_with, invalid
 
 __all__ = [
@@ -71,6 +72,32 @@ _CHUNK = 64  # moments per chunk of the coarse scan
 _MAX_MOMENTS = 200_000  # coarse scan moments at most (the contest's scan has 443)
 _FINE = 32  # sub-intervals of the fine scan inside the bracketing step
 _DIP_M = 0.03  # sampled valleys of the separation shallower than this are looked into
+_PROOF_MARGINS_S = (1e-6, 1e-5, 1e-4, 1e-3)  # how far before a contact its proof reaches
+
+
+class FirstContactProof(NamedTuple):
+    """The proof that a stop's contact is the first (:func:`prove_first_contact`).
+
+    Attributes
+    ----------
+    proved : bool
+        True if no two benches touch at any moment from the start to ``until_s``.
+    until_s : float
+        ``stop.t - margin_s``, s.
+    margin_s : float
+        How far before the contact the proof reaches, s (the smallest of the margins
+        tried that could be proved; at the contact itself the clearance is zero).
+    lower_bound_m : float
+        The proved lower bound of every pair's clearance up to ``until_s``, m.
+    evaluations : int
+        Pair evaluations of the proof.
+    """
+
+    proved: bool
+    until_s: float
+    margin_s: float
+    lower_bound_m: float
+    evaluations: int
 
 
 @dataclass(frozen=True)
@@ -104,6 +131,9 @@ class CollisionStop:
     leap : Leap or None
         Where the model stops describing a dance (``dragon_lib.first_leap``) when that
         comes before any contact; else None.
+    proof : FirstContactProof or None
+        For a contact found with ``prove=True``: the proof that no benches touch earlier
+        (:func:`prove_first_contact`).
     """
 
     collides: bool
@@ -116,6 +146,7 @@ class CollisionStop:
     clearance_m: float
     motion: Motion = field(repr=False)
     leap: Leap | None = None
+    proof: FirstContactProof | None = field(default=None, repr=False)
 
     @property
     def outcome(self) -> str:
@@ -142,33 +173,8 @@ class CollisionStop:
         )
 
 
-class FirstContactProof(NamedTuple):
-    """The proof that a stop's contact is the first (:func:`prove_first_contact`).
-
-    Attributes
-    ----------
-    proved : bool
-        True if no two benches touch at any moment from the start to ``until_s``.
-    until_s : float
-        ``stop.t - margin_s``, s.
-    margin_s : float
-        How far before the contact the proof reaches, s (the smallest of the margins
-        tried that could be proved; at the contact itself the clearance is zero).
-    lower_bound_m : float
-        The proved lower bound of every pair's clearance up to ``until_s``, m.
-    evaluations : int
-        Pair evaluations of the proof.
-    """
-
-    proved: bool
-    until_s: float
-    margin_s: float
-    lower_bound_m: float
-    evaluations: int
-
-
 def prove_first_contact(
-    stop: CollisionStop, margins_s: Sequence[float] = (1e-6, 1e-5, 1e-4, 1e-3)
+    stop: CollisionStop, margins_s: Sequence[float] = _PROOF_MARGINS_S
 ) -> FirstContactProof:
     """Prove that no two benches touch before ``stop.t`` (to within a margin).
 
@@ -184,37 +190,71 @@ def prove_first_contact(
     ValueError
         If the stop is not a contact (``stop.outcome != "contact"``).
     RuntimeError
-        If the check finds benches overlapping before the contact (never expected: the
-        sampled search would have missed a contact).
+        If the check finds benches overlapping before the contact (a stop that is not the
+        first contact: ``collision_stop`` with ``prove=True`` corrects itself instead).
     """
-    from .pitch import path_clearance  # pitch imports coiling, as this module does
-
     if stop.outcome != "contact":
         raise invalid(
             "stop", stop.outcome, 'a stop whose outcome is "contact" (nothing to prove)', ""
         )
+    proof, clear = _check_before(stop, margins_s)
+    if proof is None:
+        raise RuntimeError(
+            f"benches overlap before the contact at {stop.t:.6f} s (pitch "
+            f"{stop.motion.spiral.pitch_m!r} m): benches {clear.benches}, the head "
+            f"{clear.head_radius_m:.6f} m from the centre"
+        )
+    return proof
+
+
+def _check_before(stop: CollisionStop, margins_s: Sequence[float]):
+    """The whole-path check from the start to ``margin`` before the contact, for each
+    margin until one is proved: ``(proof, clearance)``, or ``(None, clearance)`` where
+    benches overlap before the contact."""
+    from .pitch import path_clearance  # pitch imports coiling, as this module does
+
     motion = stop.motion
     spiral, dragon = motion.spiral, motion.dragon
     speed = float(motion.speed[0, 0])  # the head's, m/s
     here = float(spiral.arc_length(motion.theta[0, 0]))  # the head's arc length at the contact
     start_turn = float(spiral.theta_at(here + speed * stop.t)) / (2 * math.pi)
-    proof = None
+    proof = clear = None
     for margin in margins_s:
         margin = check_positive("margins_s", margin, "s")
         radius = spiral.b * float(spiral.theta_at(here + speed * margin))
         clear = path_clearance(spiral.pitch_m, radius, dragon=dragon, start_turn=start_turn)
         if clear.value_m < 0:
-            raise RuntimeError(
-                f"benches overlap before the contact at {stop.t:.6f} s (pitch "
-                f"{spiral.pitch_m!r} m): benches {clear.benches}, the head "
-                f"{clear.head_radius_m:.6f} m from the centre"
-            )
+            return None, clear
         proof = FirstContactProof(
             clear.proved, stop.t - margin, margin, clear.lower_bound_m, clear.evaluations
         )
         if proof.proved:
             break
-    return proof
+    return proof, clear
+
+
+def _proved(found: CollisionStop, args) -> CollisionStop:
+    """``found`` with its proof; where the proof meets benches overlapping before it (a
+    contact too brief for the sampled search), the first root of that overlap instead."""
+    pitch, dragon, head_speed, start_turn = args
+    for _ in range(8):
+        proof, clear = _check_before(found, _PROOF_MARGINS_S)
+        if proof is not None:
+            return replace(found, proof=proof)
+        # The overlap the proof met: the head there, back to a moment the pair is clear.
+        spiral = Spiral(pitch)
+        here = float(spiral.arc_length(found.motion.theta[0, 0]))
+        there = float(spiral.arc_length(clear.head_radius_m / spiral.b))
+        t_hit = found.t - (there - here) / head_speed
+        pair = (np.array([clear.benches[0]]), np.array([clear.benches[1]]))
+        step = 1e-3
+        while _pair_separation(t_hit - step, pair, args)[0] <= 0:
+            step *= 2
+        better = _refine(t_hit - step, t_hit, args)
+        if better is None or better.t >= found.t:
+            raise RuntimeError("collision_stop: an overlap met by the proof was not found again")
+        found = better
+    raise RuntimeError("collision_stop: the proof kept meeting earlier overlaps")
 
 
 def _motion(t, pitch, dragon, head_speed, start_turn) -> Motion:
@@ -247,6 +287,7 @@ def collision_stop(
     start_turn: float = START_TURN,
     scan_step_s: float = 1.0,
     t_start: float = 0.0,
+    prove: bool = True,
 ) -> CollisionStop:
     """The latest moment up to which the dragon can coil in with no benches overlapping.
 
@@ -264,6 +305,12 @@ def collision_stop(
         shorter contact exists.
     t_start : float
         Start of the scan, s (the benches must be clear then).
+    prove : bool
+        Prove that the contact found is the first (:func:`prove_first_contact`, kept in
+        ``.proof``). Where the proof meets benches overlapping earlier (a contact too brief
+        for the samples and the valley safeguard: near a width at which the first contact
+        changes pair, it can last milliseconds), the first root of that overlap is taken
+        instead and proved in turn. About 0.4 s more.
 
     Returns
     -------
@@ -335,11 +382,11 @@ def collision_stop(
             if bracket is not None:
                 found = _refine(*bracket, args)
                 if found is not None:
-                    return found
+                    return _proved(found, args) if prove else found
         if hit.size:
             found = _refine(times[end - 1], times[end], args)
             if found is not None:
-                return found
+                return _proved(found, args) if prove else found
             raise RuntimeError("collision_stop: a sampled overlap was not found again")
     if leap is not None:
         return replace(_result(t_end, args, collides=False), t=leap.t, leap=leap)

@@ -17,6 +17,7 @@ from dragon_lib.stopping import (
     motion_near,
     pair_clearance,
     pair_clearance_text,
+    prove_first_contact,
     separation_curve,
     stop_summary,
     stops_by_pitch,
@@ -292,3 +293,17 @@ def test_only_a_contact_can_be_proved():
         match=r"stop = 'leap' is invalid; valid range: a stop whose outcome is \"contact\"",
     ):
         prove_first_contact(collision_stop(0.7))
+
+
+def test_the_proof_corrects_a_contact_too_brief_for_the_samples():
+    """A micrometre wider than the width at which the first contact changes pair, the head
+    bench dips into body bench 11 for a few milliseconds: the samples and the valley
+    safeguard step over it, the proof meets it and the stop is corrected."""
+    wider = dragon_lib.Dragon(width_m=0.300975)
+    sampled = collision_stop(dragon=wider, prove=False)
+    proved = collision_stop(dragon=wider)
+    assert sampled.benches == (0, 8) and sampled.proof is None
+    assert proved.benches == (0, 11) and proved.t < sampled.t - 2.5
+    assert proved.proof.proved and prove_first_contact(proved).proved
+    with pytest.raises(RuntimeError, match="benches overlap before the contact"):
+        prove_first_contact(sampled)
