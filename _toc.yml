@@ -18,3 +18,4 @@ chapters:
       - file: book/10_lesson_1
       - file: book/10_lesson_2
       - file: book/10_handout
+  - file: book/11_sensitivity

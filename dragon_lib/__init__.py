@@ -28,6 +28,7 @@ answer files) computes:
 ``uturn``          Q4 (:func:`u_turn`, :func:`u_turn_clearance`, where the chain leaps)
 ``head_speed``     Q5 (:func:`max_head_speed`)
 ``answers``        the five answers as data, and the contest's answer files
+``sensitivity``    how each answer moves with each parameter, its near misses and jumps
 ``contest``        the contest's parameters (named constants, the defaults everywhere),
                    its tables and its workbooks
 ``validation``     every parameter check, one message form (name, value, valid range)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Table", "rounded"]
+__all__ = ["Table", "TextTable", "rounded"]
 
 
 def rounded(values: np.ndarray | float, digits: int = 6) -> np.ndarray:
@@ -95,4 +95,48 @@ class Table:
         return (
             f'<table class="dragon-table"><caption>{html.escape(self.title)}</caption>'
             f"<thead><tr><th></th>{head}</tr></thead><tbody>{body}</tbody></table>"
+        )
+
+
+@dataclass(frozen=True)
+class TextTable:
+    """A titled table of ready-made strings (numbers already formatted by the caller).
+
+    Attributes
+    ----------
+    title : str
+    columns : tuple of str
+    cells : tuple of tuple of str, one per row, one per column
+    """
+
+    title: str
+    columns: tuple[str, ...]
+    cells: tuple[tuple[str, ...], ...]
+
+    def __post_init__(self) -> None:
+        if any(len(row) != len(self.columns) for row in self.cells):
+            raise ValueError(
+                f"cells is invalid; valid range: rows of {len(self.columns)} cells, one per column"
+            )
+
+    def __str__(self) -> str:
+        widths = [
+            max(_width(c), *(_width(row[j]) for row in self.cells)) if self.cells else _width(c)
+            for j, c in enumerate(self.columns)
+        ]
+
+        def line(texts) -> str:
+            return "  ".join(_pad(t, w, right=False) for t, w in zip(texts, widths, strict=True))
+
+        return "\n".join([self.title, line(self.columns), *(line(row) for row in self.cells)])
+
+    def _repr_html_(self) -> str:
+        head = "".join(f"<th>{html.escape(c)}</th>" for c in self.columns)
+        body = "".join(
+            "<tr>" + "".join(f"<td>{html.escape(v)}</td>" for v in row) + "</tr>"
+            for row in self.cells
+        )
+        return (
+            f'<table class="dragon-table"><caption>{html.escape(self.title)}</caption>'
+            f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
         )

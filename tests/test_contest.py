@@ -119,3 +119,14 @@ def test_summary_tables_hold_the_motion():
     assert zh.rows[0] == "龙头 (m/s)" and zh.rows[-1] == "龙尾（后） (m/s)"
     assert "-0.000000" not in str(pos)
     assert "<table" in pos._repr_html_()
+
+
+def test_text_table_prints_and_renders_its_cells():
+    from dragon_lib.tables import TextTable
+
+    t = TextTable("T", ("a", "bb"), (("x<y", "1"), ("长", "22")))
+    assert str(t).splitlines() == ["T", "a    bb", "x<y  1 ", "长   22"]  # 长 takes two columns
+    html = t._repr_html_()
+    assert "<td>x&lt;y</td>" in html and "<caption>T</caption>" in html and html.count("<tr>") == 3
+    with pytest.raises(ValueError, match="cells is invalid; valid range: rows of 2 cells"):
+        TextTable("T", ("a", "b"), (("only one",),))

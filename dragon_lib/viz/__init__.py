@@ -24,6 +24,7 @@ _MODULES = (
     "limit_cycle",
     "paper",
     "pitch",
+    "sensitivity",
     "stopping",
     "style",
     "symbolic",
