@@ -108,34 +108,14 @@ TOLERANCES = {
 boards cut and drilled to 1-2 mm, a spiral painted to 5 mm, a head walking within 1 cm/s
 of its pace, a start and a disc marked to about 1 cm, an arc ratio to 1 %."""
 
-_QUESTION_PARAMETERS = {
-    1: (
-        "hole_offset_m",
-        "head_length_m",
-        "body_length_m",
-        "pitch_m",
-        "head_speed_m_s",
-        "start_turn",
-    ),
-    2: (
-        "width_m",
-        "hole_offset_m",
-        "head_length_m",
-        "body_length_m",
-        "pitch_m",
-        "head_speed_m_s",
-        "start_turn",
-    ),
-    3: (
-        "width_m",
-        "hole_offset_m",
-        "head_length_m",
-        "body_length_m",
-        "start_turn",
-        "turn_radius_m",
-    ),
+_BOARDS = ("hole_offset_m", "head_length_m", "body_length_m")  # the board's width: see Q2, Q3
+_COIL_IN = ("pitch_m", "head_speed_m_s", "start_turn")
+_QUESTION_PARAMETERS = {  # the parameters each answer depends on (Q1 and Q5: not the width)
+    1: (*_BOARDS, *_COIL_IN),
+    2: ("width_m", *_BOARDS, *_COIL_IN),
+    3: ("width_m", *_BOARDS, "start_turn", "turn_radius_m"),
     4: ("pitch_m", "turn_radius_m", "ratio"),
-    5: ("hole_offset_m", "head_length_m", "body_length_m", "pitch_m", "turn_radius_m", "ratio"),
+    5: (*_BOARDS, "pitch_m", "turn_radius_m", "ratio"),
 }
 
 
