@@ -59,7 +59,7 @@ def plot_effects(found: Sequence[AnswerSensitivity], tolerances: dict | None = N
     its right moves a printed digit; red bars mark a parameter within whose tolerance the
     answer jumps (another contact comes first).
     """
-    heights = [0.35 * sum(e.derivative != 0 for e in a.effects) + 0.9 for a in found]
+    heights = [0.24 * sum(e.derivative != 0 for e in a.effects) + 0.75 for a in found]
     fig, axes = plt.subplots(
         len(found),
         1,
