@@ -37,6 +37,7 @@ from .contest import HEAD_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
 from .dragon import CONTEST_DRAGON, Dragon
 from .kinematics import path_rates
 from .paths import UTurnPath
+from .pitch import bench_reach, monotone_benches
 from .validation import MAX_TURNS, check_integer, check_number, check_pitch, check_positive, invalid
 
 __all__ = [
@@ -59,7 +60,7 @@ __all__ = [
 ]
 
 _BLOCK = 2048  # moments per block of the head-speed scan
-_SAFETY = 1.25  # margin on a rate bound taken at the samples
+_BOX_DEPTH = 8  # a bench's box that cannot be proved is split in four, at most this often
 
 
 def _path(pitch, ratio, turn_radius) -> UTurnPath:
@@ -367,9 +368,9 @@ class UTurnClearance:
     benches : tuple of int
         The pair.
     lower_bound_m : float
-        A lower bound of every pair's clearance at every moment in between the samples,
-        m: the samples' values less the largest change a step allows (twice the fastest
-        bench corner's speed, per metre of the head's path, with a 25 % margin).
+        A proved lower bound of every pair's clearance at every moment of the motion, m
+        (see :func:`u_turn_clearance`); ``-inf`` if the handles could not be proved to move
+        forward between some two samples.
     window_m : tuple of float
         The head's arc lengths scanned, m.
     """
@@ -382,9 +383,65 @@ class UTurnClearance:
 
     @property
     def clear(self) -> bool:
-        """True if the lower bound is positive: no two benches touch, as far as the
-        sampled rate bound holds (see :func:`u_turn_clearance`)."""
+        """True if the lower bound is positive: it is proved that no two benches touch at
+        any moment of the motion (see :func:`u_turn_clearance`)."""
         return self.lower_bound_m > 0
+
+
+def _largest_curvature(path: UTurnPath) -> float:
+    """An upper bound of the path's curvature, 1/m: the arcs', and the spirals' at the entry
+    radius (a spiral's curvature only falls further out; the path never goes inside)."""
+    b, theta = path.pitch_m / (2 * math.pi), path.theta_a
+    spiral = (theta * theta + 2) / (b * (theta * theta + 1) ** 1.5)
+    return max(1.0 / min(path.radii), spiral)
+
+
+def _forward(path: UTurnPath, arc_a: np.ndarray, arc_b: np.ndarray, spacings: np.ndarray) -> bool:
+    r"""Whether every handle is proved to move forward along the path between two samples.
+
+    ``arc_a``, ``arc_b`` (n, n_handles): every handle's arc length at the two ends of ``n``
+    steps. Each rear handle is a function of its front handle's place alone,
+    :math:`y = f(x)`, with :math:`f'(x) = (u\cdot T_x)/(u\cdot T_y)` (:math:`u` the unit
+    vector from rear to front, :math:`T` the tangents); :math:`u\cdot T_y > 0` at the
+    nearest point behind unless the chain folds (:func:`chain_leaps` rules that out), so
+    :math:`f` is increasing where :math:`F(x, y) = (P(x) - P(y))\cdot T(x) > 0`. By
+    induction from the head, while the front handle moves forward within
+    :math:`[x_a, x_b]` the rear lies in :math:`[y_a, x_b - d]` (a chord is never longer
+    than its arc), so :math:`F > 0` on that box keeps it moving forward throughout (a
+    continuous-induction argument: the first moment it stopped would be inside the box).
+    :math:`F` is Lipschitz: :math:`|F_x| \le 1 + \kappa_{\max}(x - y)`, :math:`|F_y| \le 1`,
+    so its value at the box's centre less half the widths times those bounds is a lower
+    bound; a box that does not clear is split in four, down to :data:`_BOX_DEPTH` times.
+    Benches entirely on the coil-in spiral use the spiral's own lemma instead
+    (:func:`dragon_lib.pitch.monotone_benches`, checked at both samples).
+    """
+    d = np.broadcast_to(spacings, arc_a[:, :-1].shape)
+    xa, xb, ya = arc_a[:, :-1], arc_b[:, :-1], arc_a[:, 1:]
+    if np.any(arc_b < arc_a):  # a handle behind its own place at the sample before
+        return False
+    spiral = xb <= 0  # both handles stay on the coil-in spiral
+    if spiral.any():
+        for arc in (arc_a, arc_b):
+            ok = monotone_benches(path.theta_a - path.q_at(arc))
+            if not np.all(ok[spiral]):
+                return False
+    kappa = _largest_curvature(path)
+    x_lo, x_hi = xa[~spiral], xb[~spiral]
+    y_lo, y_hi = ya[~spiral], (xb - d)[~spiral]
+    for _ in range(_BOX_DEPTH + 1):
+        if x_lo.size == 0:
+            return True
+        xc, yc = 0.5 * (x_lo + x_hi), 0.5 * (y_lo + y_hi)
+        xy, tangent, _ = path._frame(path.q_at(np.concatenate([xc, yc])))
+        n = xc.size
+        value = np.einsum("ij,ij->i", xy[:n] - xy[n:], tangent[:n])
+        slack = 0.5 * ((1 + kappa * (x_hi - y_lo)) * (x_hi - x_lo) + (y_hi - y_lo))
+        bad = value - slack <= 0
+        x_lo, x_hi, y_lo, y_hi = x_lo[bad], x_hi[bad], y_lo[bad], y_hi[bad]
+        xm, ym = 0.5 * (x_lo + x_hi), 0.5 * (y_lo + y_hi)
+        x_lo, x_hi = np.concatenate([x_lo, x_lo, xm, xm]), np.concatenate([xm, xm, x_hi, x_hi])
+        y_lo, y_hi = np.concatenate([y_lo, ym, y_lo, ym]), np.concatenate([ym, y_hi, ym, y_hi])
+    return x_lo.size == 0
 
 
 def u_turn_clearance(
@@ -400,42 +457,54 @@ def u_turn_clearance(
 
     The head's position is scanned every ``scan_step_m`` from ``start_arc_m`` until the
     tail has left the S-curve; at each sample every pair of non-adjacent benches within
-    0.5 m is measured (:func:`dragon_lib.collision.min_separation`). Between two samples a
-    pair's clearance changes by at most the step times twice the fastest corner speed, so
-    ``lower_bound_m > 0`` shows that the benches stay apart throughout, as far as that
-    speed bound holds: it is *sampled* (taken at the samples, with a 25 % margin), so this
-    is a strong check between samples, not a proof. ``value_m`` is the smallest sampled
-    separation; the true closest approach lies between the two.
+    0.5 m is measured (:func:`dragon_lib.collision.min_separation`). Between two samples:
+
+    * every handle moves forward along the path (proved by :func:`_forward`), so it moves
+      at most the arc length between its two sampled places, :math:`\\Delta\\ell`;
+    * a bench's points then move at most :math:`\\kappa(\\Delta\\ell_P + \\Delta\\ell_Q)`
+      (:func:`dragon_lib.pitch.bench_reach`), and a pair's clearance changes by at most
+      :math:`D`, twice the largest of these over the benches;
+    * so it is at least :math:`(g_0 + g_1 - D)/2` (:func:`dragon_lib.pitch.step_lower_bound`),
+      with :math:`g` the smallest sampled separation.
+
+    ``lower_bound_m > 0`` (``.clear``) is therefore a proof that the benches stay apart
+    throughout. ``value_m`` is the smallest sampled separation; the true closest approach
+    lies between the two.
 
     Raises
     ------
     ValueError
-        For an S-curve too tight for the dragon (a handle leaps along the path between
-        two samples: no continuous motion exists), or a non-positive step.
+        For an S-curve too tight for the dragon (a handle must leap: no continuous motion
+        exists, :func:`chain_leaps`), or a non-positive step.
     """
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     path = _path(pitch, ratio, turn_radius)
     check_reachable(path, dragon)
-    rho = np.hypot(0.5 * dragon.spacings_m + dragon.hole_offset_m, 0.5 * dragon.width_m)
+    reach = bench_reach(dragon.spacings_m, dragon)
     found = (math.inf, math.nan, (-1, -1))
-    lower = math.inf
+    lower, forward = math.inf, True
     previous = None
-    for s, q, xy, rates in _scan_blocks(path, dragon, start_arc_m, scan_step_m, _BLOCK // 4):
+    for s, q, xy, _ in _scan_blocks(path, dragon, start_arc_m, scan_step_m, _BLOCK // 4):
         g, i, j = min_separation(bench_boxes(xy, dragon), 0.5)
-        v = rates[..., None] * path.tangent(q)
-        centre = 0.5 * np.linalg.norm(v[:, :-1] + v[:, 1:], axis=-1)
-        turn = np.linalg.norm(v[:, :-1] - v[:, 1:], axis=-1) / dragon.spacings_m
-        fastest = (centre + rho * turn).max(axis=1)
+        arc = path.arc_length(q)
         k = int(np.argmin(g))
         if g[k] < found[0]:
             found = (float(g[k]), float(s[k]), (int(i[k]), int(j[k])))
         if previous is not None:  # the step joining this block to the last
-            g, fastest = np.r_[previous[0], g], np.r_[previous[1], fastest]
+            g, arc = np.r_[previous[0], g], np.vstack([previous[1], arc])
         if g.size > 1:
-            rate = 2 * _SAFETY * np.maximum(fastest[1:], fastest[:-1])
-            lower = min(lower, float(np.min(0.5 * (g[1:] + g[:-1] - rate * scan_step_m))))
-        previous = (g[-1], fastest[-1])
-    return UTurnClearance(found[0], found[1], found[2], lower, (float(start_arc_m), float(s[-1])))
+            forward = forward and _forward(path, arc[:-1], arc[1:], dragon.spacings_m)
+            moved = np.diff(arc, axis=0)
+            drift = 2 * (reach * (moved[:, :-1] + moved[:, 1:])).max(axis=1)
+            lower = min(lower, float(np.min(0.5 * (g[1:] + g[:-1] - drift))))
+        previous = (g[-1], arc[-1])
+    return UTurnClearance(
+        found[0],
+        found[1],
+        found[2],
+        lower if forward else -math.inf,
+        (float(start_arc_m), float(s[-1])),
+    )
 
 
 # --- entering deeper: what a smaller entry radius buys and costs -----------------------------

@@ -274,3 +274,66 @@ def test_step_proof_pieces_lie_below_the_exact_clearance_and_rise_as_steps_halve
     firsts = [float(b.min()) for _, b in proof.levels]
     assert firsts[0] < 0 < firsts[-1] and np.all(np.diff(firsts) > 0)
     assert proof.moved_turning_m < proof.drift_m < proof.moved_m  # the frame's point
+
+
+# --- the U-turn: handles move forward, each by at most its arc length -------------------------
+
+
+def _u_turn_dense(step=0.002, start=-3.0, stop=20.0):
+    path = dragon_lib.UTurnPath()
+    s = np.arange(start, stop, step)
+    m = dragon_lib.u_turn(s)
+    return path, s, m, path.arc_length(m.theta)
+
+
+def test_u_turn_handles_move_forward_and_each_step_is_proved_so():
+    """Independently, on dense samples through the S-curve: every handle's arc length only
+    grows; and the proof accepts the contest's steps, and refuses a handle going back."""
+    from dragon_lib.uturn import _forward
+
+    path, s, m, arc = _u_turn_dense()
+    assert np.all(np.diff(arc, axis=0) >= -1e-12)
+    coarse = arc[::25]  # 5 cm steps, as u_turn_clearance takes them
+    assert _forward(path, coarse[:-1], coarse[1:], dragon_lib.CONTEST_DRAGON.spacings_m)
+    back = coarse[1:].copy()
+    back[3, 40] = coarse[3, 40] - 1e-3
+    assert not _forward(path, coarse[:-1], back, dragon_lib.CONTEST_DRAGON.spacings_m)
+
+
+def _arc_usage(scale=1.0):
+    """Largest (straight-line move / (scale * arc-length move)) of any handle over 5 cm steps."""
+    path, s, m, arc = _u_turn_dense()
+    k = np.arange(0, s.size - 25, 25)
+    moved = np.linalg.norm(m.xy[k + 25] - m.xy[k], axis=-1)
+    along = scale * (arc[k + 25] - arc[k])
+    ok = along > 1e-9
+    return float(np.max(moved[ok] / along[ok]))
+
+
+def test_a_handle_moves_at_most_its_arc_length_and_nearly_that():
+    used = _arc_usage()
+    assert 0.999 < used <= 1 + 1e-12  # on the spirals the chord is almost the arc
+    assert _arc_usage(0.99) > 1  # 1 % less and it fails
+
+
+def test_the_box_function_is_lipschitz_as_the_proof_says():
+    """F(x, y) = (P(x) - P(y)) . T(x): |dF/dx| <= 1 + kappa_max (x - y), |dF/dy| <= 1, by
+    central differences at random places across the S-curve."""
+    from dragon_lib.uturn import _largest_curvature
+
+    path = dragon_lib.UTurnPath()
+    kappa = _largest_curvature(path)
+    rng = np.random.default_rng(2)
+    x = rng.uniform(-5.0, path.length + 5.0, 4000)
+    y = x - rng.uniform(0.5, 4.0, x.size)
+    h = 1e-6
+
+    def f(x, y):
+        xy, t, _ = path._frame(path.q_at(np.concatenate([x, y])))
+        return np.einsum("ij,ij->i", xy[: x.size] - xy[x.size :], t[: x.size])
+
+    fx = (f(x + h, y) - f(x - h, y)) / (2 * h)
+    fy = (f(x, y + h) - f(x, y - h)) / (2 * h)
+    assert np.all(np.abs(fx) <= 1 + kappa * (x - y) + 1e-6)
+    assert np.all(np.abs(fy) <= 1 + 1e-6)
+    assert np.max(np.abs(fy)) > 0.999  # sharp
