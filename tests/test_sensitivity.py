@@ -47,6 +47,7 @@ def test_q2_width_jump_is_where_the_solver_changes_pair(found):
     assert a.near_misses[0] is miss and a.trusted_decimals() == 0
 
 
+@pytest.mark.slow
 def test_q3_derivative_and_the_flat_disc_match_the_solver(found):
     a = found[3]
     h = 1e-5
