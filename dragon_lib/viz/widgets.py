@@ -262,13 +262,20 @@ class Explorer:
         return self._states[key]
 
     def shown(self) -> tuple[bytes, str]:
-        """The PNG and the text of the leaf the stacks show now."""
+        """The PNG and the text of the leaf the controls select: the one the stacks show.
+
+        Walked by the controls' indices, not the stacks' own: in a kernel a stack's index
+        is written both by its Python observer and by the page's link, and the page's
+        messages can arrive after the kernel's own newer write (seen in JupyterLab under
+        load), so a stack's index there can lag while the controls are right.
+        """
         node = self._stacks[0][0]
-        while True:
-            node = node.children[node.selected_index]
+        for control in self.kwargs_widgets:
             if not _is_stack(node):
-                image, readout = node.children
-                return image.value, _readout_text(readout.value)
+                break
+            node = node.children[control.index]
+        image, readout = node.children
+        return image.value, _readout_text(readout.value)
 
     def size_bytes(self) -> int:
         """The PNGs' and texts' bytes, what the page carries for this explorer."""

@@ -127,11 +127,13 @@ def test_the_stacks_follow_the_controls_and_the_page_links_them():
     assert [label for label, _ in slider.options] == ["0.00", "0.50", "1.00"]
     slider.index, menu.index = 2, 1
     assert view.kwargs == {"a": 1.0, "b": "y"} and view.shown() == view.state(a=1.0, b="y")
+    outer, inner = view._stacks
+    assert outer[0].selected_index == 2 and all(s.selected_index == 1 for s in inner)
     view.play.value = 1  # the Play drives the slider
     assert slider.index == 1 and view.shown()[1] == "a = 0.5, b = y"
+    assert outer[0].selected_index == 1
     # in the page, the links do what the observers do here: one per stack, one for Play
     pairs = {(link.source[0], link.source[1], link.target[1]) for link in view.links}
-    outer, inner = view._stacks
     assert len(outer) == 1 and len(inner) == 3 and len(view.links) == 1 + 3 + 1
     assert all((slider, "index", "selected_index") in pairs for _ in outer)
     assert (view.play, "value", "index") in pairs and (menu, "index", "selected_index") in pairs
