@@ -47,7 +47,7 @@ from .dragon import CONTEST_DRAGON
 from .head_speed import HeadSpeed, max_head_speed
 from .paths import UTurnPath
 from .pitch import MinPitch, boundary_pitch, min_pitch
-from .stopping import CollisionStop, FirstContactProof, collision_stop
+from .stopping import CollisionStop, collision_stop
 from .uturn import check_reachable, u_turn
 from .validation import (
     check_output_dir,
@@ -112,8 +112,6 @@ class Answers:
         Q4: every handle at :data:`~dragon_lib.contest.U_TURN_TIMES_S` of the U-turn.
     q5 : HeadSpeed
         Q5: the largest head speed with every handle at or below ``speed_limit_m_s``.
-    q2_proof : FirstContactProof or None
-        Q2: the proof that no benches touch before the contact (None if none touch).
     """
 
     pitch_m: float
@@ -129,7 +127,6 @@ class Answers:
     boundary_pitch_m: float
     turn: Motion
     q5: HeadSpeed
-    q2_proof: FirstContactProof | None = None
 
     def to_json(self) -> dict:
         """The answers as a JSON-ready dict of plain floats, lists and strings (full
@@ -157,7 +154,7 @@ class Answers:
                 "handles": handles,
             },
             "stop_time_s": self.stop.t if self.stop.collides else None,
-            "q2": _state_json(self.stop, self.q2_proof),
+            "q2": _state_json(self.stop),
             **_min_pitch_json(self.q3, self.boundary_pitch_m),
             **_u_turn_json(self.turn, self.q5, self.u_turn_pitch_m, self.ratio, self.turn_radius_m),
         }
@@ -210,7 +207,6 @@ def solve(
         q1 = coil_in(SUMMARY_TIMES_S, pitch, head_speed=head_speed, start_turn=start_turn)
     with progress(STEPS[1], 2, 5):
         stop = collision_stop(pitch, head_speed=head_speed, start_turn=start_turn)
-        q2_proof = stop.proof
     with progress(STEPS[2], 3, 5):
         q3 = min_pitch(turn_radius, start_turn=start_turn)
         boundary = boundary_pitch(turn_radius)
@@ -232,7 +228,6 @@ def solve(
         boundary,
         turn,
         q5,
-        q2_proof,
     )
 
 
@@ -314,7 +309,7 @@ def _min_pitch_json(q3: MinPitch, boundary_pitch_m: float) -> dict:
     }
 
 
-def _state_json(stop: CollisionStop, proof: FirstContactProof | None = None) -> dict:
+def _state_json(stop: CollisionStop) -> dict:
     """The dragon when coiling in must stop: key handles, contact, full precision."""
     names = key_handle_names(stop.motion.dragon, "en")
     out = {
@@ -334,8 +329,8 @@ def _state_json(stop: CollisionStop, proof: FirstContactProof | None = None) -> 
     }
     if stop.collides:
         out["contact"] = {**stop.contact._asdict(), "point_m": stop.contact_point.tolist()}
-    if proof is not None:
-        out["proof"] = {k: proof._asdict()[k] for k in ("proved", "until_s", "margin_s")}
+    if stop.proof is not None:  # the contact proved the first (collision_stop, prove=True)
+        out["proof"] = {k: stop.proof._asdict()[k] for k in ("proved", "until_s", "margin_s")}
     if stop.leap is not None:  # no contact first: where the model stops describing a dance
         out["leap"] = asdict(stop.leap)
     return out

@@ -357,7 +357,7 @@ def _print_answers(args: argparse.Namespace) -> None:
     print()
     print(speed_table(q1))
     print(f"\nQ2  when coiling in must stop: {stop.describe()}")
-    proof = solved.q2_proof
+    proof = stop.proof
     if proof is not None:
         print(
             "    (proved: no two benches touch at any moment before "
