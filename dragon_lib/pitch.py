@@ -261,6 +261,12 @@ def handle_drift(b: float, theta_a: np.ndarray, theta_b: np.ndarray) -> np.ndarr
     return b * (np.abs(theta_b - theta_a) + np.maximum(theta_a, theta_b) * psi)
 
 
+def _pair_handles(m: np.ndarray) -> np.ndarray:
+    """The handles of pairs (bench 0, bench ``m``): 0, 1, m, m + 1, shape ``m.shape + (4,)``."""
+    m = np.asarray(m)
+    return np.stack([np.zeros_like(m), np.ones_like(m), m, m + 1], -1)
+
+
 def _pair_drift(b, reach, m, ta, tb):
     """Bound on the pair's displacement in the turning frame between two moments: ``ta``,
     ``tb`` (n, 4) are the angles of handles 0, 1, m, m + 1 then."""
@@ -350,9 +356,8 @@ def _scan(
     mm = ms[col]
     # Stage 2: separations at both ends and the pair's own drift; then halve steps.
     s0, s1 = _separations(st, kk, mm), _separations(st, kk + 1, mm)
-    four = np.stack([np.zeros_like(mm), np.ones_like(mm), mm, mm + 1], -1)
+    four = _pair_handles(mm)
     ta, tb = st.theta[kk[:, None], four], st.theta[kk[:, None] + 1, four]
-    ok = provable[mm]
     a, b = nodes[kk], nodes[kk + 1]
     evaluations = 2 * int(kk.size)
     seen = [(a, mm, s0), (b, mm, s1)]
@@ -370,12 +375,12 @@ def _scan(
         # Narrow steps stop here, unless the best is positive and the step cannot yet be
         # proved clear: those are halved on (down to _FLOOR_M) to complete the proof.
         narrow = width <= _MIN_WIDTH_M
-        unproved = prove & ok & (bound <= 0) & (best > 0) & (width > _FLOOR_M)
+        unproved = prove & provable[mm] & (bound <= 0) & (best > 0) & (width > _FLOOR_M)
         small = ~prune & narrow & ~unproved
         lower = min(lower, float(bound[prune | small].min(initial=cap)))
         runs.append((a[small], b[small], mm[small]))
         live = ~prune & ~small
-        a, b, s0, s1, mm, ok = a[live], b[live], s0[live], s1[live], mm[live], ok[live]
+        a, b, s0, s1, mm = a[live], b[live], s0[live], s1[live], mm[live]
         ta, tb = ta[live], tb[live]
         if a.size == 0:
             break
@@ -383,14 +388,14 @@ def _scan(
         st_mid = _benches(spiral, c, spacings[: int(mm.max()) + 1], dragon)
         idx = np.arange(c.size)
         sc = _separations(st_mid, idx, mm)
-        tc = st_mid.theta[idx[:, None], np.stack([0 * mm, 0 * mm + 1, mm, mm + 1], -1)]
+        tc = st_mid.theta[idx[:, None], _pair_handles(mm)]
         evaluations += c.size
         seen.append((c, mm, sc))
         best = min(best, float(sc.min()))
         a, b = np.concatenate([a, c]), np.concatenate([c, b])
         s0, s1 = np.concatenate([s0, sc]), np.concatenate([sc, s1])
         ta, tb = np.concatenate([ta, tc]), np.concatenate([tc, tb])
-        mm, ok = np.concatenate([mm, mm]), np.concatenate([ok, ok])
+        mm = np.concatenate([mm, mm])
     sigma = np.concatenate([x[0] for x in seen])
     pair = np.concatenate([x[1] for x in seen])
     value = np.concatenate([x[2] for x in seen])
@@ -736,29 +741,21 @@ def step_proof(
         nodes = np.linspace(lo, hi, 2**k + 1)
         at = _benches(spiral, nodes, spacings, dragon)
         sep = _separations(at, np.arange(nodes.size), np.full(nodes.size, bench))
-        four = at.theta[:, [0, 1, bench, bench + 1]]
+        four = at.theta[:, _pair_handles(bench)]
         drift = _pair_drift(spiral.b, reach, np.repeat(m, nodes.size - 1), four[:-1], four[1:])
         levels.append((nodes, step_lower_bound(sep[:-1], sep[1:], drift)))
-    pick = np.linspace(0, n - 1, 5).round().astype(int)
-    fixed = rect[pick]
-    angle = -st.theta[pick, 0]
-    rot = np.stack(
-        [
-            np.stack([np.cos(angle), -np.sin(angle)], -1),
-            np.stack([np.sin(angle), np.cos(angle)], -1),
-        ],
-        -2,
-    )
-    turning = np.einsum("kij,kbcj->kbci", rot, fixed)
-    four = st.theta[[0, -1]][:, [0, 1, bench, bench + 1]]
+    four = st.theta[[0, -1]][:, _pair_handles(bench)]
     drift = float(_pair_drift(spiral.b, reach, m, four[:1], four[1:])[0])
-    moved = float(np.linalg.norm(rect - rect[:1], axis=-1).max())
-    angle = -st.theta[:, 0]
-    c, sn = np.cos(angle)[:, None, None], np.sin(angle)[:, None, None]
+    # the frame turning with the head: every moment turned by minus the head's angle
+    c, sn = np.cos(-st.theta[:, 0])[:, None, None], np.sin(-st.theta[:, 0])[:, None, None]
     x, y = rect[..., 0], rect[..., 1]
     turned = np.stack([c * x - sn * y, sn * x + c * y], -1)
+    moved = float(np.linalg.norm(rect - rect[:1], axis=-1).max())
     moved_turning = float(np.linalg.norm(turned - turned[:1], axis=-1).max())
-    return StepProof(sigma, exact, tuple(levels), fixed, turning, drift, moved, moved_turning)
+    pick = np.linspace(0, n - 1, 5).round().astype(int)
+    return StepProof(
+        sigma, exact, tuple(levels), rect[pick], turned[pick], drift, moved, moved_turning
+    )
 
 
 def clearance_along_path(
@@ -1232,7 +1229,7 @@ def min_pitch(
     # the root; if another valley turns out lower there, the root is sought again.
     clear = walked[b]
     while True:
-        local = _Tracked(clear, turn_radius, dragon)
+        local = _Tracked.of(clear, turn_radius, dragon)
         f = local if local(a) < 0 < local(b) else (lambda p: full(p).value_m)
         p_star = brentq(f, a, b, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=200)
         step = 1e-13
@@ -1248,16 +1245,24 @@ def min_pitch(
 
 
 class _Tracked:
-    """The separation at one pitch of the pair that is critical in ``clear``, minimised over
-    positions near where it was critical (bounded Brent on the front handle's radius)."""
+    """The separation at one pitch of the pair ``benches``, minimised over positions near
+    the front handle's radius ``front_radius_m`` (bounded Brent on that radius).
 
-    def __init__(self, clear: PathClearance, turn_radius: float, dragon: Dragon):
-        i, j = clear.benches
+    :meth:`of` follows the pair that is critical in a :class:`PathClearance`.
+    """
+
+    def __init__(self, benches, front_radius_m: float, turn_radius: float, dragon: Dragon):
+        i, j = benches
         self.m, self.turn_radius, self.dragon = j - i, turn_radius, dragon
         self.spacings = dragon.spacings_m[i:] if i == 0 else dragon.spacings_m[1:]
         self.spacings = self.spacings[: self.m + 1]
         self.head = i == 0
-        self.r = float(np.hypot(*clear.xy[i]))
+        self.r = float(front_radius_m)
+
+    @classmethod
+    def of(cls, clear: PathClearance, turn_radius: float, dragon: Dragon) -> _Tracked:
+        i = clear.benches[0]
+        return cls(clear.benches, float(np.hypot(*clear.xy[i])), turn_radius, dragon)
 
     def __call__(self, pitch: float) -> float:
         spiral = Spiral(pitch)
