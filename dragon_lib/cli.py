@@ -497,21 +497,14 @@ def _print_sensitivity(args: argparse.Namespace) -> None:
         for e in a.effects:
             what = PARAMETERS[e.parameter][1]
             unit = f"{a.unit}/{e.unit}" if e.unit else a.unit
-            jumps = "; ".join(
-                f"at {x:.6g} {e.unit} ({'benches' if len(n.what) == 2 else 'handle'} "
-                f"{', '.join(map(str, n.what))})"
-                for x, n in e.jumps
-            )
+            jumps = "; ".join(f"at {x:.6g} {e.unit} ({n.label})" for x, n in e.jumps)
             tol = TOLERANCES[e.parameter]
             print(
                 f"    {what:<34} {e.value:>8.4g} {e.derivative:>+13.5g} {tol:>10g} "
                 f"{abs(e.derivative) * tol:>10.3g}  {jumps or '-'}  ({unit})"
             )
         for n in a.near_misses:
-            kind = "benches" if len(n.what) == 2 else "handle"
-            print(
-                f"    near miss: {kind} {', '.join(map(str, n.what))} at {n.where:.6g}, margin {n.margin:.4g}"
-            )
+            print(f"    near miss: {n.label} at {n.where:.6g}, margin {n.margin:.4g}")
         within = a.jumps_within()
         print(
             f"    spread within the tolerances: {a.spread():.3g} {a.unit}; decimals a dance "

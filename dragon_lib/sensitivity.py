@@ -40,7 +40,7 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import minimize_scalar
+from scipy.optimize import brentq, minimize_scalar
 
 from .coiling import coil_in
 from .collision import (
@@ -53,6 +53,7 @@ from .collision import (
 )
 from .contest import (
     HEAD_SPEED_M_S,
+    KEY_HANDLES,
     MAX_HANDLE_SPEED_M_S,
     PITCH_M,
     RATIO,
@@ -64,7 +65,7 @@ from .contest import (
 from .dragon import CONTEST_DRAGON, Dragon
 from .head_speed import HeadSpeed, max_head_speed
 from .paths import UTurnPath
-from .pitch import MinPitch, _Tracked, min_pitch
+from .pitch import MinPitch, _Tracked, clearance_along_path, min_pitch, motion_at_radius
 from .stopping import CollisionStop, collision_stop
 from .uturn import u_turn
 from .validation import invalid
@@ -132,6 +133,17 @@ class Settings:
     ratio: float = RATIO
     speed_limit_m_s: float = MAX_HANDLE_SPEED_M_S
 
+    def coil_in(self, times, dragon: Dragon | None = None):
+        """:func:`dragon_lib.coil_in` at ``times`` with these settings (``dragon``: a prefix
+        of theirs, for speed)."""
+        return coil_in(
+            times,
+            self.pitch_m,
+            dragon=self.dragon if dragon is None else dragon,
+            head_speed=self.head_speed_m_s,
+            start_turn=self.start_turn,
+        )
+
     def get(self, name: str, question: int) -> float:
         if name in ("width_m", "hole_offset_m", "head_length_m", "body_length_m"):
             return float(getattr(self.dragon, name))
@@ -160,6 +172,12 @@ class NearMiss:
     what: tuple[int, ...]
     where: float
     margin: float
+
+    @property
+    def label(self) -> str:
+        """``"benches 0, 11"`` or ``"handle 206"``."""
+        kind = "benches" if len(self.what) == 2 else "handle"
+        return f"{kind} {', '.join(map(str, self.what))}"
 
 
 @dataclass(frozen=True)
@@ -274,13 +292,7 @@ def _pair_clearance_at(settings: Settings, t: float, pair: tuple[int, int]) -> f
     """The exact clearance of ``pair`` at time ``t`` of the coil-in with ``settings``."""
     i, j = pair
     dragon = settings.dragon.prefix(j + 1)
-    m = coil_in(
-        [t],
-        settings.pitch_m,
-        dragon=dragon,
-        head_speed=settings.head_speed_m_s,
-        start_turn=settings.start_turn,
-    )
+    m = settings.coil_in([t], dragon)
     corners = bench_outlines(m.xy[0], dragon)
     return float(clearance(corners[i], corners[j]))
 
@@ -332,14 +344,7 @@ def _jumps(name: str, x0: float, near, margin) -> tuple[tuple[float, NearMiss], 
 
 def _q1(settings: Settings, names) -> AnswerSensitivity:
     def table(s: Settings) -> np.ndarray:
-        m = coil_in(
-            SUMMARY_TIMES_S,
-            s.pitch_m,
-            dragon=s.dragon,
-            head_speed=s.head_speed_m_s,
-            start_turn=s.start_turn,
-        )
-        return m.xy[:, [0, 1, 51, 101, 151, 201, 223]]
+        return s.coil_in(SUMMARY_TIMES_S).xy[:, list(KEY_HANDLES)]
 
     effects = []
     for name in names:
@@ -357,14 +362,7 @@ def _q1(settings: Settings, names) -> AnswerSensitivity:
 def _q2_near_misses(settings: Settings, stop: CollisionStop, keep: int = 5) -> tuple[NearMiss, ...]:
     """Other pairs' closest approaches before the stop, polished (exact clearance)."""
     t = np.arange(0.0, stop.t - 0.5, 0.5)
-    m = coil_in(
-        t,
-        settings.pitch_m,
-        dragon=settings.dragon,
-        head_speed=settings.head_speed_m_s,
-        start_turn=settings.start_turn,
-    )
-    boxes = bench_boxes(m.xy, settings.dragon)
+    boxes = bench_boxes(settings.coil_in(t).xy, settings.dragon)
     k, i, j = candidate_pairs(boxes, 0.03)
     a = select_boxes(boxes, (k, i))
     b = select_boxes(boxes, (k, j))
@@ -424,8 +422,6 @@ def _q2(settings: Settings, names, stop: CollisionStop | None = None) -> AnswerS
 def _q3_near_misses(settings: Settings, answer: MinPitch, keep: int = 5) -> tuple[NearMiss, ...]:
     """The other valleys of the clearance along the path at the answer's pitch, and the
     value at the disc's edge (pair of the closest two benches there)."""
-    from .pitch import clearance_along_path
-
     p = answer.pitch_m
     r = np.linspace(settings.turn_radius_m, settings.turn_radius_m + 2.0, 1001)
     value, i, j = clearance_along_path(p, r, dragon=settings.dragon, margin_m=0.03)
@@ -445,8 +441,6 @@ def _q3_valley(settings: Settings, pitch: float, miss: NearMiss, edge: bool) -> 
     """A near miss's margin at ``pitch``: at the disc's edge, the smallest separation of
     any pair with the head there; else the separation of its pair, smallest near its
     valley."""
-    from .pitch import PathClearance, clearance_along_path, motion_at_radius
-
     if edge:
         radius = [settings.turn_radius_m]
         return float(
@@ -454,10 +448,8 @@ def _q3_valley(settings: Settings, pitch: float, miss: NearMiss, edge: bool) -> 
         )
     i, j = miss.what
     xy = motion_at_radius(pitch, miss.where, dragon=settings.dragon.prefix(j + 1)).xy[0]
-    fake = PathClearance(
-        pitch, settings.turn_radius_m, 0.0, miss.where, (i, j), None, xy[i], 0.0, xy
-    )
-    return _Tracked(fake, settings.turn_radius_m, settings.dragon)(pitch)
+    front = float(np.hypot(*xy[i]))  # the pair's front handle, with the head at the valley
+    return _Tracked((i, j), front, settings.turn_radius_m, settings.dragon)(pitch)
 
 
 def _q3_disc_bends(settings: Settings, answer: MinPitch, edge: NearMiss):
@@ -465,8 +457,6 @@ def _q3_disc_bends(settings: Settings, answer: MinPitch, edge: NearMiss):
     above, where the disc reaches the critical contact's radius (the valley is cut off);
     below, the largest radius under ``R`` at which some pair touches with the head there at
     the answer's pitch (from there the disc's edge decides)."""
-    from .pitch import clearance_along_path
-
     p, radius = answer.pitch_m, settings.turn_radius_m
     crit = answer.critical
     above = (float(crit.head_radius_m), NearMiss(tuple(crit.benches), crit.head_radius_m, 0.0))
@@ -476,10 +466,11 @@ def _q3_disc_bends(settings: Settings, answer: MinPitch, edge: NearMiss):
     if hit.size == 0:
         return (above,)
     k = int(hit[0])
-    one = lambda x: float(clearance_along_path(p, [x], dragon=settings.dragon, margin_m=0.03)[0][0])  # noqa: E731
-    from scipy.optimize import brentq
 
-    r_touch = float(brentq(one, r[k], r[k - 1], xtol=1e-12))
+    def at(x: float) -> float:
+        return float(clearance_along_path(p, [x], dragon=settings.dragon, margin_m=0.03)[0][0])
+
+    r_touch = float(brentq(at, r[k], r[k - 1], xtol=1e-12))
     below = (r_touch, NearMiss((int(i[k]), int(j[k])), r_touch, edge.margin))
     return (below, above)
 
@@ -492,7 +483,7 @@ def _q3(settings: Settings, names, answer: MinPitch | None = None) -> AnswerSens
     p0 = answer.pitch_m
 
     def g(s: Settings, p: float) -> float:
-        return _Tracked(answer.critical, s.turn_radius_m, s.dragon)(p)
+        return _Tracked.of(answer.critical, s.turn_radius_m, s.dragon)(p)
 
     g_p = _derivative(lambda p: g(settings, p), p0)
     near = _q3_near_misses(settings, answer)

@@ -153,3 +153,17 @@ def test_help_explains_every_command():
     assert (
         "--digits" in proc.stdout and "--duration" in proc.stdout and "result1.xlsx" in proc.stdout
     )
+
+
+def test_sensitivity_prints_the_module_s_results(capsys):
+    from dragon_lib.sensitivity import sensitivity
+
+    assert main(["sensitivity", "--question", "4", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data == [a.to_json() for a in sensitivity([4])]
+    assert main(["sensitivity", "--question", "5"]) == 0
+    out = capsys.readouterr().out
+    (q5,) = sensitivity([5])
+    assert out.startswith(f"Q5  largest head speed = {q5.value:.6f} m/s")
+    assert f"near miss: {q5.near_misses[0].label} at" in out
+    assert f"decimals a dance could trust: {q5.trusted_decimals()} of 6" in out

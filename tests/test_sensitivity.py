@@ -134,3 +134,8 @@ def test_json_and_errors(found):
         sensitivity([6])
     with pytest.raises(ValueError, match=r"settings = 'leap' is invalid"):
         sensitivity([2], Settings(pitch_m=0.7))
+
+
+def test_a_near_miss_names_its_benches_or_handle():
+    assert NearMiss((0, 11), 409.8, 8.7e-4).label == "benches 0, 11"
+    assert NearMiss((206,), 347.8, 0.49).label == "handle 206"
