@@ -396,11 +396,11 @@ def _largest_curvature(path: UTurnPath) -> float:
     return max(1.0 / min(path.radii), spiral)
 
 
-def _forward(path: UTurnPath, arc_a: np.ndarray, arc_b: np.ndarray, spacings: np.ndarray) -> bool:
-    r"""Whether every handle is proved to move forward along the path between two samples.
+def _forward(path: UTurnPath, q: np.ndarray, arc: np.ndarray, spacings: np.ndarray) -> bool:
+    r"""Whether every handle is proved to move forward along the path between samples.
 
-    ``arc_a``, ``arc_b`` (n, n_handles): every handle's arc length at the two ends of ``n``
-    steps. Each rear handle is a function of its front handle's place alone,
+    ``q``, ``arc`` (n + 1, n_handles): every handle's path parameter and arc length at
+    ``n + 1`` consecutive samples (the ``n`` steps between them). Each rear handle is a function of its front handle's place alone,
     :math:`y = f(x)`, with :math:`f'(x) = (u\cdot T_x)/(u\cdot T_y)` (:math:`u` the unit
     vector from rear to front, :math:`T` the tangents); :math:`u\cdot T_y > 0` at the
     nearest point behind unless the chain folds (:func:`chain_leaps` rules that out), so
@@ -415,16 +415,16 @@ def _forward(path: UTurnPath, arc_a: np.ndarray, arc_b: np.ndarray, spacings: np
     Benches entirely on the coil-in spiral use the spiral's own lemma instead
     (:func:`dragon_lib.pitch.monotone_benches`, checked at both samples).
     """
+    arc_a, arc_b = arc[:-1], arc[1:]
     d = np.broadcast_to(spacings, arc_a[:, :-1].shape)
     xa, xb, ya = arc_a[:, :-1], arc_b[:, :-1], arc_a[:, 1:]
     if np.any(arc_b < arc_a):  # a handle behind its own place at the sample before
         return False
     spiral = xb <= 0  # both handles stay on the coil-in spiral
     if spiral.any():
-        for arc in (arc_a, arc_b):
-            ok = monotone_benches(path.theta_a - path.q_at(arc))
-            if not np.all(ok[spiral]):
-                return False
+        ok = monotone_benches(path.theta_a - q)  # the coil-in's polar angles, every sample
+        if not (np.all(ok[:-1][spiral]) and np.all(ok[1:][spiral])):
+            return False
     kappa = _largest_curvature(path)
     x_lo, x_hi = xa[~spiral], xb[~spiral]
     y_lo, y_hi = ya[~spiral], (xb - d)[~spiral]
@@ -492,12 +492,13 @@ def u_turn_clearance(
             found = (float(g[k]), float(s[k]), (int(i[k]), int(j[k])))
         if previous is not None:  # the step joining this block to the last
             g, arc = np.r_[previous[0], g], np.vstack([previous[1], arc])
+            q = np.vstack([previous[2], q])
         if g.size > 1:
-            forward = forward and _forward(path, arc[:-1], arc[1:], dragon.spacings_m)
+            forward = forward and _forward(path, q, arc, dragon.spacings_m)
             moved = np.diff(arc, axis=0)
             drift = 2 * (reach * (moved[:, :-1] + moved[:, 1:])).max(axis=1)
             lower = min(lower, float(np.min(0.5 * (g[1:] + g[:-1] - drift))))
-        previous = (g[-1], arc[-1])
+        previous = (g[-1], arc[-1], q[-1])
     return UTurnClearance(
         found[0],
         found[1],

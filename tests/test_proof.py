@@ -293,11 +293,12 @@ def test_u_turn_handles_move_forward_and_each_step_is_proved_so():
 
     path, s, m, arc = _u_turn_dense()
     assert np.all(np.diff(arc, axis=0) >= -1e-12)
-    coarse = arc[::25]  # 5 cm steps, as u_turn_clearance takes them
-    assert _forward(path, coarse[:-1], coarse[1:], dragon_lib.CONTEST_DRAGON.spacings_m)
-    back = coarse[1:].copy()
-    back[3, 40] = coarse[3, 40] - 1e-3
-    assert not _forward(path, coarse[:-1], back, dragon_lib.CONTEST_DRAGON.spacings_m)
+    q, coarse = m.theta[::25], arc[::25]  # 5 cm steps, as u_turn_clearance takes them
+    spacings = dragon_lib.CONTEST_DRAGON.spacings_m
+    assert _forward(path, q, coarse, spacings)
+    back = coarse.copy()
+    back[4, 40] = coarse[3, 40] - 1e-3  # handle 40 set back behind its place at sample 3
+    assert not _forward(path, q, back, spacings)
 
 
 def _arc_usage(scale=1.0):
