@@ -213,16 +213,15 @@ def _check_before(stop: CollisionStop, margins_s: Sequence[float]):
     benches overlap before the contact."""
     from .pitch import path_clearance  # pitch imports coiling, as this module does
 
-    motion = stop.motion
-    spiral, dragon = motion.spiral, motion.dragon
-    speed = float(motion.speed[0, 0])  # the head's, m/s
-    here = float(spiral.arc_length(motion.theta[0, 0]))  # the head's arc length at the contact
+    spiral, here, speed = _head_place(stop)
     start_turn = float(spiral.theta_at(here + speed * stop.t)) / (2 * math.pi)
     proof = clear = None
     for margin in margins_s:
         margin = check_positive("margins_s", margin, "s")
         radius = spiral.b * float(spiral.theta_at(here + speed * margin))
-        clear = path_clearance(spiral.pitch_m, radius, dragon=dragon, start_turn=start_turn)
+        clear = path_clearance(
+            spiral.pitch_m, radius, dragon=stop.motion.dragon, start_turn=start_turn
+        )
         if clear.value_m < 0:
             return None, clear
         proof = FirstContactProof(
@@ -233,19 +232,24 @@ def _check_before(stop: CollisionStop, margins_s: Sequence[float]):
     return proof, clear
 
 
+def _head_place(stop: CollisionStop) -> tuple[Spiral, float, float]:
+    """The stop's spiral, the head's arc length from the centre then (m) and its speed."""
+    motion = stop.motion
+    here = float(motion.spiral.arc_length(motion.theta[0, 0]))
+    return motion.spiral, here, float(motion.speed[0, 0])
+
+
 def _proved(found: CollisionStop, args) -> CollisionStop:
     """``found`` with its proof; where the proof meets benches overlapping before it (a
     contact too brief for the sampled search), the first root of that overlap instead."""
-    pitch, dragon, head_speed, start_turn = args
     for _ in range(8):
         proof, clear = _check_before(found, _PROOF_MARGINS_S)
         if proof is not None:
             return replace(found, proof=proof)
         # The overlap the proof met: the head there, back to a moment the pair is clear.
-        spiral = Spiral(pitch)
-        here = float(spiral.arc_length(found.motion.theta[0, 0]))
+        spiral, here, speed = _head_place(found)
         there = float(spiral.arc_length(clear.head_radius_m / spiral.b))
-        t_hit = found.t - (there - here) / head_speed
+        t_hit = found.t - (there - here) / speed
         pair = (np.array([clear.benches[0]]), np.array([clear.benches[1]]))
         step = 1e-3
         while _pair_separation(t_hit - step, pair, args)[0] <= 0:
