@@ -173,6 +173,7 @@ class _Benches(NamedTuple):
     boxes: Boxes  # fields (n, nb, ...)
     rho: np.ndarray  # (nb,), half-diagonal, m
     theta: np.ndarray  # (n, nb + 1), every handle's polar angle, rad
+    xy: np.ndarray  # (n, nb + 1, 2), every handle, m
 
 
 def _benches(
@@ -183,7 +184,12 @@ def _benches(
     front = spiral.theta_at(sigma) if theta is None else np.asarray(theta, dtype=float)
     theta, xy = spiral_chain(front, spiral.b, spacings)
     rho = np.hypot(0.5 * spacings + dragon.hole_offset_m, 0.5 * dragon.width_m)
-    return _Benches(bench_boxes(xy, dragon), rho, theta)
+    return _Benches(bench_boxes(xy, dragon), rho, theta, xy)
+
+
+def _corners(st: _Benches, dragon: Dragon) -> np.ndarray:
+    """Every bench's corners (n, nb, 4, 2), m, from its handles (for exact clearances)."""
+    return outlines(st.xy[:, :-1], st.xy[:, 1:], dragon.hole_offset_m, dragon.width_m)
 
 
 def _separations(st: _Benches, k: np.ndarray, m: np.ndarray) -> np.ndarray:
@@ -726,14 +732,7 @@ def step_proof(
     lo, hi = centre - 0.5 * step_m, centre + 0.5 * step_m
     sigma = np.linspace(lo, hi, n)
     st = _benches(spiral, sigma, spacings, dragon)
-    off = dragon.hole_offset_m
-
-    def corners(one: _Benches) -> np.ndarray:
-        c, u = one.boxes.centre, one.boxes.u
-        half = one.boxes.half_length[..., None] * u
-        return outlines(c + half - off * u, c - half + off * u, off, dragon.width_m)
-
-    rect = corners(st)[:, [0, bench]]
+    rect = _corners(st, dragon)[:, [0, bench]]
     exact = clearance(rect[:, 0], rect[:, 1])
     levels = []
     m = np.array([bench])

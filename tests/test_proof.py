@@ -14,6 +14,7 @@ import dragon_lib
 from dragon_lib.collision import clearance, outlines
 from dragon_lib.pitch import (
     _benches,
+    _corners,
     _pair_drift,
     _separations,
     bench_reach,
@@ -140,7 +141,7 @@ def test_the_drift_bound_adds_up_along_a_step():
 # --- lemma 3: a rigid bench's points move at most kappa (|dP| + |dQ|) -----------------------
 
 
-def _corners(p, q, dragon=DRAGON):
+def _rectangle(p, q, dragon=DRAGON):
     return outlines(p, q, dragon.hole_offset_m, dragon.width_m)
 
 
@@ -160,7 +161,7 @@ def _reach_usage(kappa_of, trials=2000):
             rot = np.array([[math.cos(eps), -math.sin(eps)], [math.sin(eps), math.cos(eps)]])
             shift = rng.normal(size=2) * 0.3 * (k % 3 == 2)
             p1, q1 = pivot + rot @ (p0 - pivot) + shift, pivot + rot @ (q0 - pivot) + shift
-            moved = np.linalg.norm(_corners(q1, p1) - _corners(q0, p0), axis=-1).max()
+            moved = np.linalg.norm(_rectangle(q1, p1) - _rectangle(q0, p0), axis=-1).max()
             handles = np.linalg.norm(p1 - p0) + np.linalg.norm(q1 - q0)
             used = max(used, moved / (kappa * handles))
     return used
@@ -182,13 +183,6 @@ def test_a_weakened_reach_is_caught():
 # --- the step bound, on real chains ---------------------------------------------------------
 
 
-def _chain_corners(st):
-    c, u = st.boxes.centre, st.boxes.u
-    half = st.boxes.half_length[..., None] * u
-    off = DRAGON.hole_offset_m
-    return outlines(c + half - off * u, c - half + off * u, off, DRAGON.width_m)
-
-
 def _step_usage(scale=1.0, trials=30):
     """Over dense samples of random steps and every pair within 30 cm: the largest
     (drop of the exact clearance below the mean of the ends' separations) / (half the
@@ -197,7 +191,7 @@ def _step_usage(scale=1.0, trials=30):
     used = 0.0
     for _ in range(trials):
         spiral, spacings, st = _dense_chain(rng)
-        corners = _chain_corners(st)
+        corners = _corners(st, DRAGON)
         reach = bench_reach(spacings, DRAGON)
         last = st.theta.shape[0] - 1
         for m in range(2, spacings.size):
