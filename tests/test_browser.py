@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 import pytest
-from browser import Browser, find_chromium
+from browser import Browser, ProtocolError, find_chromium
 
 ROOT = Path(__file__).resolve().parents[1]
 HTML = Path(os.environ.get("DRAGON_BOOK_HTML", ROOT / "_build" / "html"))
@@ -557,6 +557,10 @@ def test_the_zip_opens_from_any_folder(browser, tmp_path):
     copy = tmp_path / "usb stick"
     tab = browser.page()
     tab.goto((copy / "index.html").as_uri())
+    # the top index.html redirects to the book's: let that finish before going on, or the
+    # redirect may land after the next navigation has begun (a race seen once in CI)
+    landed = _settled(tab, "location.pathname.endsWith('/book/index.html')")
+    assert landed, "the zip's index.html does not lead to book/index.html"
     page = copy / "book" / "04_coiling_in.html"
     tab.goto(page.as_uri())
     tab.evaluate(WIDGET_JS)
@@ -699,6 +703,20 @@ def _wait_for(tab, expression: str, timeout: float = 90.0):
         if value or time.monotonic() > end:
             return value
         time.sleep(0.25)
+
+
+def _settled(tab, expression: str, timeout: float = 30.0) -> bool:
+    """Whether ``expression`` becomes true in a fully loaded document within ``timeout``,
+    through navigations (an evaluation in a document being replaced is retried)."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            if tab.evaluate(f"document.readyState === 'complete' && ({expression})", timeout=5):
+                return True
+        except ProtocolError:
+            pass
+        time.sleep(0.25)
+    return False
 
 
 def _click(tab, selector_js: str) -> None:
