@@ -25,6 +25,25 @@ from jupyter_book.cli.main import main
 root = Path(__file__).resolve().parents[1]
 os.environ.setdefault("DRAGON_WIDGET_CACHE", str(root / "_build" / "widget-cache"))
 jobs = int(os.environ.get("DRAGON_BOOK_JOBS") or os.cpu_count() or 1)
+FIGURE_REPORT = root / "_build" / "figure-report"
+
+
+def measure_figures(report: Path) -> None:
+    """Make every kernel of the build record how legible each figure it shows is
+    (``dragon_lib.viz.legibility``), in ``report``, emptied first: an IPython start-up file
+    in a profile folder of the build's own (``IPYTHONDIR``)."""
+    import shutil
+
+    shutil.rmtree(report, ignore_errors=True)
+    startup = report.parent / "ipython" / "profile_default" / "startup"
+    startup.mkdir(parents=True, exist_ok=True)
+    (startup / "50-dragon-figures.py").write_text(
+        "from dragon_lib.viz.legibility import record_book_figures\n\nrecord_book_figures()\n"
+    )
+    os.environ["IPYTHONDIR"] = str(startup.parents[1])
+    os.environ["DRAGON_FIGURE_REPORT"] = str(report)
+
+
 jupyter_book.sphinx.build_sphinx = functools.partial(jupyter_book.sphinx.build_sphinx, jobs=jobs)
 ZIP_NAME = "bench-dragon-book.zip"
 
@@ -42,6 +61,8 @@ def write_zip(html: Path, target: Path) -> Path:
 
 if __name__ == "__main__":
     args = sys.argv[1:]
+    if "--builder" not in args:
+        measure_figures(FIGURE_REPORT)
     try:
         main(["build", *args])
         status = 0

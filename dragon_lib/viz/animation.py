@@ -6,9 +6,17 @@ passage, the U-turn).
 
 from __future__ import annotations
 
+import base64
+import io
+import os
+import re
+
 import matplotlib as mpl
 import matplotlib.pyplot as plt
+import PIL.Image
 from matplotlib.animation import FuncAnimation
+
+from . import legibility
 
 __all__ = ["CoilInAnimation", "closed_animation"]
 
@@ -27,8 +35,33 @@ class CoilInAnimation(FuncAnimation):
         super().__init__(*args, **kwargs)
 
     def to_jshtml(self, fps=None, embed_frames=True, default_mode=None) -> str:
-        with mpl.rc_context({"animation.frame_format": self.frame_format}):
-            return super().to_jshtml(fps, embed_frames, default_mode)
+        report = os.environ.get(legibility.REPORT_ENV)  # the book's build measures figures
+        if not report:
+            with mpl.rc_context({"animation.frame_format": self.frame_format}):
+                return super().to_jshtml(fps, embed_frames, default_mode)
+        frames = []  # (dpi, legibility) of each frame, measured as it is drawn for saving
+
+        def measured(event) -> None:
+            fig = event.canvas.figure
+            frames.append((fig.dpi, legibility.legibility(fig, width_px=1, dpi=fig.dpi)))
+
+        connection = self._fig.canvas.mpl_connect("draw_event", measured)
+        try:
+            with mpl.rc_context({"animation.frame_format": self.frame_format}):
+                page = super().to_jshtml(fps, embed_frames, default_mode)
+        finally:
+            self._fig.canvas.mpl_disconnect(connection)
+        first = re.search(r'frames\[0\] = "data:image/\w+;base64,([^"]+)"', page)
+        if first and frames:
+            image = base64.b64decode(first.group(1))
+            with PIL.Image.open(io.BytesIO(image)) as frame:
+                width = frame.width  # as saved: the text scales with it
+            shown = [
+                legibility.as_shown(m, width, width / self._fig.get_figwidth() / dpi)
+                for dpi, m in frames
+            ]
+            legibility.record(report, image, legibility.worst(shown), "animation")
+        return page
 
 
 def closed_animation(fig, draw, frames, interval_ms: int, frame_format: str) -> CoilInAnimation:

@@ -35,7 +35,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..validation import check_choice, check_integer, check_number, check_positive
-from . import style
+from . import legibility, style
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -373,18 +373,27 @@ def explorer(
 
     names = list(grids)
 
-    def render(values: dict[str, Any]) -> tuple[bytes, str]:
+    report = os.environ.get(legibility.REPORT_ENV)  # the book's build measures figures
+
+    def render(values: dict[str, Any]) -> tuple[bytes, str, legibility.Legibility | None]:
         fig = figure(**values)
         png = render_png(fig, dpi=dpi)
+        measured = None
+        if report:
+            measured = legibility.legibility(fig, png, dpi=dpi, column_px=legibility.WIDGET_PX)
         plt.close(fig)
-        return png, text(**values) if text is not None else ""
+        return png, text(**values) if text is not None else "", measured
 
     combos = {
         index: {k: grids[k].values[i] for k, i in zip(names, index, strict=True)}
         for index in itertools.product(*(range(len(g)) for g in grids.values()))
     }
-    context = None if key is None else _digest((name, key, dpi, text is not None))
-    states = _cached(context, combos, render)
+    context = None if key is None else _digest((name, key, dpi, text is not None, bool(report)))
+    rendered = _cached(context, combos, render)
+    states = {index: (png, words) for index, (png, words, _) in rendered.items()}
+    if report:
+        for png, _, measured in rendered.values():
+            legibility.record(report, png, measured, f"widget {name}")
 
     controls = [_control(g) for g in grids.values()]
     stacks: list[list] = [[] for _ in names]
@@ -467,8 +476,8 @@ def _source_digest() -> str:
 def _cached(
     context: str | None,
     combos: Mapping[tuple[int, ...], dict[str, Any]],
-    render: Callable[[dict[str, Any]], tuple[bytes, str]],
-) -> dict[tuple[int, ...], tuple[bytes, str]]:
+    render: Callable[[dict[str, Any]], tuple],
+) -> dict[tuple[int, ...], tuple]:
     """``render(values)`` for every state of ``combos``, each kept in the folder
     :data:`CACHE_ENV` names, under a digest of ``context`` and the state's values.
 
