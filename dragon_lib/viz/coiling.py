@@ -38,6 +38,7 @@ from .dragon import (
     draw_path,
     plot_dragon,
 )
+from .labels import label_offsets
 from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -61,10 +62,10 @@ def _spread(n: int, count: int) -> np.ndarray:
 def plot_dragon_snapshots(
     motion: Motion,
     indices: Sequence[int],
-    ncols: int = 3,
+    ncols: int = 2,
     *,
     highlight: Sequence[int] = (KEY_HANDLES[0], KEY_HANDLES[-1]),
-    panel_size_in: float = 3.6,
+    panel_size_in: float | None = None,
 ) -> Figure:
     """A grid of :func:`~dragon_lib.viz.dragon.draw_dragon` panels at several moments.
 
@@ -79,8 +80,9 @@ def plot_dragon_snapshots(
     highlight : sequence of int
         Handles labelled in every panel (default: head and tail's rear handle, few
         enough to stay readable in small panels).
-    panel_size_in : float
-        Width and height of one panel, inches.
+    panel_size_in : float, optional
+        Width and height of one panel, inches; default: the book's column
+        (``style.COLUMN_IN``) shared by ``ncols`` panels.
 
     Returns
     -------
@@ -97,6 +99,8 @@ def plot_dragon_snapshots(
         raise invalid("indices", indices, "at least one index into motion.t")
     ncols = max(1, min(int(ncols), len(indices)))
     nrows = math.ceil(len(indices) / ncols)
+    if panel_size_in is None:
+        panel_size_in = style.COLUMN_IN / ncols
     fig, axes = plt.subplots(
         nrows,
         ncols,
@@ -172,7 +176,7 @@ def plot_speed_profile(
     """
     if indices is None:
         indices = _spread(len(motion.t), min(6, len(motion.t)))
-    ax = style.axes(ax, (8, 4.5))
+    ax = style.axes(ax, (style.COLUMN_IN, 4.0))
     draw_speed_profile(ax, motion, indices)
     return ax.figure
 
@@ -194,7 +198,7 @@ def animate_coil_in(
     motion: Motion,
     *,
     frames: int | Sequence[int] | None = None,
-    dpi: int = 72,
+    dpi: int = style.ANIMATION_DPI,
     interval_ms: int = 100,
     figsize_in: float = 5.5,
     frame_format: str = "jpeg",
@@ -222,7 +226,7 @@ def animate_coil_in(
     CoilInAnimation
         A ``matplotlib.animation.FuncAnimation``; call ``.to_jshtml()`` for a
         self-contained player. The figure is closed before returning, so a notebook
-        shows only the animation. With the defaults (396 x 396 px JPEG frames), the 61
+        shows only the animation. With the defaults (528 x 528 px JPEG frames), the 61
         frames of ``coil_in(np.arange(0, 301, 5))`` make a jshtml page of about 2.6 MB,
         rendered in about 4 s; PNG frames would make it about 9 MB.
 
@@ -255,9 +259,18 @@ def animate_coil_in(
         benches.set_verts(corners[i])
         trail.set_data(*head_trail(motion, frames[0], i).T)
         ends.set_data(*xy[ends_idx].T)
-        for label, k in zip(labels, ends_idx, strict=True):
+        offsets = label_offsets(
+            ax,
+            xy[ends_idx],
+            [label.get_text() for label in labels],
+            np.array([_outward(xy[k]) for k in ends_idx]),
+            fontsize=style.LABEL_PT,
+            pad=0.15,
+            distances_pt=(24.0, 34.0, 46.0),
+        )
+        for label, k, offset in zip(labels, ends_idx, offsets, strict=True):
             label.xy = tuple(xy[k])
-            label.xyann = tuple(24 * _outward(xy[k]))
+            label.xyann = tuple(offset)
         title.set_text(f"Coiling in: t = {motion.t[i]:g} s")
         return benches, trail, ends, title, *labels
 

@@ -155,7 +155,7 @@ def draw_broad_phase(ax: Axes, dragon: Dragon = CONTEST_DRAGON, *, margin_m: flo
     ax.annotate(
         f"circles {100 * pair.gap_m:.0f} cm apart\n> margin {100 * margin_m:.0f} cm:\npair skipped",
         ca + rho * e,
-        (ca[0] + 0.3 * rho, ca[1] - 1.35),
+        (ca[0] + rho + 0.2, 1.2),  # above the gap, inside the panel (ylim below)
         fontsize=style.SMALL_PT,
         ha="left",
         va="top",
@@ -191,7 +191,7 @@ def plot_collision_model(dragon: Dragon = CONTEST_DRAGON, *, margin_m: float = 0
     -----
     Used in chapter "When coiling in must stop" (``book/05_collision.md``).
     """
-    fig, axes = plt.subplots(2, 2, figsize=(10, 5.8), layout="constrained")
+    fig, axes = plt.subplots(2, 2, figsize=(style.COLUMN_IN, 4.4), layout="constrained")
     axes = axes.ravel()
     draw_adjacent_pair(axes[0], dragon)
     draw_pair_clearance(axes[1], 0.12, "(b) apart", dragon)

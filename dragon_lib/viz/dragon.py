@@ -34,6 +34,7 @@ from ..collision import bench_outlines, outlines
 from ..contest import HOLE_DIAMETER_M, KEY_HANDLES
 from ..dragon import CONTEST_DRAGON, Dragon, handle_name
 from . import style
+from .labels import label_offsets
 
 __all__ = [
     "draw_bench",
@@ -145,7 +146,8 @@ def draw_bench(
     ax.annotate(
         f"hole ⌀ {_cm(hole_diameter)}",
         front + (0.35 * 100 * hole_diameter, 0.0),
-        (front[0] - 0.22 * d, w / 2 + 8),
+        (front[0] + 0.35 * 100 * hole_diameter, w / 2 + 6),  # above the hole, clear of
+        # the board's dimension (centred on the board) and of "front handle" (to its left)
         fontsize=style.SMALL_PT,
         ha="center",
         va="bottom",
@@ -370,9 +372,17 @@ def draw_key_handles(
     ax.plot(*xy.T, ".", color=style.CURVE, ms=1.8, zorder=3)
     keys = [k for k in highlight if 0 <= k < dragon.n_handles]
     ax.plot(*xy[keys].T, "o", ms=5, mfc=style.PAPER, mec=style.CURVE, mew=1.0, zorder=4)
-    for k in keys:
-        offset = 22 * _outward(xy[k])
-        _handle_label(ax, handle_name(k, dragon), xy[k], offset, fontsize=style.LABEL_PT, pad=0.2)
+    names = [handle_name(k, dragon) for k in keys]
+    offsets = label_offsets(
+        ax,
+        xy[keys],
+        names,
+        np.array([_outward(xy[k]) for k in keys]).reshape(-1, 2),
+        fontsize=style.LABEL_PT,
+        pad=0.2,
+    )
+    for k, name, offset in zip(keys, names, offsets, strict=True):
+        _handle_label(ax, name, xy[k], offset, fontsize=style.LABEL_PT, pad=0.2)
     return ax
 
 
@@ -393,8 +403,8 @@ def draw_dragon(
     if show_spiral:
         draw_path(ax, motion)
     draw_benches(ax, xy, motion.dragon)
+    _window(ax, motion)  # first: the labels are placed inside it
     draw_key_handles(ax, xy, motion.dragon, highlight)
-    _window(ax, motion)
     ax.set_title(f"t = {motion.t[index]:g} s")
     if legend:
         ax.legend(

@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 from ..review import PaperPoints, paper_points
 from . import style
 from .dragon import draw_dragon
+from .labels import label_offsets
 
 __all__ = ["draw_paper_points", "draw_start_circle", "plot_paper_positions"]
 
@@ -64,18 +65,34 @@ def draw_paper_points(ax: Axes, points: PaperPoints) -> Axes:
         label="reconstructed reading",
         **on_top,
     )
-    box = style.LABEL_BOX
-    for name, p, q in zip(points.names, points.printed, points.computed, strict=True):
-        for point, colour, dy in ((p, style.PRINTED, 8), (q, style.COMPUTED, -16)):
-            ax.annotate(
-                name,
-                point,
-                xytext=(8, dy),
-                textcoords="offset points",
-                color=colour,
-                bbox=box,
-                zorder=8,
-            )
+    names = [*points.names, *points.names]
+    anchors = np.concatenate([points.printed, points.computed])
+    colours = [style.PRINTED] * len(points.names) + [style.COMPUTED] * len(points.names)
+    up, down = np.array([0.45, 0.89]), np.array([0.45, -0.89])  # printed above, computed below
+    directions = np.array([up] * len(points.names) + [down] * len(points.names))
+    offsets = label_offsets(
+        ax,
+        anchors,
+        names,
+        directions,
+        fontsize=style.LABEL_PT,
+        pad=style.LABEL_BOX_PAD,
+        distances_pt=(14.0, 24.0, 36.0),
+    )
+    for name, point, colour, offset in zip(names, anchors, colours, offsets, strict=True):
+        ax.annotate(
+            name,
+            tuple(point),
+            xytext=tuple(offset),
+            textcoords="offset points",
+            color=colour,
+            fontsize=style.LABEL_PT,
+            ha="center",
+            va="center",
+            bbox=style.LABEL_BOX,
+            zorder=8,
+            arrowprops={"arrowstyle": "-", "color": colour, "lw": 0.6, "shrinkA": 0},
+        )
     return ax
 
 
@@ -104,10 +121,10 @@ def plot_paper_positions(t_s: float = 300.0, *, ax: Axes | None = None) -> Figur
     ax = style.axes(ax, (style.PLAN_IN, style.PLAN_IN))
     draw_dragon(ax, points.motion, 0, highlight=(), legend=False)
     draw_start_circle(ax, points.start_radius_m)
-    draw_paper_points(ax, points)
     extent = 1.1 * max(np.abs(points.printed).max(), np.abs(points.motion.xy).max())
-    ax.set_xlim(-extent, extent)
+    ax.set_xlim(-extent, extent)  # first: the labels are placed inside
     ax.set_ylim(-extent, extent)
+    draw_paper_points(ax, points)
     ax.set_title(f"The paper's printed positions at {t_s:g} s beside the computed dragon")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncols=2, frameon=False)
     return ax.figure

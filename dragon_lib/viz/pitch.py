@@ -188,8 +188,8 @@ def plot_clearance_curves(curves: ClearanceCurves, *, answer_pitch: float | None
     Returns
     -------
     matplotlib.figure.Figure
-        Left: the whole path (cm, capped at ``curves.margin_m``, :func:`draw_path_clearance`);
-        right: the zoom on the last metres (:func:`draw_zoom_clearance`), where every dip
+        Top: the whole path (cm, capped at ``curves.margin_m``, :func:`draw_path_clearance`);
+        bottom: the zoom on the last metres (:func:`draw_zoom_clearance`), where every dip
         below zero is shaded (benches overlap) and each curve's value at the boundary is a
         dot. The boundary ``r = R`` is dash-dotted. One line per pitch in each panel,
         labelled ``"p = 0.4300 m"``, and one legend beneath.
@@ -199,14 +199,14 @@ def plot_clearance_curves(curves: ClearanceCurves, *, answer_pitch: float | None
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
     fig, (ax, zoom) = plt.subplots(
-        1, 2, figsize=(11.5, 4.4), width_ratios=(1, 1.35), layout="constrained"
+        2, 1, figsize=(style.COLUMN_IN, 7.4), height_ratios=(1, 1.2), layout="constrained"
     )
     draw_path_clearance(ax, curves, answer_pitch=answer_pitch)
     draw_zoom_clearance(zoom, curves, answer_pitch=answer_pitch)
     fig.legend(
         *ax.get_legend_handles_labels(),
         loc="outside lower center",
-        ncols=curves.pitches.size,
+        ncols=min(3, curves.pitches.size),
         fontsize=style.LABEL_PT,
         frameon=False,
     )
@@ -300,7 +300,7 @@ def plot_separation_vs_pitch(
     -----
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    ax = style.axes(ax, (8.5, 4.4))
+    ax = style.axes(ax, (style.COLUMN_IN, 3.8))
     draw_separation_vs_pitch(
         ax,
         pitches,
@@ -379,7 +379,7 @@ def plot_critical_contact(
     """
     c = answer.critical
     motion = motion_at_radius(answer.pitch_m, c.head_radius_m, dragon=dragon, start_turn=start_turn)
-    fig, (ax, zoom) = plt.subplots(1, 2, figsize=(12, 6.6), layout="constrained")
+    fig, (ax, zoom) = plt.subplots(1, 2, figsize=(style.COLUMN_IN, 4.3), layout="constrained")
     draw_inner_turns(
         ax,
         motion,
@@ -390,8 +390,8 @@ def plot_critical_contact(
         contact_point=c.contact_point,
     )
     ax.set_title(
-        f"Pitch {answer.pitch_m:.6f} m, head {c.head_radius_m:.4f} m from the centre\n"
-        f"(dashed: the U-turn disc, diameter {2 * answer.turn_radius_m:g} m)",
+        f"Pitch {answer.pitch_m:.6f} m,\nhead {c.head_radius_m:.4f} m from the centre\n"
+        f"(dashed: the U-turn disc, {2 * answer.turn_radius_m:g} m across)",
         fontsize=style.TEXT_PT,
     )
     plot_contact(
@@ -401,6 +401,7 @@ def plot_critical_contact(
         contact_point=c.contact_point,
         centre=c.contact_point,
         half_width_m=zoom_m,
+        narrow=True,
         ax=zoom,
     )
     return fig
@@ -436,17 +437,18 @@ def plot_boundary_shortcut(
     """
     radii = [worst.head_radius_m, worst.turn_radius_m]
     motion = motion_at_radius(worst.pitch_m, radii, dragon=dragon, start_turn=start_turn)
-    fig, axes = plt.subplots(1, 2, figsize=(12, 6.6), layout="constrained")
+    fig, axes = plt.subplots(1, 2, figsize=(style.COLUMN_IN, 4.3), layout="constrained")
     for k, (ax, what) in enumerate(
         zip(axes, ("(a) on the way in", "(b) at the boundary"), strict=True)
     ):
         point = worst.contact_point if k == 0 else None
-        plot_contact(motion, k, pair=worst.benches, contact_point=point, ax=ax)
+        plot_contact(motion, k, pair=worst.benches, contact_point=point, narrow=True, ax=ax)
         ax.set_title(
-            f"{what}: head {radii[k]:.4f} m from the centre\n{ax.get_title()}",
+            f"{what}:\nhead {radii[k]:.4f} m from the centre\n{ax.get_title()}",
             fontsize=style.TEXT_PT,
         )
     fig.suptitle(f"Pitch {worst.pitch_m:.4f} m", fontsize=style.TITLE_PT)
+    fig.get_layout_engine().execute(fig)  # once more: one pass leaves the titles too high
     return fig
 
 
@@ -530,7 +532,7 @@ def plot_min_pitch_vs_diameter(
     -----
     Used in chapter "The smallest pitch" (``book/06_min_pitch.md``).
     """
-    ax = style.axes(ax, (9, 4.8))
+    ax = style.axes(ax, (style.COLUMN_IN, 4.2))
     draw_min_pitch_vs_diameter(
         ax,
         diameters_m,
@@ -583,7 +585,7 @@ def plot_pitch_state(
     dragon: Dragon = CONTEST_DRAGON,
     start_turn: float = START_TURN,
     extent_m: float = 6.5,
-    stacked: bool = False,
+    stacked: bool = True,
 ) -> Figure:
     """One pitch at one moment: the clearance curve, the inner turns, the closest pair.
 
@@ -609,11 +611,12 @@ def plot_pitch_state(
     Returns
     -------
     matplotlib.figure.Figure
-        Left (:func:`draw_state_curve`): separation (cm) against the head's radius, the
-        moment marked by a vertical line and a dot. Middle (:func:`draw_inner_turns`): the
+        Top (:func:`draw_state_curve`): separation (cm) against the head's radius, the
+        moment marked by a vertical line and a dot. Bottom left (:func:`draw_inner_turns`): the
         inner turns, the closest non-adjacent pair (:func:`dragon_lib.pitch.closest_pair`)
-        red and blue, the disc dashed. Right: :func:`dragon_lib.viz.stopping.plot_contact`
-        of that pair.
+        red and blue, the disc dashed. Bottom right:
+        :func:`dragon_lib.viz.stopping.plot_contact` of that pair. With ``stacked=False``,
+        the three side by side (15 in wide: for a page wider than the book's column).
 
     Notes
     -----
@@ -752,7 +755,7 @@ def draw_passage_curve(ax: Axes, passage: CriticalPassage, k: int) -> Axes:
     ax.set_xlabel("head's distance from the centre (m)")
     ax.set_ylabel("smallest separation (cm)")
     ax.set_title(
-        f"Pitch {passage.pitch_m:.6f} m: head {r:.3f} m from the centre", fontsize=style.TEXT_PT
+        f"Pitch {passage.pitch_m:.6f} m\nhead {r:.3f} m from the centre", fontsize=style.TEXT_PT
     )
     return ax
 
@@ -760,7 +763,7 @@ def draw_passage_curve(ax: Axes, passage: CriticalPassage, k: int) -> Axes:
 def draw_passage_pair(ax: Axes, passage: CriticalPassage, k: int, *, window_m: float) -> Axes:
     """Frame ``k``'s right panel: :func:`dragon_lib.viz.stopping.plot_contact` of the closest
     pair, in a window of half side ``window_m`` (m) centred on the head bench, the contact
-    starred in the critical frame; its title on two lines (time and pair, then clearance)."""
+    starred in the critical frame; its title on three lines (time, pair, clearance)."""
     i, j = (int(x) for x in passage.benches[k])
     if i < 0:  # no pair within 0.3 m: nothing to zoom on
         return ax
@@ -775,8 +778,9 @@ def draw_passage_pair(ax: Axes, passage: CriticalPassage, k: int, *, window_m: f
         ax=ax,
     )
     ax.get_legend().remove()
-    # the time and the pair on one line, the clearance on the next: fits the panel
-    ax.set_title(ax.get_title().replace(", ", "\n", 1), fontsize=style.LABEL_PT)
+    # the time, the pair and the clearance each on a line: fits the panel
+    title = ax.get_title().replace(": ", "\n", 1).replace(", ", "\n", 1)
+    ax.set_title(title, fontsize=style.LABEL_PT)
     return ax
 
 
@@ -788,7 +792,7 @@ def animate_critical_passage(
     dragon: Dragon = CONTEST_DRAGON,
     start_turn: float = START_TURN,
     window_m: float = 1.9,
-    dpi: int = 68,
+    dpi: int = 100,
     interval_ms: int = 180,
     frame_format: str = "jpeg",
 ) -> CoilInAnimation:
@@ -817,8 +821,8 @@ def animate_critical_passage(
         (:func:`draw_passage_curve`): the clearance against the head's radius, a dot at
         the frame's moment. Right (:func:`draw_passage_pair`):
         :func:`dragon_lib.viz.stopping.plot_contact` of the closest pair, the window
-        centred on the head bench, its title on two lines (time and pair, then the
-        clearance). The figure is closed.
+        centred on the head bench, its title on three lines (time, pair, clearance). The
+        figure is closed.
 
     Notes
     -----
@@ -828,7 +832,7 @@ def animate_critical_passage(
         answer, from_radius_m=from_radius_m, frames=frames, dragon=dragon, start_turn=start_turn
     )
     fig, (ax, view) = plt.subplots(
-        1, 2, figsize=(10, 4.6), dpi=dpi, width_ratios=(1.15, 1), layout="constrained"
+        1, 2, figsize=(style.COLUMN_IN, 4.0), dpi=dpi, width_ratios=(1.15, 1), layout="constrained"
     )
 
     def draw(k: int):

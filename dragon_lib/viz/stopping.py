@@ -45,6 +45,7 @@ from ..stopping import (
 )
 from . import style
 from .animation import CoilInAnimation, closed_animation
+from .labels import label_offsets
 from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -115,7 +116,7 @@ def plot_separation_curve(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: the whole curve, cm, with the region after the contact shaded; right: the
+        Top: the whole curve, cm, with the region after the contact shaded; bottom: the
         zoom around ``stop.t``, the root marked (both :func:`draw_separation_curve`).
 
     Notes
@@ -127,7 +128,7 @@ def plot_separation_curve(
         near = np.abs(times_s - stop.t) <= 10
         zoom_times_s, zoom_g_m = times_s[near], g_m[near]
     fig, (ax, zoom) = plt.subplots(
-        1, 2, figsize=(11, 4.0), width_ratios=(1.6, 1), layout="constrained"
+        2, 1, figsize=(style.COLUMN_IN, 6.4), height_ratios=(1.2, 1), layout="constrained"
     )
     draw_separation_curve(ax, times_s, g_m, stop)
     draw_separation_curve(zoom, zoom_times_s, zoom_g_m, stop)
@@ -189,21 +190,54 @@ def _draw_chain(
         PolyCollection(corners, facecolors=colours, edgecolors=style.EDGE, linewidths=0.6, zorder=2)
     )
     ax.plot(*xy.T, "o", color=style.CURVE, ms=2.5, zorder=3)
-    box = style.LABEL_BOX
-    for k, colour in labelled:
-        mid = 0.5 * (xy[k] + xy[k + 1])
-        if np.all(np.abs(mid - centre) < 0.92 * half):
-            label = _bench_label(dragon, k)
-            kw = {"fontsize": 8.5, "ha": "center", "va": "center", "bbox": box, "zorder": 6}
-            ax.text(*mid, label, color=colour, **kw)
+    ax.set_xlim(centre[0] - half, centre[0] + half)  # the labels are placed inside
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_aspect("equal")
+    shown = [
+        (k, colour, 0.5 * (xy[k] + xy[k + 1]))
+        for k, colour in labelled
+        if np.all(np.abs(0.5 * (xy[k] + xy[k + 1]) - centre) < 0.92 * half)
+    ]
+    if not shown:
+        return
+    names = [_bench_label(dragon, k) for k, _, _ in shown]
+    mids = np.array([mid for _, _, mid in shown])
+    offsets = label_offsets(
+        ax,
+        mids,
+        names,
+        mids / np.linalg.norm(mids, axis=1, keepdims=True),  # outward, across the turns
+        fontsize=style.SMALL_PT,
+        pad=style.LABEL_BOX_PAD,
+        distances_pt=(0.0, 16.0, 26.0, 38.0),  # on the bench itself if it is clear there
+    )
+    for (_, colour, mid), name, offset in zip(shown, names, offsets, strict=True):
+        ax.annotate(
+            name,
+            tuple(mid),
+            xytext=tuple(offset),
+            textcoords="offset points",
+            color=colour,
+            fontsize=style.SMALL_PT,
+            ha="center",
+            va="center",
+            bbox=style.LABEL_BOX,
+            zorder=6,
+            arrowprops=None
+            if not offset.any()
+            else {"arrowstyle": "-", "color": colour, "lw": 0.7, "shrinkA": 0},
+        )
 
 
 def _contact_legend(
     ax: Axes, dragon: Dragon, pair: tuple[int, int], star: bool, narrow: bool = False
 ) -> None:
     """The legend under the contact view: the pair, their neighbours, the closest approach
-    (``narrow``: under the whole figure, in smaller type)."""
+    (``narrow``: under the whole figure, in smaller type, once for all its panels: a
+    later panel adds none; draw the panel with the star first)."""
     i, j = pair
+    if narrow and ax.figure.legends:
+        return
     handles = [
         Patch(fc=style.PAIR[0], ec=style.EDGE, label=_bench_label(dragon, i)),
         Patch(fc=style.PAIR[1], ec=style.EDGE, label=_bench_label(dragon, j)),
@@ -495,22 +529,22 @@ def plot_stop_vs_pitch(
     contest_pitch : float
         Pitch marked by a vertical line, m.
     u_turn_radius_m : float
-        Radius of the U-turn space, drawn in the right panel, m.
+        Radius of the U-turn space, drawn in the bottom panel, m.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Left (:func:`draw_stop_times`): the stop time, s (filled dots: a contact; hollow
+        Top (:func:`draw_stop_times`): the stop time, s (filled dots: a contact; hollow
         squares: no contact, at the moment the head reaches the centre; crosses at 0 s:
         benches overlap from the start), with the time the head would reach the centre
-        dashed. Right (:func:`draw_stop_radii`): the head's distance from the centre at
+        dashed. Bottom (:func:`draw_stop_radii`): the head's distance from the centre at
         the stop, m.
 
     Notes
     -----
     Used in chapter "When coiling in must stop" (``book/05_collision.md``).
     """
-    fig, (ax, ax_r) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    fig, (ax, ax_r) = plt.subplots(2, 1, figsize=(style.COLUMN_IN, 6.6), layout="constrained")
     draw_stop_times(
         ax,
         pitches,
@@ -565,7 +599,7 @@ def animate_final_approach(
     frames: int = 45,
     head_speed: float = HEAD_SPEED_M_S,
     start_turn: float = START_TURN,
-    dpi: int = 72,
+    dpi: int = style.ANIMATION_DPI,
     figsize_in: float = 5.5,
     interval_ms: int = 120,
     frame_format: str = "jpeg",
@@ -585,7 +619,7 @@ def animate_final_approach(
         As passed to :func:`dragon_lib.stopping.collision_stop`.
     dpi, figsize_in, interval_ms, frame_format
         As in :func:`dragon_lib.viz.coiling.animate_coil_in` (JPEG frames keep a page
-        small: 50 frames of 396 x 396 px make about 1.5 MB of jshtml).
+        small: 50 frames of 528 x 528 px make about 1.5 MB of jshtml).
 
     Returns
     -------

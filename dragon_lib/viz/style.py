@@ -38,6 +38,7 @@ __all__ = [
     "INK",
     "JUNCTIONS",
     "LABEL_BOX",
+    "LABEL_BOX_PAD",
     "LATER",
     "LOW",
     "MARK",
@@ -56,6 +57,7 @@ __all__ = [
     "SPEED_CMAP",
     "START_CIRCLE",
     "WARNING",
+    "ANIMATION_DPI",
     "COLUMN_IN",
     "LABEL_PT",
     "PLAN_IN",
@@ -129,7 +131,8 @@ PITCH_CMAP = "coolwarm"  # one colour per pitch: the smaller ones blue, the larg
 ZERO_LINE = "0.3"  # the zero of a signed separation, arrows and numbers pointing at data
 MARK = "0.4"  # a value marked by a dashed or dotted line (the moment shown, a size, a cap)
 
-LABEL_BOX = {"boxstyle": "round,pad=0.15", "fc": PAPER, "ec": "none", "alpha": 0.85}
+LABEL_BOX_PAD = 0.15  # the padding of LABEL_BOX, a fraction of the font size
+LABEL_BOX = {"boxstyle": f"round,pad={LABEL_BOX_PAD}", "fc": PAPER, "ec": "none", "alpha": 0.85}
 """The white box behind a label drawn over data (``bbox=style.LABEL_BOX``)."""
 
 # --- sizes
@@ -137,12 +140,17 @@ SMALL_PT = 8.5  # labels in dense figures: bench numbers, tick-side notes, legen
 LABEL_PT = 9.0  # annotations and labels beside the data
 TEXT_PT = 10.0  # text boxes and the main annotations of a panel
 TITLE_PT = 12.0  # a figure's own title lines
-COLUMN_IN = 9.0  # width of a figure that fills the book's text column, inches
+COLUMN_IN = 6.5  # width of a figure that fills the book's text column, inches: at the
+# inline backend's 100 dpi, 650 px plus the tight bounding box's margins, inside the 672 px a
+# cell's output has in a 1280 px window (measured), so a figure is shown at its own size and
+# SMALL_PT (8.5 pt) text is 11.8 px (legibility.MIN_TEXT_PX is 11). Panels side by side
+# that do not fit are stacked (one column) instead.
 WIDGET_WIDTH = "560px"  # widest a widget's slider grows (it shrinks with the screen)
 WIDGET_DPI = 104  # widgets' figures are rendered at this: SMALL_PT (8.5 pt) is 12.3 px
 WIDGET_IN = 6.5  # the widest widget figure, inches: 676 px, inside the 684 px that a
 # widget has in a 1280 px window (measured), so it is shown at its own size and its text
 # stays >= 12 px
+ANIMATION_DPI = 96  # animations' frames: 5.5 in is 528 px, SMALL_PT (8.5 pt) text 11.3 px
 PLAN_IN = WIDGET_IN  # side of a square plan view of the dragon, inches (a widget's too)
 
 

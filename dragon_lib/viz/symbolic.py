@@ -224,16 +224,16 @@ def plot_chord_roots(theta1: float, b: float, d: float, turns: float = 6.0) -> F
     Returns
     -------
     matplotlib.figure.Figure
-        Two axes. Left (:func:`draw_candidate_handles`): the spiral, the handle and the
+        Two axes. Top (:func:`draw_candidate_handles`): the spiral, the handle and the
         candidate rear handles (the roots of :func:`dragon_lib.chain.chord_roots`), the
-        nearest in red. Right (:func:`draw_chord_distance`): the distance, m, against
+        nearest in red. Bottom (:func:`draw_chord_distance`): the distance, m, against
         ``delta / (2 pi)``, the spacing ``d`` as a horizontal line (label ``"spacing d"``)
         and the roots marked (labels ``"nearest root"``, ``"later roots"``).
     """
     delta_max = 2.0 * math.pi * turns
     roots = chord_roots(theta1, b, d, delta_max)
     fig, (ax_xy, ax_d) = plt.subplots(
-        1, 2, figsize=style.figsize(4.4, 10.0), layout="constrained", width_ratios=[1.0, 1.5]
+        2, 1, figsize=style.figsize(8.0), layout="constrained", height_ratios=[1.3, 1.0]
     )
     draw_candidate_handles(ax_xy, theta1, b, d, roots, delta_max)
     draw_chord_distance(ax_d, theta1, b, d, roots, turns)
@@ -375,7 +375,7 @@ def plot_constraint_branches(
         it and with whether ``F(pi) >= 0``), the first root of each marked, the line
         ``delta = pi`` and the zero level.
     """
-    ax = style.axes(ax, style.figsize(4.4, 6.8))
+    ax = style.axes(ax, style.figsize(4.4))
     fig = ax.figure
     draw_constraint_branches(ax, thetas1, b, d, turns)
     return fig
@@ -427,8 +427,8 @@ def plot_speed_ratios(theta: np.ndarray, labels: Sequence[str]) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        Two axes against the bench (handle) index. Left (:func:`draw_speed_ratios`): the
-        ratio ``speed_ratio(theta_i, theta_{i+1})``, one line per moment. Right
+        Two axes against the bench (handle) index. Top (:func:`draw_speed_ratios`): the
+        ratio ``speed_ratio(theta_i, theta_{i+1})``, one line per moment. Bottom
         (:func:`draw_speed_products`): the running product, each handle's speed over the
         head's.
 
@@ -440,7 +440,7 @@ def plot_speed_ratios(theta: np.ndarray, labels: Sequence[str]) -> Figure:
     theta = np.atleast_2d(np.asarray(theta, dtype=float))
     if len(labels) != theta.shape[0]:
         raise ValueError(f"got {len(labels)} labels for {theta.shape[0]} moments")
-    fig, (ax_r, ax_p) = plt.subplots(1, 2, figsize=style.figsize(4.0, 10.0), layout="constrained")
+    fig, (ax_r, ax_p) = plt.subplots(2, 1, figsize=style.figsize(6.6), layout="constrained")
     draw_speed_ratios(ax_r, theta, labels)
     draw_speed_products(ax_p, theta, labels)
     return fig

@@ -1,0 +1,100 @@
+"""Labels that keep clear of each other: a greedy placement of boxed names beside points.
+
+A handle's name is drawn a few points from its handle, outward from the spiral's centre.
+Where the dragon is coiled, handles a few turns apart sit close together and their names
+would be drawn over each other (or over the panel's title). :func:`label_offsets` tries,
+for each label in turn, directions turned away from the preferred one and longer
+leaders, and takes the first box that overlaps no label placed before it and stays inside
+the axes. Sizes are computed in points from the font's metrics and the axes' size before
+layout, which constrained layout only makes larger, so a placement clear here stays clear.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+
+__all__ = ["label_offsets"]
+
+TURNS_DEG = (0, 30, -30, 60, -60, 95, -95, 135, -135, 180)
+"""Directions tried, degrees from the preferred one, in order."""
+GAP_PT = 3.0
+"""Least space between two labels' boxes, points."""
+
+
+@functools.lru_cache(maxsize=1024)
+def _text_size_pt(text: str, fontsize: float) -> tuple[float, float]:
+    """Width and height of ``text`` at ``fontsize``, points (the font's metrics)."""
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextToPath
+
+    width, height, _ = TextToPath().get_text_width_height_descent(
+        text, FontProperties(size=fontsize), ismath=False
+    )
+    return width, max(height, fontsize)
+
+
+def label_offsets(
+    ax: Axes,
+    points: np.ndarray,
+    texts: Sequence[str],
+    directions: np.ndarray,
+    *,
+    fontsize: float,
+    pad: float,
+    distances_pt: Sequence[float] = (22.0, 32.0, 44.0),
+) -> np.ndarray:
+    """Offsets, points, for labels ``texts`` centred beside ``points`` (data coordinates,
+    shape (n, 2)), each preferably along ``directions[i]`` (unit vectors), so that no
+    two boxes overlap and each stays inside ``ax``.
+
+    ``pad`` is the box's padding as a fraction of ``fontsize`` (matplotlib's
+    ``boxstyle`` pad). The axes' limits must be set. A label with no clear place takes
+    the one that overlaps least.
+    """
+    fig = ax.figure
+    box = ax.get_position()
+    width_pt = box.width * fig.get_figwidth() * 72.0
+    height_pt = box.height * fig.get_figheight() * 72.0
+    (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+    scale = np.array([width_pt / (x1 - x0), height_pt / (y1 - y0)])
+    if ax.get_aspect() == 1.0:  # equal aspect: the smaller scale on both axes
+        scale[:] = scale.min()
+        width_pt, height_pt = scale[0] * (x1 - x0), scale[1] * (y1 - y0)
+    placed: list[tuple[float, float, float, float]] = []
+    offsets = np.zeros((len(texts), 2))
+    for i, (text, point, direction) in enumerate(zip(texts, points, directions, strict=True)):
+        w, h = _text_size_pt(text, fontsize)
+        half = np.array([w, h]) / 2 + pad * fontsize + GAP_PT / 2
+        centre = (np.asarray(point, float) - (x0, y0)) * scale
+        best, best_cost = None, np.inf
+        for distance in distances_pt:
+            for turn in np.radians(TURNS_DEG):
+                c, s = np.cos(turn), np.sin(turn)
+                offset = distance * np.array(
+                    [c * direction[0] - s * direction[1], s * direction[0] + c * direction[1]]
+                )
+                lo, hi = centre + offset - half, centre + offset + half
+                outside = max(0.0, -lo[0], -lo[1], hi[0] - width_pt, hi[1] - height_pt)
+                overlap = sum(
+                    max(0.0, min(hi[0], b[2]) - max(lo[0], b[0]))
+                    * max(0.0, min(hi[1], b[3]) - max(lo[1], b[1]))
+                    for b in placed
+                )
+                cost = overlap + 100.0 * outside
+                if cost < best_cost:
+                    best, best_cost = (offset, lo, hi), cost
+                if cost == 0.0:
+                    break
+            if best_cost == 0.0:
+                break
+        offset, lo, hi = best
+        offsets[i] = offset
+        placed.append((lo[0], lo[1], hi[0], hi[1]))
+    return offsets

@@ -1,0 +1,82 @@
+"""dragon_lib.viz.labels: names placed clear of each other and inside the axes."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from dragon_lib.viz import legibility
+from dragon_lib.viz.labels import label_offsets
+
+
+def _draw(points, texts, offsets):
+    fig, ax = plt.subplots(figsize=(4, 4), layout="constrained")
+    ax.set_xlim(-10, 10)
+    ax.set_ylim(-10, 10)
+    ax.set_aspect("equal")
+    ax.set_title("a title over the axes")
+    for text, point, offset in zip(texts, points, offsets, strict=True):
+        ax.annotate(
+            text,
+            point,
+            offset,
+            textcoords="offset points",
+            ha="center",
+            va="center",
+            fontsize=9,
+            bbox={"boxstyle": "round,pad=0.2"},
+        )
+    return fig, ax
+
+
+def test_crowded_names_are_placed_apart_where_outward_ones_overlap():
+    """Five handles a few cm apart on a circle: straight outward, their names overlap
+    (so the test can fail); placed, none does, and every name stays inside the axes."""
+    angles = np.radians([40, 44, 48, 52, 56])
+    points = 6.0 * np.c_[np.cos(angles), np.sin(angles)]
+    texts = [f"body {k}" for k in (1, 51, 101, 151, 201)]
+    outward = points / np.linalg.norm(points, axis=1, keepdims=True)
+    fig, _ = _draw(points, texts, 22 * outward)
+    assert legibility.legibility(fig).overlaps, "the outward names should overlap"
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(4, 4), layout="constrained")
+    ax.set_xlim(-10, 10)
+    ax.set_ylim(-10, 10)
+    ax.set_aspect("equal")
+    offsets = label_offsets(ax, points, texts, outward, fontsize=9, pad=0.2)
+    plt.close(fig)
+    fig, ax = _draw(points, texts, offsets)
+    measured = legibility.legibility(fig)
+    assert measured.overlaps == (), measured.describe()
+    renderer = fig.canvas.get_renderer()
+    inside = ax.get_window_extent(renderer)
+    for t in ax.texts:
+        box = t.get_window_extent(renderer)
+        assert inside.x0 <= box.x0 and box.x1 <= inside.x1 and box.y1 <= inside.y1
+    plt.close(fig)
+
+
+def test_a_name_near_the_edge_turns_inside():
+    fig, ax = plt.subplots(figsize=(4, 4))
+    ax.set_xlim(-10, 10)
+    ax.set_ylim(-10, 10)
+    ax.set_aspect("equal")
+    (offset,) = label_offsets(
+        ax, np.array([[0.0, 9.6]]), ["tail (rear)"], np.array([[0.0, 1.0]]), fontsize=9, pad=0.2
+    )
+    assert offset[1] < 0  # pushed below the handle, not above the axes' top (the title)
+    plt.close(fig)
+
+
+def test_a_lone_name_keeps_its_preferred_place():
+    fig, ax = plt.subplots(figsize=(4, 4))
+    ax.set_xlim(-10, 10)
+    ax.set_ylim(-10, 10)
+    (offset,) = label_offsets(
+        ax, np.array([[2.0, 1.0]]), ["head"], np.array([[0.6, 0.8]]), fontsize=9, pad=0.2
+    )
+    np.testing.assert_allclose(offset, [22 * 0.6, 22 * 0.8])
+    plt.close(fig)
