@@ -15,7 +15,7 @@ import dragon_lib
 PACKAGE = Path(dragon_lib.__file__).parent
 MODEL = sorted(p for p in PACKAGE.glob("*.py") if p.name not in ("__init__.py", "__main__.py"))
 VIZ = sorted(p for p in (PACKAGE / "viz").glob("*.py") if p.name != "__init__.py")
-VIZ_ONLY = {"style", "widgets", "animation", "export"}  # viz's own rooms, no model twin
+VIZ_ONLY = {"style", "widgets", "animation", "export", "legibility", "labels"}  # no model twin
 DRAWING = {"matplotlib", "ipywidgets", "IPython", "PIL"}
 
 BLOCK_DRAWING = f"""
@@ -205,3 +205,30 @@ def test_every_colour_comes_from_the_palette(path):
         if COLOUR_LITERAL.search(line)
     ]
     assert not found, found
+
+
+def test_the_chapters_code_fits_the_column():
+    """Every code cell formatted by ruff at 76 characters, no line wider than the 77 a
+    cell shows at 1280 px (``scripts/format_chapters.py`` formats them)."""
+    run = subprocess.run(
+        [sys.executable, str(PACKAGE.parent / "scripts" / "format_chapters.py"), "--check"],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-2000:]
+
+
+def test_the_introduction_names_every_chapter_and_no_chapter_says_later_unlinked():
+    """Chapter 1's table links every page of the table of contents; a reference to
+    another chapter is a link, never "a later chapter"."""
+    root = PACKAGE.parent
+    pages = re.findall(r"file: book/(\w+)", (root / "_toc.yml").read_text())
+    intro = (root / "book" / "01_introduction.md").read_text()
+    missing = [p for p in pages if p != "01_introduction" and f"{{doc}}`{p}`" not in intro]
+    assert pages and not missing, f"chapter 1 does not link {missing}"
+    vague = [
+        f"{md.name}: {m.group(0)!r}"
+        for md in sorted((root / "book").glob("*.md"))
+        for m in re.finditer(r"\b(a|the) (later|next|previous|earlier) chapter\b", md.read_text())
+    ]
+    assert not vague, vague
