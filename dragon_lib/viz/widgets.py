@@ -375,12 +375,11 @@ def explorer(
 
     report = os.environ.get(legibility.REPORT_ENV)  # the book's build measures figures
 
-    def render(values: dict[str, Any]) -> tuple[bytes, str, legibility.Legibility | None]:
+    def render(values: dict[str, Any]) -> tuple[bytes, str, legibility.Legibility]:
         fig = figure(**values)
         png = render_png(fig, dpi=dpi)
-        measured = None
-        if report:
-            measured = legibility.legibility(fig, png, dpi=dpi, column_px=legibility.WIDGET_PX)
+        # kept with the state (3 % of its rendering), so a cached state is measured too
+        measured = legibility.legibility(fig, png, dpi=dpi, column_px=legibility.WIDGET_PX)
         plt.close(fig)
         return png, text(**values) if text is not None else "", measured
 
@@ -388,7 +387,7 @@ def explorer(
         index: {k: grids[k].values[i] for k, i in zip(names, index, strict=True)}
         for index in itertools.product(*(range(len(g)) for g in grids.values()))
     }
-    context = None if key is None else _digest((name, key, dpi, text is not None, bool(report)))
+    context = None if key is None else _digest((name, key, dpi, text is not None))
     rendered = _cached(context, combos, render)
     states = {index: (png, words) for index, (png, words, _) in rendered.items()}
     if report:
