@@ -36,6 +36,7 @@ sphinx:
     offline_assets: book/_ext  # MathJax, RequireJS, the widget manager, Font Awesome: no CDN
     kernel_poll: book/_ext     # a missed wake-up made widget cells wait a whole timeout
     parallel_read: book/_ext   # chapters executed in parallel (scripts/build_book.py)
+    notebooks: book/_ext       # each chapter's executed notebook, cleaned, in its download menu
   config:
     # served from the book (offline_assets fetches them from npm at pinned versions)
     mathjax_path: vendor/mathjax/tex-mml-chtml.js
@@ -49,6 +50,7 @@ sphinx:
     math_numfig: true
     html_static_path: ["book/_static"]
     html_css_files: ["dragon.css"]
+    html_js_files: ["dragon-pages.js"]  # figures open at full size; animations print as strips
 
 html:
   use_edit_page_button: false
