@@ -37,6 +37,7 @@ sphinx:
     kernel_poll: book/_ext     # a missed wake-up made widget cells wait a whole timeout
     parallel_read: book/_ext   # chapters executed in parallel (scripts/build_book.py)
     notebooks: book/_ext       # each chapter's executed notebook, cleaned, in its download menu
+    section_search: book/_ext  # search results by section, also from file:// (search.html)
   config:
     # served from the book (offline_assets fetches them from npm at pinned versions)
     mathjax_path: vendor/mathjax/tex-mml-chtml.js
