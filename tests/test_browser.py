@@ -611,6 +611,57 @@ def test_the_handout_prints_on_one_a4_page(browser):
     assert "What the class should find" not in text
 
 
+PRINTED_JS = r"""
+(() => {
+  const shown = el => { const s = getComputedStyle(el); const b = el.getBoundingClientRect();
+                        return s.display !== 'none' && s.visibility !== 'hidden' && b.width > 0; };
+  const all = sel => [...document.querySelectorAll(sel)];
+  const article = document.querySelector('article');
+  const width = article.getBoundingClientRect().width;
+  return {
+    title: all('article h1').filter(shown).map(h => h.textContent.trim().replace(/#$/, '')),
+    controls: all('.dragon-explorer .widget-slider, .dragon-explorer .widget-play, ' +
+                  '.dragon-explorer .widget-dropdown, .anim-buttons, .anim-slider, ' +
+                  'details.hide > summary, .bd-sidebar-primary').filter(shown).length,
+    widgetFigures: all('.dragon-explorer img.dragon-state').filter(shown).length,
+    explorers: all('.dragon-explorer').length,
+    strips: all('.dragon-print-strip').filter(shown).map(s => s.querySelectorAll('img').length),
+    animations: all("img[id^='_anim_img']").length,
+    cut: all('article pre, article table').filter(shown)
+         .filter(e => e.scrollWidth > e.clientWidth + 1 || e.getBoundingClientRect().right >
+                      article.getBoundingClientRect().right + 1)
+         .map(e => e.textContent.trim().slice(0, 60)),
+    width,
+  };
+})()
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["04_coiling_in", "05_collision"])
+def test_a_chapter_prints_as_text_and_figures(browser, name):
+    """Printed (the print stylesheet), a chapter keeps its numbered title; no slider, play
+    button, player or code toggle is on paper; each widget shows its figure, each animation
+    a strip of four frames; no code line or table is cut at the page's edge."""
+    page = HTML / "book" / f"{name}.html"
+    tab = browser.page()
+    tab.goto(page.as_uri())
+    tab.evaluate(WIDGET_JS)
+    tab.evaluate("__dragon.ready(1)", timeout=90)
+    tab.call("Emulation.setEmulatedMedia", {"media": "print"})
+    tab.call(
+        "Emulation.setDeviceMetricsOverride",
+        {"width": 794, "height": 1123, "deviceScaleFactor": 1, "mobile": False},
+    )  # A4 at 96 px per inch
+    seen = tab.evaluate(PRINTED_JS)
+    number = {"04_coiling_in": "4.", "05_collision": "5."}[name]
+    assert seen["title"] and seen["title"][0].startswith(number), seen["title"]
+    assert seen["controls"] == 0, seen
+    assert seen["explorers"] >= 1 and seen["widgetFigures"] == seen["explorers"], seen
+    assert seen["animations"] >= 1 and seen["strips"] == [4] * seen["animations"], seen
+    assert seen["cut"] == [], seen["cut"]
+
+
 # --- the same widget in JupyterLab, with a kernel ---------------------------------------------
 
 LAB_NOTEBOOK = {
