@@ -229,6 +229,9 @@ def test_the_introduction_names_every_chapter_and_no_chapter_says_later_unlinked
     vague = [
         f"{md.name}: {m.group(0)!r}"
         for md in sorted((root / "book").glob("*.md"))
-        for m in re.finditer(r"\b(a|the) (later|next|previous|earlier) chapter\b", md.read_text())
+        for m in re.finditer(
+            r"\b(a|the) (later|next|previous|earlier) chapter\b(?! <)",  # not a {doc} link's text
+            md.read_text(),
+        )
     ]
     assert not vague, vague

@@ -190,7 +190,7 @@ def _anim_u_turn(data: _Data, frames: int | None):
 
     t_end = tail_exit_arc_m(data.path) + 5.0
     times = np.r_[np.arange(-10.0, 40.0, 2.0), np.linspace(40.0, t_end, 15)]  # the chapter's
-    return animate_u_turn(times[_fewer(times.size, frames)], dpi=66)
+    return animate_u_turn(times[_fewer(times.size, frames)])
 
 
 _FIGURES = (

@@ -25,6 +25,7 @@ from matplotlib.axes import Axes
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Rectangle
+from matplotlib.text import Text
 
 from ..coiling import Motion
 from ..contest import MAX_HANDLE_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
@@ -208,38 +209,40 @@ def plot_ratio_map(
     answer : HeadSpeed, optional
         :func:`dragon_lib.max_head_speed`'s result: its peak is starred.
     zoom_m : (float, float)
-        The head positions of the right-hand column, m.
+        The head positions of the zoom (the lower pair of panels), m.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Top: :func:`draw_largest_ratio`. Bottom: :func:`draw_ratio_heat_map` (white at
-        1, red above, blue below). The right-hand column zooms on ``zoom_m``, with
-        :func:`draw_straddling_traces`.
+        Four panels stacked, the column's width (side by side, their text would be shown
+        too small), in this order: the whole motion, :func:`draw_largest_ratio` above
+        :func:`draw_ratio_heat_map` (white at 1, red above, blue below); then the same
+        two zoomed on ``zoom_m``, with :func:`draw_straddling_traces`. Each pair shares
+        its position axis; the two ratio panels share their ratio axis; one colour bar,
+        at the bottom, serves both heat maps.
     """
     s = head_arc_m(motion)
     norm = _ratio_norm(motion)
     fig, axes = plt.subplots(
-        2,
-        2,
-        figsize=(13, 7.4),
-        sharex="col",
-        height_ratios=(1, 1.6),
-        width_ratios=(1.5, 1),
-        layout="constrained",
+        4, 1, figsize=style.figsize(10.4), height_ratios=(1, 1.6, 1, 1.6), layout="constrained"
     )
-    axes[0, 1].sharey(axes[0, 0])  # the top row shares its ratio axis; the bottom row does
-    # not: the whole motion shows every handle, the zoom only the front of the dragon
-    for col, (lo, hi) in enumerate(((float(s[0]), float(s[-1])), zoom_m)):
-        draw_largest_ratio(axes[0, col], motion, answer).set_xlim(lo, hi)
-        draw_ratio_heat_map(axes[1, col], motion, norm=norm).set_xlim(lo, hi)
-    draw_straddling_traces(axes[1, 1], motion, answer)
-    axes[0, 0].set_ylabel("largest ratio")
-    axes[1, 0].set_ylabel("handle index (0 = head)")
-    axes[0, 0].set_title("The whole motion")
-    axes[0, 1].set_title("Zoom: the front of the dragon through the S-curve")
-    image = axes[1, 1].get_images()[0]
-    fig.colorbar(image, ax=axes[1, :], label="handle speed / head speed", shrink=0.9)
+    axes[1].sharex(axes[0])
+    axes[3].sharex(axes[2])
+    axes[2].sharey(axes[0])  # the heat maps do not share theirs: the whole motion shows
+    # every handle, the zoom only the front of the dragon
+    for top, (lo, hi) in zip((0, 2), ((float(s[0]), float(s[-1])), zoom_m), strict=True):
+        draw_largest_ratio(axes[top], motion, answer).set_xlim(lo, hi)
+        draw_ratio_heat_map(axes[top + 1], motion, norm=norm).set_xlim(lo, hi)
+        axes[top].tick_params(labelbottom=False)
+        axes[top].set_ylabel("largest ratio")
+        axes[top + 1].set_ylabel("handle index (0 = head)")
+    draw_straddling_traces(axes[3], motion, answer)
+    axes[0].set_title("The whole motion")
+    axes[2].set_title("Zoom: the front of the dragon through the S-curve")
+    image = axes[3].get_images()[0]
+    fig.colorbar(
+        image, ax=axes[3], location="bottom", label="handle speed / head speed", shrink=0.6
+    )
     return fig
 
 
@@ -281,7 +284,7 @@ def plot_ratio_profiles(
     peak_ratio : float, optional
         The largest ratio of the whole motion, drawn as a dotted line.
     ax : matplotlib.axes.Axes, optional
-        Draw there; default: a new figure.
+        Draw there; default: a new figure, the column's width, its legend under the axes.
 
     Returns
     -------
@@ -291,9 +294,19 @@ def plot_ratio_profiles(
         with the head's position (m from the S-curve's start) by
         :func:`draw_ratio_profile_labels`.
     """
+    own = ax is None
+    ax = style.axes(ax, style.figsize(4.8))  # taller than the profile's own: and the legend
     fig = plot_speed_profile(ratio_motion(motion), indices, ax=ax)
-    ax = fig.axes[0] if ax is None else ax
     draw_ratio_profile_labels(ax, motion, indices, peak_ratio=peak_ratio)
+    if own:  # under the axes: inside, across the column, it would hide a profile
+        ax.get_legend().remove()
+        fig.legend(
+            *ax.get_legend_handles_labels(),
+            loc="outside lower center",
+            ncols=3,
+            fontsize=style.SMALL_PT,
+            frameon=False,
+        )
     return fig
 
 
@@ -350,13 +363,57 @@ def draw_tangent_arrows(ax: Axes, motion: Motion, index: int, bench: int) -> Axe
         ax.annotate(
             f"{angle:.1f}°",
             p + 1.3 * t,
-            xytext=(4, -12),
+            xytext=_ANGLE_PLACES[0][0],
             textcoords="offset points",
+            ha=_ANGLE_PLACES[0][1],
+            va=_ANGLE_PLACES[0][2],
             fontsize=style.TEXT_PT,
             zorder=8,
             bbox={"fc": style.PAPER, "ec": "none", "alpha": 0.8},
+            gid="angle",
         )
+    _clear_angles(ax)
     return ax
+
+
+_ANGLE_PLACES = (  # offset from the arrow's tip (points), alignment: below right first
+    ((4.0, -4.0), "left", "top"),
+    ((4.0, 4.0), "left", "bottom"),
+    ((-4.0, -4.0), "right", "top"),
+    ((-4.0, 4.0), "right", "bottom"),
+)
+
+
+def _clear_angles(ax: Axes) -> None:
+    """Put each angle of :func:`draw_tangent_arrows` at the first corner of its arrow's
+    tip (:data:`_ANGLE_PLACES`) where it overlaps no other text of ``ax`` (a handle's
+    name, a junction's letter); at the first if none is clear. Measured after the
+    figure's layout, which sets the scale of the data: call it again once the figure is
+    complete."""
+    angles = [t for t in ax.texts if t.get_gid() == "angle"]
+    get_renderer = getattr(ax.figure.canvas, "get_renderer", None)
+    if not angles or get_renderer is None:  # pragma: no cover - the book's canvases have one
+        return
+    renderer = get_renderer()
+    layout = ax.figure.get_layout_engine()
+    if layout is not None:
+        layout.execute(ax.figure)
+    gap = 0.3 * style.TEXT_PT * ax.figure.dpi / 72.0  # the white box's padding (its default)
+    for label in angles:
+        others = [
+            Text.get_window_extent(t, renderer).padded(gap)
+            for t in ax.texts
+            if t is not label and t.get_visible() and t.get_text().strip()
+        ]
+        for offset, ha, va in _ANGLE_PLACES:
+            label.xyann = offset
+            label.set(ha=ha, va=va)
+            mine = Text.get_window_extent(label, renderer).padded(gap)
+            if not any(mine.overlaps(other) for other in others):
+                break
+        else:
+            label.xyann = _ANGLE_PLACES[0][0]
+            label.set(ha=_ANGLE_PLACES[0][1], va=_ANGLE_PLACES[0][2])
 
 
 def draw_dragon_in_s_curve(
@@ -442,7 +499,7 @@ def plot_speed_state(
     limit_m_s: float | None = None,
     window_m: float = 6.5,
     arrows_bench: int | None = None,
-    stacked: bool = False,
+    stacked: bool = True,
 ) -> Figure:
     """The dragon in the S-curve at one moment, and every handle's speed along its body.
 
@@ -455,20 +512,23 @@ def plot_speed_state(
     limit_m_s : float, optional
         A speed limit to draw (m/s), e.g. 2.
     window_m : float
-        Half the side of the left panel's square window round the centre, m.
+        Half the side of the top panel's square window round the centre, m.
     arrows_bench : int, optional
         Draw the path's tangents at this bench's handles, with their angles to it.
     stacked : bool
-        One panel above the other, ``style.WIDGET_IN`` wide (the widget's figure).
+        One panel above the other, ``style.WIDGET_IN`` wide: the book's column and the
+        widget's figure. False: side by side, 14 in wide (for a page wider than the
+        book's column).
 
     Returns
     -------
     matplotlib.figure.Figure
-        Left: :func:`draw_dragon_in_s_curve` (arc 1 orange, arc 2 magenta, junctions
+        Top: :func:`draw_dragon_in_s_curve` (arc 1 orange, arc 2 magenta, junctions
         ``A``, ``T``, ``B`` as diamonds, the straddling benches in their junction's
-        colour, the handles coloured by speed, with its colour bar). Right:
+        colour, the handles coloured by speed, with its colour bar). Bottom:
         :func:`draw_handle_speeds` (``Line2D`` with gid ``"speed"``, the straddling
-        benches as bands, the fastest handles circled).
+        benches as bands, the fastest handles circled). Side by side (``stacked=False``),
+        the first is on the left.
     """
     if stacked:
         fig, (ax, bx) = plt.subplots(
@@ -482,6 +542,7 @@ def plot_speed_state(
     dots = next(c for c in ax.collections if c.get_gid() == "handle speeds")
     fig.colorbar(dots, ax=ax, label="handle speed (m/s)", shrink=0.8)
     draw_handle_speeds(bx, motion, index, limit_m_s=limit_m_s)
+    _clear_angles(ax)  # again, the figure complete
     return fig
 
 
@@ -561,12 +622,12 @@ def plot_bench_factors(motion: Motion, index: int, *, front_benches: int = 12) -
     Returns
     -------
     matplotlib.figure.Figure
-        Left: :func:`draw_bench_factor_bars` (a ``BarContainer``; straddling benches in
-        their junction's colour, the value printed above each bar). Right:
-        :func:`draw_factor_product` for the whole body (``Line2D`` with gid
-        ``"product"``).
+        The column's width, the panels stacked. Top: :func:`draw_bench_factor_bars` (a
+        ``BarContainer``; straddling benches in their junction's colour, the value
+        printed above each bar). Bottom: :func:`draw_factor_product` for the whole body
+        (``Line2D`` with gid ``"product"``).
     """
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(13, 4.8), layout="constrained")
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=style.figsize(8.4), layout="constrained")
     draw_bench_factor_bars(ax, motion, index, front_benches=front_benches)
     draw_factor_product(bx, motion, index)
     return fig
@@ -610,7 +671,8 @@ def plot_junction_factors(
     answer : HeadSpeed, optional
         Its peak is starred.
     ax : matplotlib.axes.Axes, optional
-        Draw there; default: a new figure.
+        Draw there; default: a new figure, the column's width, with the legend under the
+        axes (inside, across the column, it would hide the peak).
 
     Returns
     -------
@@ -619,8 +681,22 @@ def plot_junction_factors(
         ``Line2D`` per junction (NaN while no bench straddles it), the head bench's own
         factor dashed, the largest ratio over the handles.
     """
-    ax = style.axes(ax, (11, 5))
-    return draw_junction_factors(ax, motion, answer).figure
+    if ax is not None:
+        return draw_junction_factors(ax, motion, answer).figure
+    ax = draw_junction_factors(style.axes(None, style.figsize(5.4)), motion, answer)
+    ax.get_legend().remove()
+    handles, labels = ax.get_legend_handles_labels()
+    across = [i for i, label in enumerate(labels) if "across" in label]  # the long labels
+    order = across + [i for i in range(len(labels)) if i not in across]  # in one column
+    ax.figure.legend(
+        [handles[i] for i in order],
+        [labels[i] for i in order],
+        loc="outside lower center",
+        ncols=2,
+        fontsize=style.SMALL_PT,
+        frameon=False,
+    )
+    return ax.figure
 
 
 # --- the scan does not miss the peak --------------------------------------------------------
@@ -712,9 +788,9 @@ def plot_scan_steps(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: :func:`draw_scan_samples`, the reference curve being
-        :func:`dragon_lib.head_speed.largest_ratio` on the fine grid. Right:
-        :func:`draw_peak_by_step`.
+        The column's width, the panels stacked. Top: :func:`draw_scan_samples`, the
+        reference curve being :func:`dragon_lib.head_speed.largest_ratio` on the fine
+        grid. Bottom: :func:`draw_peak_by_step`.
     """
     half_width_m = check_positive("half_width_m", half_width_m, "m")
     fine_step_m = check_positive("fine_step_m", fine_step_m, "m")
@@ -722,7 +798,7 @@ def plot_scan_steps(
     s = np.arange(centre - half_width_m, centre + half_width_m, fine_step_m)
     fine = largest_ratio(s, pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon)
     fig, (ax, bx) = plt.subplots(
-        1, 2, figsize=(13, 4.8), width_ratios=(1.6, 1), layout="constrained"
+        2, 1, figsize=style.figsize(8.0), height_ratios=(1.3, 1), layout="constrained"
     )
     draw_scan_samples(ax, results, s, fine, fine_step_m=fine_step_m)
     draw_peak_by_step(bx, results, float(fine.max()))
@@ -744,6 +820,7 @@ def draw_speed_vs_ratio(ax: Axes, ratios: Sequence[float], results: Sequence[Hea
     ax.set_xlabel("k = r1 / r2")
     ax.set_ylabel("largest head speed (m/s)")
     ax.grid(alpha=0.3)
+    ax.margins(x=0.08, y=0.1)  # room for the values printed beside the dots
     return ax
 
 
@@ -784,13 +861,18 @@ def plot_speed_vs_ratio(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: :func:`draw_speed_vs_ratio` (dots with gid ``"speed"``). Right:
+        The column's width, the panels stacked and sharing the axis of ``k``. Top:
+        :func:`draw_speed_vs_ratio` (dots with gid ``"speed"``). Bottom:
         :func:`draw_arc_2_diameter` on a fine grid of ``k`` over the same range.
     """
     k = np.asarray(ratios, dtype=float)
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.4), layout="constrained")
+    fig, (ax, bx) = plt.subplots(
+        2, 1, figsize=style.figsize(7.6), sharex=True, layout="constrained"
+    )
     draw_speed_vs_ratio(ax, k, results)
+    ax.set_xlabel("")  # the panels share their k axis: labelled once, at the bottom
     draw_arc_2_diameter(bx, np.linspace(k.min(), k.max(), 200), head_spacing_m=head_spacing_m)
+    bx.margins(x=ax.margins()[0])  # the shared k axis keeps the room of the values printed
     return fig
 
 

@@ -6,7 +6,10 @@ would be drawn over each other (or over the panel's title). :func:`label_offsets
 for each label in turn, directions turned away from the preferred one and longer
 leaders, and takes the first box that overlaps no label placed before it and stays inside
 the axes. Sizes are computed in points from the font's metrics and the axes' size before
-layout, which constrained layout only makes larger, so a placement clear here stays clear.
+layout; constrained layout usually makes the axes larger, so a placement clear here
+usually stays clear, but not always (a figure whose axes shrink, like the U-turn widget's,
+places its names after the layout). The book's figures are measured as drawn
+(``legibility``), so a label that ends up overlapping fails the tests.
 """
 
 from __future__ import annotations
@@ -58,7 +61,7 @@ def label_offsets(
     ``boxstyle`` pad). The axes' limits must be set. A label with no clear place takes
     the one that overlaps least.
     """
-    fig = ax.figure
+    fig = ax.get_figure(root=True)  # the whole figure, for an axes in a subfigure too
     box = ax.get_position()
     width_pt = box.width * fig.get_figwidth() * 72.0
     height_pt = box.height * fig.get_figheight() * 72.0

@@ -179,7 +179,7 @@ def plot_trajectories(
     bs: Sequence[float],
     *,
     n: int = 2001,
-    width_in: float = 11.0,
+    width_in: float = style.COLUMN_IN,
 ) -> Figure:
     """The model's spiral :math:`r(\\theta)` for several ``b``: against the angle and in the plane.
 
@@ -192,7 +192,8 @@ def plot_trajectories(
     n : int
         Angles per trajectory (``LimitCycle.trajectory``).
     width_in : float
-        The figure's width, inches (the height is 4.3 inches a model, scaled with it).
+        The figure's width, inches (default the book's column, so that its text is shown
+        at its own size; the height is 4.3 inches a model, scaled with it).
 
     Returns
     -------
@@ -202,7 +203,9 @@ def plot_trajectories(
         ``theta / 2 pi``, y data ``r``), the line ``r = rc`` and, where the spiral stalls
         (``lambda >= b``), its stall radius dotted. Right (:func:`draw_spirals`): the same
         spirals as ``(r cos theta, r sin theta)`` with the disc ``r <= rc`` shaded and the
-        start marked. The title names the reading and the parameters.
+        start marked. The title names the reading and the parameters. One legend under
+        the panels names the lines of every row (the rows share ``bs``, ``rc`` and ``r0``):
+        inside panels this narrow it would hide the curves.
     """
     models = [models] if isinstance(models, LimitCycle) else list(models)
     fig, axes = plt.subplots(
@@ -217,6 +220,21 @@ def plot_trajectories(
         trajectories = [model.trajectory(b, n=n) for b in bs]
         draw_radius_curves(ax_r, model, bs, trajectories=trajectories)
         draw_spirals(ax_xy, model, bs, trajectories=trajectories)
+    handles, labels = [], []
+    for ax in axes[0]:
+        h, lab = ax.get_legend_handles_labels()
+        handles += h
+        labels += lab
+    for ax in axes.flat:
+        ax.get_legend().remove()
+    fig.legend(
+        handles,
+        labels,
+        loc="outside lower center",
+        ncols=min(len(labels), 4),
+        fontsize=style.SMALL_PT,
+        frameon=False,
+    )
     return fig
 
 
@@ -282,9 +300,7 @@ def plot_bisection(
         scale, since ``b_high`` halves each step. Bottom (:func:`draw_bisection_radius`):
         the final radius at ``b_mid`` (m) and ``r = rc``.
     """
-    fig, axes = plt.subplots(
-        2, 2, figsize=style.figsize(6.4, 11.0), sharex="col", layout="constrained"
-    )
+    fig, axes = plt.subplots(2, 2, figsize=style.figsize(6.4), sharex="col", layout="constrained")
     titles = (
         "as printed: both branches set $b_{high} = b_{mid}$",
         "corrected: $r > r_c$ raises $b_{low}$",
@@ -358,6 +374,7 @@ def draw_final_radius(
     ax.axhline(model.rc, color=style.DISC, ls="--", lw=1.0)
     ax.axvline(model.lam, color=style.GUIDE, ls="--", lw=0.8)
     ax.set_xlabel("b (m/rad)")
+    ax.set_ylabel(r"final radius $r(\theta_{max})$ (m)")
     ax.grid(alpha=0.3)
     if zoom:
         width = max(0.25 * model.lam, 0.01)
@@ -373,7 +390,6 @@ def draw_final_radius(
 
 def _label_whole_range(ax: Axes, model: LimitCycle, bs: np.ndarray, plain: np.ndarray) -> None:
     """Limits, labels, title and legend of :func:`draw_final_radius` over the whole range."""
-    ax.set_ylabel(r"final radius $r(\theta_{max})$ (m)")
     ax.set_xlim(bs.min(), bs.max())
     ax.set_ylim(min(0.0, float(plain.min())), model.r0)
     ax.annotate(
@@ -415,15 +431,18 @@ def plot_final_radius(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: the curves of :func:`dragon_lib.limit_cycle.final_radius_curve` (labelled
+        Top: the curves of :func:`dragon_lib.limit_cycle.final_radius_curve` (labelled
         ``"alpha = ... 1/m"``), the stall radius ``rc + arccosh(sqrt(lambda / b)) / alpha``
         dotted for ``b <= lambda``, the lines ``r = rc`` and ``b = lambda`` and the plain
-        spiral ``r0 - b theta_max``. Right: a zoom on ``r`` near ``rc`` and ``b`` near
-        ``lambda`` with the same curves (:func:`draw_final_radius` both).
+        spiral ``r0 - b theta_max``. Bottom: a zoom on ``r`` near ``rc`` and ``b`` near
+        ``lambda`` with the same curves (:func:`draw_final_radius` both). Stacked, the
+        column's width: side by side the panels' text would be shown too small.
     """
     inward = model.with_(reading="inward")
     curves = [final_radius_curve(inward.with_(alpha=alpha), bs) for alpha in alphas]
-    fig, (ax, zoom) = plt.subplots(1, 2, figsize=style.figsize(4.3, 11.0), layout="constrained")
+    fig, (ax, zoom) = plt.subplots(
+        2, 1, figsize=style.figsize(7.8), height_ratios=(1.3, 1), layout="constrained"
+    )
     draw_final_radius(ax, inward, alphas, curves, results)
     draw_final_radius(zoom, inward, alphas, curves, results, zoom=True)
     return fig
@@ -498,15 +517,18 @@ def draw_pitch_against(
     *,
     collision_pitch_m: float | None = None,
     title: str = "",
+    legend: bool = True,
 ) -> Axes:
     """The bisection's pitch (m, label ``"bisection"``) and the plain spiral's (``"λ = 0"``)
-    against one input ``x``, with :func:`draw_reference_pitches`; returns ``ax``."""
+    against one input ``x``, with :func:`draw_reference_pitches` and, if ``legend``, a
+    legend; returns ``ax``."""
     ax.plot(x, pitch, "o-", color=style.LOW, ms=3.5, lw=1.3, label="bisection")
     ax.plot(x, plain, color=style.GUIDE, ls="-.", lw=1.0, label="λ = 0")
     draw_reference_pitches(ax, collision_pitch_m)
     ax.set_xlabel(xlabel)
     ax.set_title(title, fontsize=style.TEXT_PT)
-    ax.legend(loc="best", fontsize=style.SMALL_PT)
+    if legend:
+        ax.legend(loc="best", fontsize=style.SMALL_PT)
     return ax
 
 
@@ -526,7 +548,7 @@ def plot_pitch_dependence(
     Parameters
     ----------
     lams : sequence of float
-        Control strengths ``lambda``, m/rad (x of the left panel).
+        Control strengths ``lambda``, m/rad (x of the top panel).
     pitch_by_alpha : dict of float to sequence of float
         For each ``alpha`` (1/m), the pitch at each ``lam``, m
         (:func:`dragon_lib.limit_cycle.pitch_sweep`).
@@ -537,24 +559,28 @@ def plot_pitch_dependence(
     collision_pitch_m : float, optional
         The collision-based smallest pitch (chapter "The smallest pitch"), drawn as a line.
     model : LimitCycle, optional
-        The base model of the middle and right panels, for their titles and the
-        ``lambda = 0`` lines (default: ``LimitCycle()``).
+        The base model of the bottom panels, for their titles and the ``lambda = 0``
+        lines (default: ``LimitCycle()``).
 
     Returns
     -------
     matplotlib.figure.Figure
-        Three axes of pitch (m): against ``lambda`` (:func:`draw_pitch_against_lambda`:
-        one line per ``alpha``, labelled ``"alpha = ... 1/m"``, and the line
-        ``2 pi lambda`` labelled ``"2π λ"``), against ``r0`` and against the turns
+        Three axes of pitch (m), in this order. Top, the column's width: against
+        ``lambda`` (:func:`draw_pitch_against_lambda`: one line per ``alpha``, labelled
+        ``"alpha = ... 1/m"``, and the line ``2 pi lambda`` labelled ``"2π λ"``, with its
+        legend). Bottom, side by side: against ``r0`` and against the turns
         (:func:`draw_pitch_against`: lines labelled ``"bisection"``, with the plain spiral
         ``2 pi (r0 - rc) / theta_max`` of :func:`dragon_lib.limit_cycle.plain_pitch`
-        labelled ``"λ = 0"``). Every panel shows the printed 45.03 cm and, if given, the
+        labelled ``"λ = 0"``), one legend under both (inside panels this narrow it would
+        hide the curves). Every panel shows the printed 45.03 cm and, if given, the
         collision-based pitch.
     """
     model = LimitCycle() if model is None else model
-    fig, (ax_l, ax_r0, ax_t) = plt.subplots(
-        1, 3, figsize=style.figsize(4.3, 12.5), width_ratios=(1.5, 1, 1), layout="constrained"
-    )
+    fig = plt.figure(figsize=style.figsize(7.4), layout="constrained")
+    rows = fig.add_gridspec(2, 2, height_ratios=(1.2, 1))
+    ax_l = fig.add_subplot(rows[0, :])
+    ax_r0 = fig.add_subplot(rows[1, 0])
+    ax_t = fig.add_subplot(rows[1, 1])
     draw_pitch_against_lambda(
         ax_l, lams, pitch_by_alpha, collision_pitch_m=collision_pitch_m, model=model
     )
@@ -566,7 +592,8 @@ def plot_pitch_dependence(
         [plain_pitch(model, r0=r0) for r0 in r0s],
         "$r_0$ (m)",
         collision_pitch_m=collision_pitch_m,
-        title=f"against $r_0$ (λ = {model.lam:g}, α = {model.alpha:g}, {turns_of:g} turns)",
+        title=f"against $r_0$\n(λ = {model.lam:g}, α = {model.alpha:g}, {turns_of:g} turns)",
+        legend=False,
     )
     draw_pitch_against(
         ax_t,
@@ -575,7 +602,16 @@ def plot_pitch_dependence(
         [plain_pitch(model, theta_max=2 * math.pi * t) for t in turns],
         r"$\theta_{max} / 2\pi$ (turns)",
         collision_pitch_m=collision_pitch_m,
-        title=f"against the angle range ($r_0$ = {model.r0:g} m)",
+        title=f"against the angle range\n($r_0$ = {model.r0:g} m)",
+        legend=False,
+    )
+    ax_r0.set_ylabel("pitch 2πb (m)")
+    fig.legend(
+        *ax_r0.get_legend_handles_labels(),
+        loc="outside lower center",
+        ncols=2,
+        fontsize=style.SMALL_PT,
+        frameon=False,
     )
     return fig
 

@@ -34,6 +34,7 @@ from matplotlib.axes import Axes
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
+from matplotlib.text import Text
 
 from ..coiling import Motion
 from ..collision import bench_boxes, bench_outlines, min_separation
@@ -184,7 +185,9 @@ def draw_path(
 def draw_points(ax: Axes, path: UTurnPath, *, labels: bool = True) -> Axes:
     """The junctions A, B, T (hollow) and the centres C1, C2 (crosses) of ``path``, as
     markers with those gids; ``labels``: their names, the centre O and the radii to the
-    tangent points too."""
+    tangent points too. The names (text gids ``"A label"``, ...) sit on their first side
+    (:func:`_first_offset`); :func:`draw_construction` then moves those that overlap
+    another text, such as a handle's name drawn there by the dragon."""
     pts = path.points
     if labels:
         for centre, ends in (("C1", ("A", "T")), ("C2", ("T", "B"))):
@@ -200,19 +203,63 @@ def draw_points(ax: Axes, path: UTurnPath, *, labels: bool = True) -> Axes:
             mew=1.6, color=colour, zorder=6, gid=name,
         )  # fmt: skip
         if labels:
-            out = pts[name] / max(float(np.linalg.norm(pts[name])), 1e-9)
             ax.annotate(
                 name.replace("C", "C$_") + "$" if name.startswith("C") else name,
                 pts[name],
-                tuple(16 * out) if name in "AB" else (8, 8),
+                tuple(_first_offset(name, pts[name])),
                 textcoords="offset points",
                 fontsize=style.TEXT_PT,
                 ha="center",
                 va="center",
                 bbox=box,
                 zorder=7,
+                gid=f"{name} label",
             )
     return ax
+
+
+def _first_offset(name: str, point: np.ndarray) -> np.ndarray:
+    """Where the name of the point ``name`` at ``point`` (m) goes first, offset points:
+    outward from O for A and B, up and to the right for T, C1 and C2."""
+    if name in ("A", "B"):
+        return 16 * point / max(float(np.linalg.norm(point)), 1e-9)
+    return np.array([8.0, 8.0])
+
+
+_TURNS = np.radians((0, 90, -90, 180, 45, -45, 135, -135))
+"""Directions a point's name tries, turned from its first one, in order."""
+
+
+def _clear_point_names(ax: Axes) -> None:
+    """Move the names of A, B, T, C1 and C2 (:func:`draw_points`) round their points
+    until none overlaps another text of ``ax``, such as a handle's name that the dragon
+    drew there; a name stays on its first side if no side is clear. Call it once the
+    figure is complete: the boxes are measured after the figure's layout, which sets the
+    scale of the data."""
+    names = [t for t in ax.texts if str(t.get_gid()).endswith(" label")]
+    get_renderer = getattr(ax.figure.canvas, "get_renderer", None)
+    if not names or get_renderer is None:  # pragma: no cover - the book's canvases have one
+        return
+    renderer = get_renderer()
+    layout = ax.figure.get_layout_engine()
+    if layout is not None:
+        layout.execute(ax.figure)
+    gap = style.LABEL_BOX_PAD * style.TEXT_PT * ax.figure.dpi / 72.0  # the white box's pad
+    for label in names:
+        first = _first_offset(label.get_gid().split()[0], np.asarray(label.xy))
+        others = [
+            Text.get_window_extent(t, renderer).padded(gap)
+            for t in ax.texts
+            if t is not label and t.get_visible() and t.get_text().strip()
+        ]
+        for turn in _TURNS:
+            c, s = math.cos(turn), math.sin(turn)
+            label.xyann = (c * first[0] - s * first[1], s * first[0] + c * first[1])
+            mine = Text.get_window_extent(label, renderer).padded(gap)
+            if not any(mine.overlaps(other) for other in others):
+                break
+        else:
+            label.xyann = tuple(first)
 
 
 def draw_construction(
@@ -227,8 +274,9 @@ def draw_construction(
     legend: bool = True,
 ) -> Axes:
     """The S-curve's construction on ``ax``: :func:`draw_path`, the benches of ``motion``
-    at ``index`` if given, :func:`draw_points`, a square window and a title with the radii
-    and the length; parameters as in :func:`plot_construction`."""
+    at ``index`` if given, :func:`draw_points` (their names moved clear of the handles'
+    names), a square window and a title with the radii and the length; parameters as
+    in :func:`plot_construction`."""
     path = UTurnPath() if path is None else path
     half = 1.45 * max(space_radius_m, path.turn_radius_m) if extent_m is None else extent_m
     draw_path(ax, path, space_radius_m=space_radius_m)
@@ -250,6 +298,7 @@ def draw_construction(
             fontsize=style.LABEL_PT,
             frameon=False,
         )
+    _clear_point_names(ax)
     return ax
 
 
@@ -318,7 +367,8 @@ def draw_ratio_family(
     turn_radius: float = TURN_RADIUS_M,
 ) -> Axes:
     """The S-curves of several ratios between the same A and B: one line per ratio
-    (labelled ``"k = ..."``, its T dotted), A and B marked, the entry circle dashed."""
+    (labelled ``"k = ..."``, its T dotted), A and B marked, the entry circle dashed; the
+    legend outside the axes, on the right (inside, it would cover the curves near A)."""
     colours = mpl.colormaps[style.SERIES_CMAP](np.linspace(0.0, 0.85, len(ratios)))
     ax.add_patch(Circle((0, 0), turn_radius, fill=False, ec=style.DISC, ls="--", lw=1.0))
     for k, colour in zip(ratios, colours, strict=True):
@@ -334,7 +384,7 @@ def draw_ratio_family(
             name, pts[name], tuple(14 * out), textcoords="offset points", ha="center", va="center"
         )
     _square(ax, 1.25 * turn_radius, "Same A and B, same tangents, different ratios")
-    ax.legend(loc="lower left", fontsize=style.LABEL_PT)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=style.LABEL_PT)
     return ax
 
 
@@ -377,25 +427,28 @@ def plot_ratio_family(
     Parameters
     ----------
     ratios : sequence of float
-        Ratios :math:`k = r_1/r_2` whose S-curves are drawn (left).
+        Ratios :math:`k = r_1/r_2` whose S-curves are drawn (top).
     pitch, turn_radius : float
         The spirals' pitch and the entry radius, m.
     k_range : (float, float)
-        Range of the ratio in the right panel (log scale).
+        Range of the ratio in the bottom panel (log scale).
 
     Returns
     -------
     matplotlib.figure.Figure
-        Left (:func:`draw_ratio_family`): the S-curves, one line per ratio labelled
-        ``"k = ..."``, between the same :math:`A` and :math:`B` (marked). Right
-        (:func:`draw_arc_lengths`): the lengths of arc 1 (``"arc 1"``), of arc 2
-        (``"arc 2"``) and of the whole S-curve (``"S-curve"``) against :math:`k`, m.
+        The column's width, the panels stacked. Top (:func:`draw_ratio_family`): the
+        S-curves, one line per ratio labelled ``"k = ..."``, between the same :math:`A`
+        and :math:`B` (marked). Bottom (:func:`draw_arc_lengths`): the lengths of arc 1
+        (``"arc 1"``), of arc 2 (``"arc 2"``) and of the whole S-curve (``"S-curve"``)
+        against :math:`k`, m.
 
     Notes
     -----
     Used in chapter "The U-turn" (``book/08_u_turn.md``).
     """
-    fig, (ax, ax_len) = plt.subplots(1, 2, figsize=(11.5, 5.2), layout="constrained")
+    fig, (ax, ax_len) = plt.subplots(
+        2, 1, figsize=style.figsize(7.4), height_ratios=(1.5, 1), layout="constrained"
+    )
     draw_ratio_family(ax, ratios, pitch=pitch, turn_radius=turn_radius)
     draw_arc_lengths(ax_len, pitch=pitch, turn_radius=turn_radius, k_range=k_range)
     return fig
@@ -481,6 +534,8 @@ def draw_entry_peaks(
         ax.plot(dr, dv, "o", color=style.CURVE, ms=6, mfc=style.PAPER, mew=1.5,
                 label="whole dragon")  # fmt: skip
     ax.set_yscale("log")
+    for axis_set in (ax.yaxis.set_major_formatter, ax.yaxis.set_minor_formatter):
+        axis_set(mpl.ticker.LogFormatter(labelOnlyBase=False))  # 30, not 3 x 10^1
     ax.set_ylabel("fastest handle / head speed")
     ax.set_xlabel("entry radius R (m)")
     ax.set_title(
@@ -543,7 +598,7 @@ def plot_deeper_entry(
     radii = np.asarray(radii, float)
     lo_r = min(float(radii.min()), break_bracket[0])
     hi_r = max(float(radii.max()), contest_radius_m) + 0.1  # the contest line off the frame
-    fig = plt.figure(figsize=(8.5, 10.5), layout="constrained")
+    fig = plt.figure(figsize=style.figsize(9.6), layout="constrained")
     ax_l = fig.add_subplot(3, 1, 1)
     ax_s = fig.add_subplot(3, 1, 2, sharex=ax_l)
     ax_v = fig.add_subplot(3, 1, 3)
@@ -606,7 +661,7 @@ def draw_handle_tracks(
     ax.axhline(0, color=style.GUIDE, lw=0.7)
     ax.set_xlabel("head's arc length from A (m)")
     name = "the head bench's rear handle" if handle == 1 else f"handle {handle}"
-    ax.set_ylabel(f"{name}: arc length from A (m)")
+    ax.set_ylabel(f"{name}:\narc length from A (m)")
     ax.set_title(f"Where {name} is, as the head moves on", fontsize=style.TEXT_PT)
     ax.legend(fontsize=style.LABEL_PT, markerscale=6, loc="upper left")
     ax.grid(alpha=0.3)
@@ -672,16 +727,17 @@ def plot_chain_break(
     pitch, ratio, dragon, step_m
         As in :func:`dragon_lib.uturn.chain_jump`.
     compare : sequence of float
-        Entry radii at which the chain moves continuously, drawn in the left panel too.
+        Entry radii at which the chain moves continuously, drawn in the top panel too.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Left (:func:`draw_handle_tracks`): the arc length of the jumping handle along the
-        path against the head's, one line per radius (labelled ``"R = ... m"``), relative
-        to the S-curve's start. Right (:func:`draw_jump`): the front benches just before
-        (faint) and just after the jump, the circle of radius one handle spacing about the
-        head's front handle (gid ``"reach"``), and the path.
+        The column's width, the panels stacked. Top (:func:`draw_handle_tracks`): the
+        arc length of the jumping handle along the path against the head's, one line per
+        radius (labelled ``"R = ... m"``), relative to the S-curve's start. Bottom
+        (:func:`draw_jump`): the front benches just before (faint) and just after the
+        jump, the circle of radius one handle spacing about the head's front handle (gid
+        ``"reach"``), and the path.
 
     Raises
     ------
@@ -697,7 +753,9 @@ def plot_chain_break(
         raise invalid(
             "turn_radius", turn_radius, "a radius where the chain jumps (chain_jump)", "m"
         )
-    fig, (ax, view) = plt.subplots(1, 2, figsize=(12, 5.6), layout="constrained")
+    fig, (ax, view) = plt.subplots(
+        2, 1, figsize=style.figsize(8.4), height_ratios=(1, 1.3), layout="constrained"
+    )
     kw = {"pitch": pitch, "ratio": ratio, "dragon": dragon}
     draw_handle_tracks(ax, turn_radius, jump.handle, compare=compare, **kw)
     draw_jump(view, jump, turn_radius, **kw)
@@ -705,6 +763,24 @@ def plot_chain_break(
 
 
 # --- the dragon in the U-turn --------------------------------------------------------------
+
+
+_BROKEN_WORDS = (  # narrower than the window: as wide, it would narrow it
+    "Not reachable: the S-curve is too tight for the benches\n"
+    "(chain_breaks); some handle leaps along the path at some\n"
+    "moment, so no continuous motion leads here. The picture\n"
+    "is the nearest point one spacing behind."
+)
+_BROKEN_STYLE = {
+    "ha": "center",
+    "fontsize": style.LABEL_PT,
+    "linespacing": 1.2,  # fixed (matplotlib's "normal" fits each line's letters): blank
+    # lines are then exactly as tall as the warning's, and a blank note keeps its place
+    "color": style.WARNING,
+    "bbox": {"boxstyle": "round", "fc": style.PAPER, "ec": style.WARNING, "alpha": 0.9},
+    "zorder": 10,
+    "gid": "broken",
+}
 
 
 def draw_u_turn_moment(
@@ -717,11 +793,15 @@ def draw_u_turn_moment(
     dragon: Dragon = CONTEST_DRAGON,
     space_radius_m: float = TURN_RADIUS_M,
     extent_m: float = 7.0,
+    keep_place: bool = True,
 ) -> Axes:
     """:func:`draw_construction` with the dragon at ``t_s``; the title adds the closest
-    pair and the fastest handle, and a red warning (gid ``"broken"``) says so if the
-    state is unreachable (:func:`dragon_lib.uturn.chain_breaks`). Parameters as in
-    :func:`plot_u_turn_moment`."""
+    pair and the fastest handle, and a red warning (text gid ``"broken"``) under the
+    legend says so if the state is unreachable (:func:`dragon_lib.uturn.chain_breaks`).
+    Over the window it would hide A, B or a bench's name. With ``keep_place``, a
+    reachable state has as many blank lines there, so that the window stays where it is
+    as the widget's sliders go from reachable states to unreachable ones. Parameters as
+    in :func:`plot_u_turn_moment`."""
     path = UTurnPath(pitch, turn_radius, ratio)
     motion = u_turn(
         [t_s], pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon, allow_leaps=True
@@ -738,22 +818,23 @@ def draw_u_turn_moment(
         f"{dragon.handle_names()[fastest]}, {motion.speed[0, fastest]:.3f} m/s",
         fontsize=style.LABEL_PT,
     )
-    if chain_breaks(turn_radius, pitch=pitch, ratio=ratio, dragon=dragon):
-        ax.text(
-            0.5,
-            0.97,
-            "Not reachable: the S-curve is too tight for the benches (chain_breaks);\n"
-            "some handle leaps along the path at some moment, so no continuous motion\n"
-            "leads here. The picture is the nearest point one spacing behind.",
-            transform=ax.transAxes,
-            ha="center",
-            va="top",
-            fontsize=style.LABEL_PT,
-            color=style.WARNING,
-            bbox={"boxstyle": "round", "fc": style.PAPER, "ec": style.WARNING, "alpha": 0.9},
-            zorder=10,
-            gid="broken",
-        )
+    broken = chain_breaks(turn_radius, pitch=pitch, ratio=ratio, dragon=dragon)
+    if not (broken or keep_place):
+        _clear_point_names(ax)  # again: the title moved the window
+        return ax
+    note = ax.annotate(
+        _BROKEN_WORDS if broken else "\n" * _BROKEN_WORDS.count("\n"),
+        (0.5, 0.0),
+        xycoords=ax.get_legend(),
+        xytext=(0.0, -0.5 * style.LABEL_PT),
+        textcoords="offset points",
+        va="top",
+        **_BROKEN_STYLE,
+    )
+    if not broken:  # as many blank lines: the window stays where it is in every state
+        note.set_gid(None)
+        note.get_bbox_patch().set(fc="none", ec="none")
+    _clear_point_names(ax)  # again: the title and the note moved the window
     return ax
 
 
@@ -766,6 +847,7 @@ def plot_u_turn_moment(
     dragon: Dragon = CONTEST_DRAGON,
     space_radius_m: float = TURN_RADIUS_M,
     extent_m: float = 7.0,
+    keep_place: bool = True,
     ax: Axes | None = None,
 ) -> Figure:
     """The construction for ``(ratio, turn_radius)`` with the dragon at time ``t_s``.
@@ -778,8 +860,12 @@ def plot_u_turn_moment(
         The moment, s (0: the head at A).
     space_radius_m, extent_m : float
         As in :func:`plot_construction`, m.
+    keep_place : bool
+        Keep the warning's place blank when the state is reachable (the widget's
+        states: the window does not move from one to another); False: no blank space.
     ax : matplotlib.axes.Axes, optional
-        Axes to draw in; a new figure ``style.WIDGET_IN`` wide if omitted.
+        Axes to draw in; a new figure ``style.WIDGET_IN`` wide if omitted (as tall as
+        :func:`plot_construction`'s, and the warning's place).
 
     Returns
     -------
@@ -787,17 +873,21 @@ def plot_u_turn_moment(
         :func:`plot_construction` with the benches; the title adds the time, the
         smallest separation of two non-adjacent benches then (cm, and the pair) and the
         fastest handle's speed, m/s. If :func:`dragon_lib.uturn.chain_breaks`, a red
-        warning (text gid ``"broken"``) says that the state cannot be reached by a
-        continuous motion.
+        warning (text gid ``"broken"``) under the legend says that the state cannot be
+        reached by a continuous motion.
 
     Notes
     -----
     Used in chapter "The U-turn" (``book/08_u_turn.md``), statically and behind the
     sliders of :func:`u_turn_explorer`. The panel: :func:`draw_u_turn_moment`.
     """
-    ax = style.axes(ax, (style.WIDGET_IN, 1.06 * style.WIDGET_IN))
+    note_in = 0.0
+    if keep_place or chain_breaks(turn_radius, pitch=pitch, ratio=ratio, dragon=dragon):
+        lines = _BROKEN_WORDS.count("\n") + 1
+        note_in = (lines * _BROKEN_STYLE["linespacing"] + 1) * style.LABEL_PT / 72.0  # + gap
+    ax = style.axes(ax, (style.WIDGET_IN, 1.06 * style.WIDGET_IN + note_in))
     kw = {"pitch": pitch, "dragon": dragon, "space_radius_m": space_radius_m}
-    draw_u_turn_moment(ax, ratio, turn_radius, t_s, extent_m=extent_m, **kw)
+    draw_u_turn_moment(ax, ratio, turn_radius, t_s, extent_m=extent_m, keep_place=keep_place, **kw)
     return ax.figure
 
 
@@ -835,9 +925,10 @@ def plot_closest_approach(
     Returns
     -------
     matplotlib.figure.Figure
-        Left: :func:`draw_construction` with the dragon then, the pair in red and blue
-        (:func:`draw_pair`). Right: :func:`dragon_lib.viz.stopping.plot_contact` of the
-        pair, with the path's pieces drawn too.
+        The column's width, the panels stacked. Top: :func:`draw_construction` with the
+        dragon then, the pair in red and blue (:func:`draw_pair`). Bottom:
+        :func:`dragon_lib.viz.stopping.plot_contact` of the pair, with the path's pieces
+        drawn too.
 
     Notes
     -----
@@ -847,7 +938,7 @@ def plot_closest_approach(
     motion = u_turn(
         [clearance.head_arc_m], pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon
     )
-    fig, (ax, zoom) = plt.subplots(1, 2, figsize=(13, 7), layout="constrained")
+    fig, (ax, zoom) = plt.subplots(2, 1, figsize=style.figsize(11.0), layout="constrained")
     draw_construction(ax, path, motion=motion, labels=False, legend=False, extent_m=7.5)
     draw_pair(ax, motion.xy[0], clearance.benches, dragon)
     ax.set_title(f"Closest approach: t = {clearance.head_arc_m:g} s", fontsize=style.TEXT_PT)
@@ -865,8 +956,8 @@ def animate_u_turn(
     dragon: Dragon = CONTEST_DRAGON,
     space_radius_m: float = TURN_RADIUS_M,
     extent_m: float = 7.0,
-    dpi: int = 72,
-    figsize_in: float = 5.5,
+    dpi: int = style.ANIMATION_DPI,
+    figsize_in: float = 3.75,
     interval_ms: int = 150,
     frame_format: str = "jpeg",
 ) -> CoilInAnimation:
@@ -881,8 +972,10 @@ def animate_u_turn(
     space_radius_m, extent_m : float
         The U-turn space drawn, and half the side of the window, m.
     dpi, figsize_in, interval_ms, frame_format
-        As in :func:`dragon_lib.viz.coiling.animate_coil_in` (JPEG frames: 50 frames of
-        396 x 396 px make about 1.5 MB of jshtml).
+        As in :func:`dragon_lib.viz.coiling.animate_coil_in`. The defaults make frames of
+        360 x 360 px, no larger than the 5.5 in at 66 dpi they were (JPEG: 40 frames make
+        about 1.6 MB of jshtml, and a page's budget is tight), with their text drawn at
+        ``style.ANIMATION_DPI``: 10 pt is 13 px.
 
     Returns
     -------

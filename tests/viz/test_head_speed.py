@@ -26,8 +26,15 @@ from dragon_lib.head_speed import (  # noqa: E402
 from dragon_lib.paths import UTurnPath  # noqa: E402
 from dragon_lib.viz import head_speed as spp  # noqa: E402
 from dragon_lib.viz import style  # noqa: E402
+from dragon_lib.viz.legibility import WIDGET_PX, legibility  # noqa: E402
 
 PATH = UTurnPath()
+
+
+def _assert_legible(fig):
+    """``fig`` as the book shows a cell's figure: text >= 11 px, no labels overlapping."""
+    measured = legibility(fig)
+    assert measured.ok, measured.describe()
 
 
 @pytest.fixture(scope="module")
@@ -64,6 +71,9 @@ def test_ratio_map_shows_the_ratios(answer):
     k = straddling_benches(m)[:, 2].astype(float)
     k[k < 0] = np.nan
     np.testing.assert_allclose(traced[JUNCTION_NAMES["B"]].get_ydata(), k + 0.5)
+    tops = [ax.get_position().y0 for ax in fig.axes[:4]]
+    assert tops == sorted(tops, reverse=True)  # stacked: whole, its map, zoom, its map
+    _assert_legible(fig)
 
 
 def test_ratio_profiles_are_speed_over_head_speed(answer):
@@ -74,6 +84,8 @@ def test_ratio_profiles_are_speed_over_head_speed(answer):
     at_peak = lines[f"head at s = {answer.head_arc_m:.2f} m"].get_ydata()
     assert at_peak.max() == pytest.approx(answer.peak_ratio, rel=1e-12)
     assert lines["largest ratio"].get_ydata()[0] == answer.peak_ratio
+    assert fig.axes[0].get_legend() is None and len(fig.legends) == 1  # under the axes
+    _assert_legible(fig)
 
 
 def test_ratio_profiles_on_a_given_axes(answer):
@@ -104,6 +116,14 @@ def test_speed_state_at_the_peak(peak):
     angles = [t.get_text() for t in ax.texts if t.get_text().endswith("°")]
     front, rear = bench_angles_deg(peak)
     assert angles == [f"{front[0, 0]:.1f}°", f"{rear[0, 0]:.1f}°"]
+    assert bx.get_position().y1 < ax.get_position().y0  # stacked, the column's width
+    _assert_legible(fig)
+
+
+def test_speed_state_at_the_slowest_moment_is_legible(answer):
+    # the chapter's second view: the head bench on T, the angles beside the head's name
+    slow = u_turn([12.1 / answer.speed_m_s], head_speed=answer.speed_m_s)
+    _assert_legible(spp.plot_speed_state(slow, 0, limit_m_s=2.0, arrows_bench=0))
 
 
 def test_bench_factors_figure(peak):
@@ -114,6 +134,7 @@ def test_bench_factors_figure(peak):
     np.testing.assert_allclose(heights, bench_factors(peak)[0, :10])
     product = next(ln for ln in bx.get_lines() if ln.get_gid() == "product")
     np.testing.assert_allclose(product.get_ydata(), peak.speed[0] / peak.speed[0, 0], rtol=1e-12)
+    _assert_legible(spp.plot_bench_factors(peak, 0))  # the chapter's twelve benches
 
 
 def test_junction_factors_figure(answer):
@@ -128,6 +149,8 @@ def test_junction_factors_figure(answer):
     np.testing.assert_array_equal(np.isnan(b), across < 0)
     on = across >= 0
     np.testing.assert_allclose(b[on], f[np.flatnonzero(on), across[on]])
+    assert fig.axes[0].get_legend() is None and len(fig.legends) == 1  # under the axes
+    _assert_legible(fig)
 
 
 def test_scan_steps_figure(answer):
@@ -144,6 +167,7 @@ def test_scan_steps_figure(answer):
     assert coarse.peak_ratio < answer.peak_ratio - 0.03  # a 1 m step misses the peak
     samples = _by_label(ax)["step 1 m"]
     assert np.all(np.isin(np.round(samples.get_xdata(), 9), np.round(coarse.scan[0], 9)))
+    _assert_legible(fig)
 
 
 def test_speed_vs_ratio_figure():
@@ -158,6 +182,7 @@ def test_speed_vs_ratio_figure():
     diameter = bx.get_lines()[0]
     assert diameter.get_ydata()[-1] == pytest.approx(2 * PATH.radii[1], rel=1e-9)
     assert bx.get_lines()[1].get_ydata()[0] == pytest.approx(CONTEST_DRAGON.spacings_m[0])
+    _assert_legible(fig)
 
 
 def test_panels_draw_on_the_given_axes(peak):
@@ -252,5 +277,8 @@ def test_speed_explorer_head_speed_rescales_exactly():
     assert f"t = {14.0 / 1.5:.3f} s" in text
     slow = u_turn([14.0], head_speed=1.0)
     assert top == pytest.approx(1.5 * slow.speed.max(), rel=1e-12)
-    assert png == render_png(spp.plot_speed_state(fast, 0, limit_m_s=2.0, stacked=True))
+    fig = spp.plot_speed_state(fast, 0, limit_m_s=2.0, stacked=True)
+    assert png == render_png(fig)
+    measured = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
+    assert measured.ok, measured.describe()
     plt.close("all")

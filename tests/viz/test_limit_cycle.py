@@ -20,6 +20,7 @@ from dragon_lib.limit_cycle import (  # noqa: E402
     pitch_sweep,
 )
 from dragon_lib.viz import limit_cycle as lcp  # noqa: E402
+from dragon_lib.viz.legibility import WIDGET_PX, legibility  # noqa: E402
 
 MODEL = LimitCycle()
 INWARD = MODEL.with_(reading="inward")
@@ -27,6 +28,12 @@ INWARD = MODEL.with_(reading="inward")
 
 def _lines(ax):
     return {ln.get_label(): ln for ln in ax.get_lines()}
+
+
+def _assert_legible(fig):
+    """``fig`` as the book shows a cell's figure: text >= 11 px, no labels overlapping."""
+    measured = legibility(fig)
+    assert measured.ok, measured.describe()
 
 
 def test_trajectories_are_drawn_at_the_computed_spirals():
@@ -52,6 +59,17 @@ def test_trajectories_are_drawn_at_the_computed_spirals():
     dotted = [ln for ln in fig.axes[2].get_lines() if ln.get_linestyle() == ":"]
     assert len(dotted) == 1
     assert dotted[0].get_ydata()[0] == pytest.approx(INWARD.stall_radius(0.03))
+    # one legend under the panels names the lines of both rows
+    assert [ax.get_legend() for ax in fig.axes] == [None] * 4
+    (legend,) = fig.legends
+    assert [t.get_text() for t in legend.get_texts()][:2] == ["b = 0.03 m/rad", "b = 0.08 m/rad"]
+
+
+def test_trajectories_as_the_chapter_draws_them_are_legible():
+    fig = lcp.plot_trajectories([MODEL, INWARD], [0.03, 0.045, 0.06, 0.08])
+    assert fig.get_figwidth() <= lcp.style.COLUMN_IN
+    _assert_legible(fig)
+    _assert_legible(lcp.plot_trajectories(INWARD, [corrected_pitch(MODEL).b]))
 
 
 def test_bisection_figure_shows_each_step():
@@ -71,6 +89,7 @@ def test_bisection_figure_shows_each_step():
     assert set(printed_top["$b_{low}$"].get_ydata()) == {0.0}  # b_low never moves
     assert np.all(np.diff(printed_top["$b_{high}$"].get_ydata()) < 0)  # b_high only falls
     assert _lines(fig.axes[3])[r"$r(\theta_{max})$"].get_ydata()[-1] == pytest.approx(4.5, abs=1e-7)
+    _assert_legible(fig)  # the chapter's arguments
 
 
 def test_final_radius_figure_marks_the_bisection_results():
@@ -91,6 +110,15 @@ def test_final_radius_figure_marks_the_bisection_results():
     np.testing.assert_allclose(plain.get_ydata(), 10 - bs * 40 * math.pi)
     x0, x1 = zoom.get_xlim()
     assert x0 < MODEL.lam < x1
+    assert zoom.get_position().y1 < ax.get_position().y0  # stacked: the zoom below
+    _assert_legible(fig)
+
+
+def test_final_radius_as_the_chapter_draws_it_is_legible():
+    alphas = [0.5, 1.0, 2.0, 3.0]
+    results = [corrected_pitch(MODEL, alpha=a) for a in alphas]
+    bs = np.unique(np.r_[np.linspace(0.005, 0.1, 58), np.linspace(0.0375, 0.0625, 61)])
+    _assert_legible(lcp.plot_final_radius(MODEL, bs, alphas, results))
 
 
 def test_pitch_dependence_draws_the_sweeps_and_the_reference_pitches():
@@ -112,6 +140,10 @@ def test_pitch_dependence_draws_the_sweeps_and_the_reference_pitches():
         lines = _lines(ax)
         assert lines["collision-based pitch 0.4503 m"].get_ydata()[0] == 0.4503373930
         assert lines['printed "R = 45.03 cm"'].get_ydata()[0] == PAPER_MIN_PITCH_CM / 100
+    # lambda across the top; r0 and the turns below, one legend under both
+    assert ax_l.get_position().y0 > max(ax_r0.get_position().y1, ax_t.get_position().y1)
+    assert ax_r0.get_legend() is None and ax_t.get_legend() is None and len(fig.legends) == 1
+    _assert_legible(fig)
 
 
 def test_trajectory_text_reports_end_and_stall():
@@ -184,5 +216,8 @@ def test_explorer_shows_the_static_figure_and_the_text():
     png, text = explorer.shown()
     published = INWARD.with_(lam=0.0, reading="published")
     assert text == lcp.trajectory_text(published, 0.08)
-    assert png == render_png(lcp.plot_trajectories(published, [0.08], width_in=style.WIDGET_IN))
+    fig = lcp.plot_trajectories(published, [0.08], width_in=style.WIDGET_IN)
+    assert png == render_png(fig)
+    measured = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
+    assert measured.ok, measured.describe()
     plt.close("all")

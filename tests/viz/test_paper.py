@@ -39,7 +39,7 @@ def test_the_markers_are_the_model_points(t_s):
     (benches,) = [c for c in ax.collections if c.get_gid() == "benches"]
     assert len(benches.get_paths()) == 223
     names = [t.get_text() for t in ax.texts]
-    assert names == [n for n in points.names for _ in (0, 1)]  # printed and computed, named
+    assert names == [*points.names, *points.names]  # printed, then computed, named
     assert (
         ax.get_title() == f"The paper's printed positions at {t_s:g} s beside the computed dragon"
     )
@@ -53,7 +53,9 @@ def test_panels_use_the_palette():
     printed = _line(ax, "printed in the paper").get_color()
     assert matplotlib.colors.same_color(printed, style.PRINTED)
     assert matplotlib.colors.same_color(ax.lines[0].get_color(), style.START_CIRCLE)
-    assert [t.get_color() for t in ax.texts[:2]] == [style.PRINTED, style.COMPUTED]
+    n = len(points.names)
+    colours = [t.get_color() for t in ax.texts]
+    assert colours == [style.PRINTED] * n + [style.COMPUTED] * n
     assert plot_paper_positions(300.0, ax=ax) is fig
 
 

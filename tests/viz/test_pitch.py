@@ -255,8 +255,8 @@ def test_critical_passage_stars_one_frame(answer):
             )
             assert "touching" in view.get_title()
     assert len(starred) == 1
-    title = view.get_title()  # two lines, so that it fits the panel
-    assert title.count("\n") == 1 and title.startswith("t = ")
+    title = view.get_title()  # time, pair and clearance on three lines: fits the panel
+    assert title.count("\n") == 2 and title.startswith("t = ")
 
 
 def test_pitch_explorer_has_the_answer_among_its_states():

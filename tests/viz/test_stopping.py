@@ -146,7 +146,7 @@ def test_final_approach_animation(stop):
     assert isinstance(anim, CoilInAnimation)
     html = anim.to_jshtml()
     assert html.count("data:image/jpeg;base64") == 6
-    assert len(html) < 6 * 60_000
+    assert len(html) < 6 * 90_000  # 528 px JPEG frames (96 dpi: text legible at 1280 px)
     title = anim._fig.axes[0].get_title()  # after the last frame: the contact
     assert title.endswith("contact") and f"{stop.t:.2f}" in title
 

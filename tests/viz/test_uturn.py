@@ -19,6 +19,7 @@ from dragon_lib.uturn import HEAD_BENCH, UTurnClearance, chain_jump, sampled_sep
 from dragon_lib.viz import style  # noqa: E402
 from dragon_lib.viz import uturn as up  # noqa: E402
 from dragon_lib.viz.animation import CoilInAnimation  # noqa: E402
+from dragon_lib.viz.legibility import MIN_TEXT_PX, WIDGET_PX, legibility  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 
@@ -29,6 +30,20 @@ def _by_gid(ax):
 
 def _by_label(ax):
     return {ln.get_label(): ln for ln in ax.get_lines()}
+
+
+def _assert_legible(fig):
+    """``fig`` as the book shows a cell's figure: text >= 11 px, no labels overlapping."""
+    measured = legibility(fig)
+    assert measured.ok, measured.describe()
+
+
+def _assert_legible_state(fig):
+    """``fig`` as a widget shows it (rendered at ``style.WIDGET_DPI``)."""
+    from dragon_lib.viz.widgets import render_png
+
+    measured = legibility(fig, render_png(fig), dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
+    assert measured.ok, measured.describe()
 
 
 # --- the construction ---------------------------------------------------------------------
@@ -70,6 +85,7 @@ def test_construction_draws_the_arcs_about_their_centres(ratio, radius):
     assert f"r$_1$ = {r1:.3f} m" in ax.get_title() and f"{path.length:.3f} m" in ax.get_title()
     space = [p for p in ax.patches if p.get_label().startswith("U-turn space")]
     assert space and space[0].get_radius() == 4.5
+    _assert_legible(fig)
 
 
 def _nearest_q(path, point):
@@ -102,6 +118,9 @@ def test_ratio_family_lengths_are_flat():
     np.testing.assert_allclose(lengths["arc 1"].get_ydata(), arc1)
     np.testing.assert_allclose(lengths["arc 1"].get_ydata() + lengths["arc 2"].get_ydata(), total)
     assert k[0] == pytest.approx(0.3) and k[-1] == pytest.approx(5.0)
+    assert ax_len.get_position().y1 < ax.get_position().y0  # stacked: the lengths below
+    _assert_legible(fig)
+    _assert_legible(up.plot_ratio_family((0.5, 1.0, 2.0, 4.0)))  # the chapter's
 
 
 # --- entering deeper --------------------------------------------------------------------------
@@ -134,6 +153,7 @@ def test_deeper_entry_figure_plots_what_it_is_given():
     for ax in (ax_l, ax_s, ax_v):  # the broken range is shaded up to the bracket's top
         (span,) = [p for p in ax.patches if p.get_label() == "no continuous motion"]
         assert span.get_x() + span.get_width() == pytest.approx(4.27)
+    _assert_legible(fig)
 
 
 def test_chain_break_figure():
@@ -147,6 +167,8 @@ def test_chain_break_figure():
     np.testing.assert_allclose(reach.center, m.xy[0, 0])
     assert reach.get_radius() == pytest.approx(2.86)
     assert f"{jump.handle_arc_m[1] - jump.handle_arc_m[0]:.2f} m" in view.get_title()
+    assert view.get_position().y1 < ax.get_position().y0  # stacked: the jump below
+    _assert_legible(up.plot_chain_break(4.2, compare=(4.5, 4.3)))  # the chapter's
     with pytest.raises(ValueError, match="where the chain jumps"):
         up.plot_chain_break(4.5)
 
@@ -165,6 +187,37 @@ def test_u_turn_moment_title_reports_the_state():
     assert f"{CONTEST_DRAGON.handle_names()[fastest]}, {m.speed[0, fastest]:.3f} m/s" in title
     assert "t = 30 s" in title
     assert not [t for t in ax.texts if t.get_gid() == "broken"]
+    _assert_legible(up.plot_u_turn_moment(2.0, 4.5, 20.0, keep_place=False))  # the chapter's
+
+
+@pytest.mark.parametrize(
+    ("ratio", "radius", "t_s"),
+    [
+        (1.0, 3.5, 0.0),  # the head's name where A's goes first
+        (2.0, 3.5, 30.0),  # unreachable: the warning
+        (3.0, 5.5, 20.0),  # unreachable with A and B near the window's top and bottom
+        (3.0, 4.5, 30.0),  # C1 close to O
+    ],
+)
+def test_u_turn_moment_states_are_legible(ratio, radius, t_s):
+    """States of the widget where names used to overlap: A under the head's name, the
+    warning over A, B or the head's name, C1's name over O's."""
+    _assert_legible_state(up.plot_u_turn_moment(ratio, radius, t_s))
+
+
+def test_u_turn_moment_window_stays_put_from_state_to_state():
+    """The warning has its place under the legend in every state of the widget, so the
+    window does not move as the sliders go from reachable to unreachable states."""
+    reachable, broken = up.plot_u_turn_moment(2.0, 4.5, 20.0), up.plot_u_turn_moment(2.0, 3.5, 20.0)
+    for fig in (reachable, broken):
+        fig.canvas.draw()
+    assert reachable.get_size_inches().tolist() == broken.get_size_inches().tolist()
+    np.testing.assert_allclose(
+        reachable.axes[0].get_position().bounds, broken.axes[0].get_position().bounds, atol=1e-12
+    )
+    (warning,) = [t for t in broken.axes[0].texts if t.get_gid() == "broken"]
+    box = warning.get_window_extent()
+    assert box.y1 < broken.axes[0].get_legend().get_window_extent().y0  # under the legend
 
 
 @pytest.mark.parametrize(("ratio", "radius"), [(4.0, 4.5), (2.0, 4.2)])
@@ -172,6 +225,7 @@ def test_u_turn_moment_flags_a_broken_chain(ratio, radius):
     fig = up.plot_u_turn_moment(ratio, radius, 20.0)
     (warning,) = [t for t in fig.axes[0].texts if t.get_gid() == "broken"]
     assert "Not reachable" in warning.get_text()
+    _assert_legible_state(fig)
 
 
 def test_closest_approach_colours_the_pair():
@@ -193,6 +247,8 @@ def test_closest_approach_colours_the_pair():
         pair.get_facecolors()[:, :3], [matplotlib.colors.to_rgb(c) for c in style.PAIR]
     )
     assert "head bench and body bench 16" in zoom.get_title()
+    assert zoom.get_position().y1 < ax.get_position().y0  # stacked: the zoom below
+    _assert_legible(fig)
 
 
 def test_animation_has_its_frames():
@@ -212,6 +268,19 @@ def test_animation_has_its_frames():
         )
         trail = [ln for ln in ax.get_lines() if ln.get_color() == style.HEAD][0]
         np.testing.assert_allclose(trail.get_xydata()[-1], m.xy[k, 0], atol=1e-9)
+
+
+def test_animation_frames_are_legible_at_the_default_size():
+    """The chapter's frames are as small as the page's weight asks (the size they had at
+    66 dpi), and their text at least 11 px: drawn at ``style.ANIMATION_DPI``."""
+    anim = up.animate_u_turn([0.0, 20.0])
+    fig = anim._fig
+    width_px = round(fig.get_figwidth() * fig.dpi)
+    assert width_px <= round(5.5 * 66) and fig.dpi == style.ANIMATION_DPI
+    for k in range(2):
+        anim._func(k)
+        measured = legibility(fig, width_px=width_px)
+        assert measured.smallest_px >= MIN_TEXT_PX and not measured.overlaps, measured.describe()
 
 
 def test_explorer_has_the_break_radius_among_its_states():
