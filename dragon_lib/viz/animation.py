@@ -30,11 +30,31 @@ class CoilInAnimation(FuncAnimation):
     notebook's rich display; ``save`` is unchanged.
     """
 
+    JPEG_QUALITY = 60
+    """Quality of the JPEG frames ``to_jshtml`` embeds: a page's animation at 75 (PIL's
+    default) made chapter 4 outgrow its 15 MB; at 60 the frames still read cleanly."""
+
     def __init__(self, *args, frame_format: str = "jpeg", **kwargs) -> None:
         self.frame_format = frame_format
+        self._embedding = False
         super().__init__(*args, **kwargs)
 
+    def save(self, filename, writer=None, *args, savefig_kwargs=None, **kwargs):
+        if self._embedding and self.frame_format == "jpeg":  # from to_jshtml
+            savefig_kwargs = {
+                "pil_kwargs": {"quality": self.JPEG_QUALITY},
+                **(savefig_kwargs or {}),
+            }
+        return super().save(filename, writer, *args, savefig_kwargs=savefig_kwargs, **kwargs)
+
     def to_jshtml(self, fps=None, embed_frames=True, default_mode=None) -> str:
+        self._embedding = True
+        try:
+            return self._jshtml(fps, embed_frames, default_mode)
+        finally:
+            self._embedding = False
+
+    def _jshtml(self, fps, embed_frames, default_mode) -> str:
         report = os.environ.get(legibility.REPORT_ENV)  # the book's build measures figures
         if not report:
             with mpl.rc_context({"animation.frame_format": self.frame_format}):

@@ -226,9 +226,9 @@ def animate_coil_in(
     CoilInAnimation
         A ``matplotlib.animation.FuncAnimation``; call ``.to_jshtml()`` for a
         self-contained player. The figure is closed before returning, so a notebook
-        shows only the animation. With the defaults (528 x 528 px JPEG frames), the 61
-        frames of ``coil_in(np.arange(0, 301, 5))`` make a jshtml page of about 2.6 MB,
-        rendered in about 4 s; PNG frames would make it about 9 MB.
+        shows only the animation. With the defaults (528 x 528 px JPEG frames of
+        quality 60), the 61 frames of ``coil_in(np.arange(0, 301, 5))`` make a jshtml
+        page of about 3.6 MB; PNG frames would make it several times larger.
 
     Notes
     -----

@@ -619,7 +619,7 @@ def animate_final_approach(
         As passed to :func:`dragon_lib.stopping.collision_stop`.
     dpi, figsize_in, interval_ms, frame_format
         As in :func:`dragon_lib.viz.coiling.animate_coil_in` (JPEG frames keep a page
-        small: 50 frames of 528 x 528 px make about 1.5 MB of jshtml).
+        small).
 
     Returns
     -------
