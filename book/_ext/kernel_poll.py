@@ -36,8 +36,14 @@ async def _get_msg(self, timeout: float | None = None) -> dict:
             raise Empty
 
 
+_get_msg._sliced = True
+
+
 def apply() -> None:
-    """Install the sliced wait (idempotent)."""
+    """Install the sliced wait (idempotent); the replaced method stays on the class as
+    ``_original_get_msg`` (tests/test_pinned_internals.py holds its source)."""
+    if not getattr(AsyncZMQSocketChannel.get_msg, "_sliced", False):  # not ours yet
+        AsyncZMQSocketChannel._original_get_msg = AsyncZMQSocketChannel.get_msg
     AsyncZMQSocketChannel.get_msg = _get_msg
 
 
