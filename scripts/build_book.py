@@ -11,10 +11,22 @@ reuses the build's.
 After an HTML build it writes the whole book as one zip, ``_build/bench-dragon-book.zip``,
 with ``index.html`` at its top: unpacked into any folder (or a USB stick) it opens in a
 browser with no Python, no kernel and no network.
+
+Two options of its own, for the test command (``scripts/run test``), which executes each
+chapter once, as a test, and builds the book from what that execution wrote:
+
+- ``--figure-env`` prepares the folder where kernels record their figures
+  (``dragon_lib.viz.legibility``) and prints the ``export`` lines that make the chapters'
+  kernels (nbmake's) record there;
+- ``--executed DIR`` builds from the executed notebooks in ``DIR`` (``nbmake
+  --overwrite``'s), with execution off: a copy of the book's sources in ``_build/src``,
+  each chapter replaced by its notebook, the rest linked; the figures are those the
+  notebooks hold, measured when they were executed.
 """
 
 import functools
 import os
+import shlex
 import sys
 import zipfile
 from pathlib import Path
@@ -28,10 +40,10 @@ jobs = int(os.environ.get("DRAGON_BOOK_JOBS") or os.cpu_count() or 1)
 FIGURE_REPORT = root / "_build" / "figure-report"
 
 
-def measure_figures(report: Path) -> None:
-    """Make every kernel of the build record how legible each figure it shows is
+def measure_figures(report: Path) -> dict[str, str]:
+    """Make every kernel started from here record how legible each figure it shows is
     (``dragon_lib.viz.legibility``), in ``report``, emptied first: an IPython start-up file
-    in a profile folder of the build's own (``IPYTHONDIR``)."""
+    in a profile folder of the build's own (``IPYTHONDIR``). Returns the variables set."""
     import shutil
 
     shutil.rmtree(report, ignore_errors=True)
@@ -40,8 +52,38 @@ def measure_figures(report: Path) -> None:
     (startup / "50-dragon-figures.py").write_text(
         "from dragon_lib.viz.legibility import record_book_figures\n\nrecord_book_figures()\n"
     )
-    os.environ["IPYTHONDIR"] = str(startup.parents[1])
-    os.environ["DRAGON_FIGURE_REPORT"] = str(report)
+    env = {"IPYTHONDIR": str(startup.parents[1]), "DRAGON_FIGURE_REPORT": str(report)}
+    os.environ.update(env)
+    return env
+
+
+def executed_sources(notebooks: Path, target: Path) -> Path:
+    """The book's sources in ``target``, each chapter (a MyST file with a jupytext header)
+    replaced by its executed notebook from ``notebooks``, execution off in the config; the
+    other pages copied, the extensions and static files linked. Raises if a chapter has no
+    notebook, or the config's execution line is not where it is expected."""
+    import re
+    import shutil
+
+    shutil.rmtree(target, ignore_errors=True)
+    (target / "book").mkdir(parents=True)
+    config = (root / "_config.yml").read_text()
+    off, found = re.subn(r"(?m)^(\s*execute_notebooks:)\s*force\b", r'\1 "off"', config)
+    if found != 1:
+        raise SystemExit("scripts/build_book.py: _config.yml has no 'execute_notebooks: force'")
+    (target / "_config.yml").write_text(off)
+    shutil.copy2(root / "_toc.yml", target / "_toc.yml")
+    for name in ("_ext", "_static"):
+        (target / "book" / name).symlink_to(root / "book" / name)
+    for page in sorted((root / "book").glob("*.md")):
+        if page.read_text().startswith("---\njupytext:"):
+            notebook = notebooks / f"{page.stem}.ipynb"
+            if not notebook.exists():
+                raise SystemExit(f"scripts/build_book.py: no executed notebook {notebook}")
+            shutil.copy2(notebook, target / "book" / notebook.name)
+        else:
+            shutil.copy2(page, target / "book" / page.name)
+    return target
 
 
 jupyter_book.sphinx.build_sphinx = functools.partial(jupyter_book.sphinx.build_sphinx, jobs=jobs)
@@ -61,7 +103,20 @@ def write_zip(html: Path, target: Path) -> Path:
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    if "--builder" not in args:
+    if args == ["--figure-env"]:
+        for key, value in measure_figures(FIGURE_REPORT).items():
+            print(f"export {key}={shlex.quote(value)}")
+        sys.exit(0)
+    if "--executed" in args:
+        k = args.index("--executed")
+        notebooks = Path(args[k + 1]).resolve()
+        args = [
+            str(executed_sources(notebooks, root / "_build" / "src")),
+            *args[:k],
+            *args[k + 2 :],
+        ]
+        args += ["--path-output", str(root)]
+    elif "--builder" not in args:
         measure_figures(FIGURE_REPORT)
     try:
         main(["build", *args])

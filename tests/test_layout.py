@@ -235,3 +235,15 @@ def test_the_introduction_names_every_chapter_and_no_chapter_says_later_unlinked
         )
     ]
     assert not vague, vague
+
+
+def test_chapters_link_each_other_by_document_not_by_file():
+    """A link to another chapter is a {doc} role, never a link to its .md file: the test
+    command builds the book from the executed notebooks (.ipynb), where a file link breaks."""
+    root = PACKAGE.parent
+    file_links = [
+        f"{md.name}: {m.group(0)}"
+        for md in sorted((root / "book").glob("*.md"))
+        for m in re.finditer(r"\]\((?!https?:)[^)\s]*\.(?:md|ipynb)(?:#[^)]*)?\)", md.read_text())
+    ]
+    assert not file_links, file_links

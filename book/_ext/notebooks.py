@@ -933,7 +933,15 @@ def _page_context(app, pagename, templatename, context, doctree) -> None:
     }
     for group in context.get("header_buttons", []):
         if group.get("label") == "download-buttons":
-            buttons = [b for b in group["buttons"] if b.get("label") != entry["label"]]
+            # the cleaned notebook replaces the theme's; where the page's source is itself
+            # a notebook (the test command builds from the notebooks nbmake executed), the
+            # source's raw .ipynb goes too: one notebook to download, as in the book's build
+            buttons = [
+                b
+                for b in group["buttons"]
+                if b.get("label") != entry["label"]
+                and not (b.get("label") == "download-source-button" and b.get("text") == ".ipynb")
+            ]
             group["buttons"] = [entry, *buttons]
             break
 
