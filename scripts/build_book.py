@@ -27,6 +27,7 @@ chapter once, as a test, and builds the book from what that execution wrote:
 import functools
 import os
 import shlex
+import shutil
 import sys
 import zipfile
 from pathlib import Path
@@ -44,7 +45,6 @@ def measure_figures(report: Path) -> dict[str, str]:
     """Make every kernel started from here record how legible each figure it shows is
     (``dragon_lib.viz.legibility``), in ``report``, emptied first: an IPython start-up file
     in a profile folder of the build's own (``IPYTHONDIR``). Returns the variables set."""
-    import shutil
 
     shutil.rmtree(report, ignore_errors=True)
     startup = report.parent / "ipython" / "profile_default" / "startup"
@@ -63,7 +63,6 @@ def executed_sources(notebooks: Path, target: Path) -> Path:
     other pages copied, the extensions and static files linked. Raises if a chapter has no
     notebook, or the config's execution line is not where it is expected."""
     import re
-    import shutil
 
     shutil.rmtree(target, ignore_errors=True)
     (target / "book").mkdir(parents=True)
@@ -71,6 +70,11 @@ def executed_sources(notebooks: Path, target: Path) -> Path:
     off, found = re.subn(r"(?m)^(\s*execute_notebooks:)\s*force\b", r'\1 "off"', config)
     if found != 1:
         raise SystemExit("scripts/build_book.py: _config.yml has no 'execute_notebooks: force'")
+    # the pages' sources would be the executed notebooks, 47 MB: not copied (the page's
+    # download menu offers the cleaned notebook, book/_ext/notebooks.py)
+    off = off.replace("\n  config:\n", "\n  config:\n    html_copy_source: false\n", 1)
+    if "html_copy_source: false" not in off:
+        raise SystemExit("scripts/build_book.py: _config.yml has no 'sphinx: config:' block")
     (target / "_config.yml").write_text(off)
     shutil.copy2(root / "_toc.yml", target / "_toc.yml")
     for name in ("_ext", "_static"):
@@ -116,6 +120,7 @@ if __name__ == "__main__":
             *args[k + 2 :],
         ]
         args += ["--path-output", str(root)]
+        shutil.rmtree(root / "_build" / "html", ignore_errors=True)  # no page of another build
     elif "--builder" not in args:
         measure_figures(FIGURE_REPORT)
     try:
