@@ -506,6 +506,41 @@ def test_widget_pages_fit_a_phone(browser, page):
     assert all(right <= 390 for right in sizes["widgets"]), f"{page}: {sizes}"
 
 
+PAGES = sorted(p.stem for p in (HTML / "book").glob("*.html")) if (HTML / "book").exists() else []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", PAGES)
+def test_every_page_fits_a_phone(browser, name):
+    """At 390 px no page is wider than the screen: an animation's player scales down with
+    its frame, a displayed equation too wide even when set smaller scrolls inside its own
+    box, a line of the handout with no space breaks."""
+    tab = browser.page()
+    tab.call(
+        "Emulation.setDeviceMetricsOverride",
+        {"width": 390, "height": 844, "deviceScaleFactor": 1, "mobile": True},
+    )
+    tab.goto((HTML / "book" / f"{name}.html").as_uri())
+    _settled(tab, "!window.MathJax || !MathJax.startup || MathJax.startup.document !== undefined")
+    time.sleep(1.5)  # the typesetting and the equations' fitting
+    seen = tab.evaluate(
+        """(() => {
+      const right = e => Math.ceil(e.getBoundingClientRect().right);
+      const eqs = [...document.querySelectorAll('mjx-container[display="true"]')];
+      return {
+        page: document.documentElement.scrollWidth,
+        players: [...document.querySelectorAll('.animation, .animation img, .anim-buttons')]
+          .map(right),
+        equations: eqs.filter(m => right(m) > 390 ||
+          (m.scrollWidth > m.clientWidth + 1 && getComputedStyle(m).overflowX !== 'auto')).length,
+      };
+    })()"""
+    )
+    assert seen["page"] <= 390, f"{name}: {seen}"
+    assert all(r <= 390 for r in seen["players"]), f"{name}: {seen}"
+    assert seen["equations"] == 0, f"{name}: {seen}"
+
+
 # --- budgets and the zip -------------------------------------------------------------------
 
 PAGE_BUDGET_BYTES = 15_000_000  # a page with everything it loads

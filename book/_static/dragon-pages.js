@@ -38,13 +38,56 @@
         frame.alt = "frame " + (i + 1) + " of " + n;
         strip.appendChild(frame);
       });
+      var numbers = picks.map(function (i) { return i + 1; });
+      var last = numbers.pop();
       var note = document.createElement("p");
-      note.textContent = "Frames " + picks.map(function (i) { return i + 1; }).join(", ") +
-        " of the " + n + " of the animation (played on the book's web page).";
+      note.textContent = "Frames " + (numbers.length ? numbers.join(", ") + " and " : "") +
+        last + " of " + n + " (the animation plays on the book's web page).";
+      var first = player.frames[picks[0]];
+      var wide = function () {
+        if (first.naturalWidth > 1.3 * first.naturalHeight) strip.classList.add("dragon-wide-frames");
+      };
+      if (first.complete) wide(); else first.addEventListener("load", wide);
       strip.appendChild(note);
       box.parentNode.insertBefore(strip, box.nextSibling);
     });
   }
+
+  // 3. A widget's state or an animation's frame, tapped on a narrow screen, toggles
+  //    between the column's width and its own size (scrolled sideways in its box).
+  function zoomOnTap(event) {
+    var img = event.target;
+    if (!(img instanceof HTMLImageElement) || window.innerWidth > 600) return;
+    if (!img.matches(".dragon-explorer img.dragon-state, .animation img")) return;
+    var box = img.parentNode;
+    if (!box.classList.contains("dragon-zoom-box")) {
+      box = document.createElement("div");
+      box.className = "dragon-zoom-box";
+      img.parentNode.insertBefore(box, img);
+      box.appendChild(img);
+    }
+    img.classList.toggle("dragon-zoomed");
+  }
+  document.addEventListener("click", zoomOnTap);
+
+  // 4. A displayed equation wider than the column is set smaller until it fits (MathJax 3
+  //    does not break lines), down to 75 % (70 % on a wide screen); what still does not
+  //    fit, on a phone, scrolls sideways in its own box (dragon.css).
+  function fitEquations() {
+    var least = window.innerWidth <= 600 ? 75 : 70;
+    document.querySelectorAll('mjx-container[display="true"]').forEach(function (m) {
+      m.style.fontSize = "";
+      var room = m.clientWidth, need = m.scrollWidth;
+      if (need > room + 1) m.style.fontSize = Math.max(least, Math.floor(100 * room / need)) + "%";
+    });
+  }
+  function whenTypeset(tries) {
+    var mj = window.MathJax;
+    if (mj && mj.startup && mj.startup.promise) mj.startup.promise.then(fitEquations);
+    else if ((tries || 0) < 50) setTimeout(function () { whenTypeset((tries || 0) + 1); }, 200);
+  }
+  window.addEventListener("load", function () { whenTypeset(0); });
+  window.addEventListener("resize", fitEquations);
 
   function ready() { linkFigures(); printStrips(); }
   if (document.readyState === "loading") {
