@@ -25,7 +25,6 @@ from matplotlib.axes import Axes
 from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Rectangle
-from matplotlib.text import Text
 
 from ..coiling import Motion
 from ..contest import MAX_HANDLE_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
@@ -55,6 +54,7 @@ from ..validation import check_integer, check_positive
 from . import style
 from .coiling import plot_speed_profile
 from .dragon import plot_dragon
+from .labels import clear_after_layout
 from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -387,33 +387,11 @@ _ANGLE_PLACES = (  # offset from the arrow's tip (points), alignment: below righ
 def _clear_angles(ax: Axes) -> None:
     """Put each angle of :func:`draw_tangent_arrows` at the first corner of its arrow's
     tip (:data:`_ANGLE_PLACES`) where it overlaps no other text of ``ax`` (a handle's
-    name, a junction's letter); at the first if none is clear. Measured after the
-    figure's layout, which sets the scale of the data: call it again once the figure is
-    complete."""
+    name, a junction's letter); at the first if none is clear. Call it again once the
+    figure is complete (:func:`dragon_lib.viz.labels.clear_after_layout`)."""
     angles = [t for t in ax.texts if t.get_gid() == "angle"]
-    get_renderer = getattr(ax.figure.canvas, "get_renderer", None)
-    if not angles or get_renderer is None:  # pragma: no cover - the book's canvases have one
-        return
-    renderer = get_renderer()
-    layout = ax.figure.get_layout_engine()
-    if layout is not None:
-        layout.execute(ax.figure)
-    gap = 0.3 * style.TEXT_PT * ax.figure.dpi / 72.0  # the white box's padding (its default)
-    for label in angles:
-        others = [
-            Text.get_window_extent(t, renderer).padded(gap)
-            for t in ax.texts
-            if t is not label and t.get_visible() and t.get_text().strip()
-        ]
-        for offset, ha, va in _ANGLE_PLACES:
-            label.xyann = offset
-            label.set(ha=ha, va=va)
-            mine = Text.get_window_extent(label, renderer).padded(gap)
-            if not any(mine.overlaps(other) for other in others):
-                break
-        else:
-            label.xyann = _ANGLE_PLACES[0][0]
-            label.set(ha=_ANGLE_PLACES[0][1], va=_ANGLE_PLACES[0][2])
+    # 0.3 of the font: the white box's padding (its default)
+    clear_after_layout(ax, angles, lambda _: _ANGLE_PLACES, pad_pt=0.3 * style.TEXT_PT)
 
 
 def draw_dragon_in_s_curve(

@@ -23,7 +23,7 @@ import numpy as np
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
-__all__ = ["label_offsets"]
+__all__ = ["clear_after_layout", "label_offsets"]
 
 TURNS_DEG = (0, 30, -30, 60, -60, 95, -95, 135, -135, 180)
 """Directions tried, degrees from the preferred one, in order."""
@@ -101,3 +101,43 @@ def label_offsets(
         offsets[i] = offset
         placed.append((lo[0], lo[1], hi[0], hi[1]))
     return offsets
+
+
+def clear_after_layout(ax: Axes, labels: Sequence, places, *, pad_pt: float) -> None:
+    """Give each annotation of ``labels`` the first of its ``places(label)`` (a list of
+    ``(xyann, ha, va)``, ``ha``/``va`` None to keep them) where its box, padded by
+    ``pad_pt`` points, overlaps no other text of ``ax``; the first place if none is clear.
+
+    Measured after the figure's layout, which sets the scale of the data: for a figure
+    whose axes shrink in its layout (where :func:`label_offsets`' estimate before layout
+    can fail); call it again once the figure is complete.
+    """
+    from matplotlib.text import Text
+
+    get_renderer = getattr(ax.figure.canvas, "get_renderer", None)
+    if not labels or get_renderer is None:  # pragma: no cover - the book's canvases have one
+        return
+    renderer = get_renderer()
+    layout = ax.figure.get_layout_engine()
+    if layout is not None:
+        layout.execute(ax.figure)
+    gap = pad_pt * ax.figure.dpi / 72.0
+    for label in labels:
+        others = [
+            Text.get_window_extent(t, renderer).padded(gap)
+            for t in ax.texts
+            if t is not label and t.get_visible() and t.get_text().strip()
+        ]
+        options = list(places(label))
+        for xyann, ha, va in options:
+            label.xyann = xyann
+            if ha is not None:
+                label.set(ha=ha, va=va)
+            mine = Text.get_window_extent(label, renderer).padded(gap)
+            if not any(mine.overlaps(other) for other in others):
+                break
+        else:  # none clear: back to the first
+            xyann, ha, va = options[0]
+            label.xyann = xyann
+            if ha is not None:
+                label.set(ha=ha, va=va)

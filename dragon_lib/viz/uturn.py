@@ -34,7 +34,6 @@ from matplotlib.axes import Axes
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
-from matplotlib.text import Text
 
 from ..coiling import Motion
 from ..collision import bench_boxes, bench_outlines, min_separation
@@ -56,6 +55,7 @@ from ..validation import invalid
 from . import style
 from .animation import CoilInAnimation, closed_animation
 from .dragon import plot_dragon
+from .labels import clear_after_layout
 from .stopping import plot_contact
 from .widgets import Explorer, explorer, grid
 
@@ -234,32 +234,16 @@ def _clear_point_names(ax: Axes) -> None:
     """Move the names of A, B, T, C1 and C2 (:func:`draw_points`) round their points
     until none overlaps another text of ``ax``, such as a handle's name that the dragon
     drew there; a name stays on its first side if no side is clear. Call it once the
-    figure is complete: the boxes are measured after the figure's layout, which sets the
-    scale of the data."""
-    names = [t for t in ax.texts if str(t.get_gid()).endswith(" label")]
-    get_renderer = getattr(ax.figure.canvas, "get_renderer", None)
-    if not names or get_renderer is None:  # pragma: no cover - the book's canvases have one
-        return
-    renderer = get_renderer()
-    layout = ax.figure.get_layout_engine()
-    if layout is not None:
-        layout.execute(ax.figure)
-    gap = style.LABEL_BOX_PAD * style.TEXT_PT * ax.figure.dpi / 72.0  # the white box's pad
-    for label in names:
+    figure is complete (:func:`dragon_lib.viz.labels.clear_after_layout`)."""
+
+    def places(label):
         first = _first_offset(label.get_gid().split()[0], np.asarray(label.xy))
-        others = [
-            Text.get_window_extent(t, renderer).padded(gap)
-            for t in ax.texts
-            if t is not label and t.get_visible() and t.get_text().strip()
-        ]
         for turn in _TURNS:
             c, s = math.cos(turn), math.sin(turn)
-            label.xyann = (c * first[0] - s * first[1], s * first[0] + c * first[1])
-            mine = Text.get_window_extent(label, renderer).padded(gap)
-            if not any(mine.overlaps(other) for other in others):
-                break
-        else:
-            label.xyann = tuple(first)
+            yield (c * first[0] - s * first[1], s * first[0] + c * first[1]), None, None
+
+    names = [t for t in ax.texts if str(t.get_gid()).endswith(" label")]
+    clear_after_layout(ax, names, places, pad_pt=style.LABEL_BOX_PAD * style.TEXT_PT)
 
 
 def draw_construction(

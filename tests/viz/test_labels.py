@@ -80,3 +80,21 @@ def test_a_lone_name_keeps_its_preferred_place():
     )
     np.testing.assert_allclose(offset, [22 * 0.6, 22 * 0.8])
     plt.close(fig)
+
+
+def test_a_name_moves_after_layout_off_another_text_and_stays_if_nothing_is_clear():
+    from dragon_lib.viz.labels import clear_after_layout
+
+    fig, ax = plt.subplots(figsize=(4, 4), layout="constrained")
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 10)
+    ax.text(5.0, 5.6, "in the way", ha="center", va="center", fontsize=9)
+    name = ax.annotate("A", (5, 5), (0, 12), textcoords="offset points", ha="center")
+    places = [((0, 12), None, None), ((0, -14), None, None)]
+    clear_after_layout(ax, [name], lambda _: places, pad_pt=1.0)
+    assert name.xyann == (0, -14)  # above was taken
+    assert legibility.legibility(fig).overlaps == ()
+    crowded = [((0, 12), None, None)]
+    clear_after_layout(ax, [name], lambda _: crowded, pad_pt=1.0)
+    assert name.xyann == (0, 12)  # nowhere clear: the first place
+    plt.close(fig)
