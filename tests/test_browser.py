@@ -506,21 +506,19 @@ def test_widget_pages_fit_a_phone(browser, page):
     assert all(right <= 390 for right in sizes["widgets"]), f"{page}: {sizes}"
 
 
-PAGES = sorted(p.stem for p in (HTML / "book").glob("*.html")) if (HTML / "book").exists() else []
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("name", PAGES)
-def test_every_page_fits_a_phone(browser, name):
+@pytest.mark.parametrize("page", PAGES)
+def test_every_page_fits_a_phone(browser, page):
     """At 390 px no page is wider than the screen: an animation's player scales down with
     its frame, a displayed equation too wide even when set smaller scrolls inside its own
     box, a line of the handout with no space breaks."""
+    assert (HTML / (page + ".html")).is_file(), f"no page {page}.html in {HTML}"
     tab = browser.page()
     tab.call(
         "Emulation.setDeviceMetricsOverride",
         {"width": 390, "height": 844, "deviceScaleFactor": 1, "mobile": True},
     )
-    tab.goto((HTML / "book" / f"{name}.html").as_uri())
+    tab.goto((HTML / (page + ".html")).as_uri())
     _settled(tab, "!window.MathJax || !MathJax.startup || MathJax.startup.document !== undefined")
     time.sleep(1.5)  # the typesetting and the equations' fitting
     seen = tab.evaluate(
@@ -536,9 +534,9 @@ def test_every_page_fits_a_phone(browser, name):
       };
     })()"""
     )
-    assert seen["page"] <= 390, f"{name}: {seen}"
-    assert all(r <= 390 for r in seen["players"]), f"{name}: {seen}"
-    assert seen["equations"] == 0, f"{name}: {seen}"
+    assert seen["page"] <= 390, f"{page}: {seen}"
+    assert all(r <= 390 for r in seen["players"]), f"{page}: {seen}"
+    assert seen["equations"] == 0, f"{page}: {seen}"
 
 
 # --- budgets and the zip -------------------------------------------------------------------
@@ -552,6 +550,7 @@ BOOK_BUDGET_BYTES = 150_000_000  # the whole built book
 def test_page_weight_within_budget(browser, page):
     """Every page, with every file it loads once its widgets have rendered, is at most
     15 MB (counted by the browser: the bytes of every request the page made)."""
+    assert (HTML / (page + ".html")).is_file(), f"no page {page}.html in {HTML}"
     tab = browser.page()
     tab.goto((HTML / (page + ".html")).as_uri())
     tab.evaluate(WIDGET_JS)
