@@ -20,10 +20,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from . import style
+
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
-__all__ = ["clear_after_layout", "label_offsets"]
+__all__ = ["annotate_clear", "clear_after_layout", "label_offsets"]
 
 TURNS_DEG = (0, 30, -30, 60, -60, 95, -95, 135, -135, 180)
 """Directions tried, degrees from the preferred one, in order."""
@@ -101,6 +103,51 @@ def label_offsets(
         offsets[i] = offset
         placed.append((lo[0], lo[1], hi[0], hi[1]))
     return offsets
+
+
+def annotate_clear(
+    ax: Axes,
+    points: np.ndarray,
+    texts: Sequence[str],
+    directions: np.ndarray,
+    colours: Sequence,
+    *,
+    fontsize: float,
+    distances_pt: Sequence[float],
+    zorder: float,
+    leader_lw: float,
+) -> list:
+    """Each of ``texts`` in the palette's white box (``style.LABEL_BOX``), in its colour,
+    at the place :func:`label_offsets` finds beside its point, joined to it by a leader
+    line of ``leader_lw`` unless it sits on the point itself (a distance of 0). Returns
+    the annotations."""
+    offsets = label_offsets(
+        ax,
+        points,
+        texts,
+        directions,
+        fontsize=fontsize,
+        pad=style.LABEL_BOX_PAD,
+        distances_pt=distances_pt,
+    )
+    return [
+        ax.annotate(
+            text,
+            tuple(point),
+            xytext=tuple(offset),
+            textcoords="offset points",
+            color=colour,
+            fontsize=fontsize,
+            ha="center",
+            va="center",
+            bbox=style.LABEL_BOX,
+            zorder=zorder,
+            arrowprops=None
+            if not offset.any()
+            else {"arrowstyle": "-", "color": colour, "lw": leader_lw, "shrinkA": 0},
+        )
+        for text, point, colour, offset in zip(texts, points, colours, offsets, strict=True)
+    ]
 
 
 def clear_after_layout(ax: Axes, labels: Sequence, places, *, pad_pt: float) -> None:

@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 from ..review import PaperPoints, paper_points
 from . import style
 from .dragon import draw_dragon
-from .labels import label_offsets
+from .labels import annotate_clear
 
 __all__ = ["draw_paper_points", "draw_start_circle", "plot_paper_positions"]
 
@@ -70,29 +70,17 @@ def draw_paper_points(ax: Axes, points: PaperPoints) -> Axes:
     colours = [style.PRINTED] * len(points.names) + [style.COMPUTED] * len(points.names)
     up, down = np.array([0.45, 0.89]), np.array([0.45, -0.89])  # printed above, computed below
     directions = np.array([up] * len(points.names) + [down] * len(points.names))
-    offsets = label_offsets(
+    annotate_clear(
         ax,
         anchors,
         names,
         directions,
+        colours,
         fontsize=style.LABEL_PT,
-        pad=style.LABEL_BOX_PAD,
         distances_pt=(14.0, 24.0, 36.0),
+        zorder=8,
+        leader_lw=0.6,
     )
-    for name, point, colour, offset in zip(names, anchors, colours, offsets, strict=True):
-        ax.annotate(
-            name,
-            tuple(point),
-            xytext=tuple(offset),
-            textcoords="offset points",
-            color=colour,
-            fontsize=style.LABEL_PT,
-            ha="center",
-            va="center",
-            bbox=style.LABEL_BOX,
-            zorder=8,
-            arrowprops={"arrowstyle": "-", "color": colour, "lw": 0.6, "shrinkA": 0},
-        )
     return ax
 
 

@@ -45,7 +45,7 @@ from ..stopping import (
 )
 from . import style
 from .animation import CoilInAnimation, closed_animation
-from .labels import label_offsets
+from .labels import annotate_clear
 from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -202,31 +202,17 @@ def _draw_chain(
         return
     names = [_bench_label(dragon, k) for k, _, _ in shown]
     mids = np.array([mid for _, _, mid in shown])
-    offsets = label_offsets(
+    annotate_clear(
         ax,
         mids,
         names,
         mids / np.linalg.norm(mids, axis=1, keepdims=True),  # outward, across the turns
+        [colour for _, colour, _ in shown],
         fontsize=style.SMALL_PT,
-        pad=style.LABEL_BOX_PAD,
         distances_pt=(0.0, 16.0, 26.0, 38.0),  # on the bench itself if it is clear there
+        zorder=6,
+        leader_lw=0.7,
     )
-    for (_, colour, mid), name, offset in zip(shown, names, offsets, strict=True):
-        ax.annotate(
-            name,
-            tuple(mid),
-            xytext=tuple(offset),
-            textcoords="offset points",
-            color=colour,
-            fontsize=style.SMALL_PT,
-            ha="center",
-            va="center",
-            bbox=style.LABEL_BOX,
-            zorder=6,
-            arrowprops=None
-            if not offset.any()
-            else {"arrowstyle": "-", "color": colour, "lw": 0.7, "shrinkA": 0},
-        )
 
 
 def _contact_legend(
