@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import fcntl
 import json
-import os
 import re
 import shutil
 import subprocess
@@ -24,6 +23,7 @@ from pathlib import Path
 
 import pytest
 from browser import find_chromium
+from built import absent
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -36,15 +36,9 @@ PAGE_NAMES = [Path(page).name for page in book_pdf.toc_pages()]
 CJK = re.compile(r"[\u3000-\u30ff\u4e00-\u9fff\uff00-\uffef]")
 
 
-def _absent(reason: str):
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI must check the book's PDF: .ci/run installs what it needs)")
-    pytest.skip(reason)
-
-
 def _need_built_book() -> None:
     if not (HTML / "book" / "index.html").exists():
-        _absent(f"no built book in {HTML}: 'bash scripts/run book' builds it")
+        absent(f"no built book in {HTML}: 'bash scripts/run book' builds it")
 
 
 def _run(*command: str) -> str:
@@ -64,9 +58,9 @@ def record() -> dict:
     """What ``build_pdf`` measured when it printed the PDF (printed now if stale)."""
     _need_built_book()
     if find_chromium() is None:
-        _absent("no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM)")
+        absent("no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM)")
     if shutil.which("pdftotext") is None:
-        _absent("no poppler-utils (apt install poppler-utils): the PDF cannot be read")
+        absent("no poppler-utils (apt install poppler-utils): the PDF cannot be read")
     RECORD.parent.mkdir(parents=True, exist_ok=True)
     with (RECORD.parent / ".lock").open("w") as lock:  # one printer among test workers
         fcntl.flock(lock, fcntl.LOCK_EX)

@@ -22,9 +22,9 @@ from pathlib import Path
 
 import pytest
 from browser import Browser, ProtocolError, find_chromium
+from built import HTML, absent
 
 ROOT = Path(__file__).resolve().parents[1]
-HTML = Path(os.environ.get("DRAGON_BOOK_HTML", ROOT / "_build" / "html"))
 SHOTS = Path(os.environ.get("DRAGON_SCREENSHOTS", ROOT / "_build" / "screenshots"))
 
 
@@ -87,22 +87,16 @@ BOX = """(() => { const e = document.querySelector('%s'); if (!e) return null;
   const b = e.getBoundingClientRect(); return [b.x + scrollX, b.y + scrollY, b.width, b.height]; })()"""
 
 
-def _absent(reason: str):
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI must check the book in a browser: .ci/run installs chromium)")
-    pytest.skip(reason)
-
-
 @pytest.fixture(scope="module")
 def browser():
     executable = find_chromium()
     if executable is None:
-        _absent(
+        absent(
             "no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM): "
             "the book is not checked in a browser"
         )
     if not (HTML / "index.html").exists():
-        _absent(
+        absent(
             f"no built book in {HTML}: 'bash scripts/run book' builds it "
             "('bash scripts/run test' does so first)"
         )
@@ -581,7 +575,7 @@ def test_the_zip_opens_from_any_folder(browser, tmp_path):
     import zipfile
 
     if not ZIP.exists():
-        _absent(f"no {ZIP}: 'bash scripts/run book' writes it")
+        absent(f"no {ZIP}: 'bash scripts/run book' writes it")
     assert ZIP.stat().st_mtime >= (HTML / "index.html").stat().st_mtime, "the zip is stale"
     with zipfile.ZipFile(ZIP) as z:
         names = set(z.namelist())
@@ -838,7 +832,7 @@ def test_a_widget_works_in_jupyterlab_with_its_kernel(jupyterlab, tmp_path):
     page, and the kernel sees the value the reader chose."""
     executable = find_chromium()
     if executable is None:
-        _absent("no Chromium installed: the JupyterLab widget is not checked")
+        absent("no Chromium installed: the JupyterLab widget is not checked")
     with Browser(executable, width=1280, height=1400, loopback=True) as lab:
         tab = lab.page()
         tab.goto(jupyterlab, timeout=120)

@@ -18,19 +18,13 @@ import re
 from pathlib import Path
 
 import pytest
+from built import HTML, absent
 
 from dragon_lib.viz import legibility
 
 ROOT = Path(__file__).resolve().parents[1]
-HTML = Path(os.environ.get("DRAGON_BOOK_HTML", ROOT / "_build" / "html"))
 REPORT = Path(os.environ.get(legibility.REPORT_ENV, ROOT / "_build" / "figure-report"))
 PAGES = sorted((HTML / "book").glob("*.html")) if (HTML / "book").exists() else []
-
-
-def _absent(reason: str):
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (the test command builds the book first)")
-    pytest.skip(reason)
 
 
 def _records() -> dict[str, dict]:
@@ -68,7 +62,7 @@ def _images(page: Path) -> list[tuple[str, str]]:
 @pytest.mark.parametrize("page", PAGES, ids=[p.stem for p in PAGES])
 def test_every_figure_is_legible_where_it_is_shown(page):
     if not REPORT.exists():
-        _absent(f"no {REPORT}: 'bash scripts/run book' records the figures")
+        absent(f"no {REPORT}: 'bash scripts/run book' records the figures")
     records = _records()
     problems = []
     for what, digest in _images(page):
@@ -90,6 +84,6 @@ def test_every_figure_is_legible_where_it_is_shown(page):
 
 def test_the_book_has_figures_to_check():
     if not PAGES:
-        _absent(f"no built book in {HTML}")
+        absent(f"no built book in {HTML}")
     counts = {p.stem: len(_images(p)) for p in PAGES}
     assert sum(counts.values()) > 100 and counts["04_coiling_in"] > 5, counts

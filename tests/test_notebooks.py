@@ -25,6 +25,7 @@ from pathlib import Path
 import jupytext
 import nbformat
 import pytest
+from built import absent
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "book" / "_ext"))
@@ -43,12 +44,6 @@ def _has_code(md: Path) -> bool:
 CHAPTERS = sorted(f"book/{md.stem}" for md in (ROOT / "book").glob("*.md") if _has_code(md))
 WITHOUT_CODE = sorted(f"book/{md.stem}" for md in (ROOT / "book").glob("*.md") if not _has_code(md))
 MYST = re.compile(r"\{glue|\{(?:numref|ref|eq|math|doc)\}|:::|```\{|^\s*\([\w-]+\)=\s*$", re.M)
-
-
-def _absent(reason: str):
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI builds the book before the tests)")
-    pytest.skip(reason)
 
 
 # --- the conversion, on small texts ----------------------------------------------------
@@ -214,7 +209,7 @@ def test_the_stand_in_gives_a_glue_without_myst_nb(monkeypatch):
 @pytest.fixture(scope="module")
 def refs_of_build():
     if not (BUILD / ".doctrees" / "environment.pickle").exists() or not EXECUTED.is_dir():
-        _absent(
+        absent(
             f"no built book in {BUILD}: 'bash scripts/run book' builds it "
             "('bash scripts/run test' does so first)"
         )
@@ -232,7 +227,7 @@ def cleaned(refs_of_build):
         if docname not in _CLEANED:
             executed = EXECUTED / (docname + ".ipynb")
             if not executed.exists():
-                _absent(f"{docname}: no executed notebook in {EXECUTED}")
+                absent(f"{docname}: no executed notebook in {EXECUTED}")
             notebook, problems = nbx.convert(executed, docname, refs_of_build, EXECUTED)
             _CLEANED[docname] = (notebook, problems, nbformat.read(executed, as_version=4))
         return _CLEANED[docname]
@@ -278,7 +273,7 @@ def test_cleaned_chapter_has_no_myst_syntax(cleaned, docname):
 def test_cleaned_chapter_shows_the_pages_numbers(cleaned, docname):
     page = HTML / (docname + ".html")
     if not page.exists():
-        _absent(f"no built page {page}")
+        absent(f"no built page {page}")
     notebook, _, _ = cleaned(docname)
     markdown = _markdown(notebook)
     text = page.read_text(encoding="utf-8")
@@ -365,7 +360,7 @@ def test_page_offers_its_notebook_for_download(cleaned, docname):
     """Needs a build with the extension (``bash scripts/run book``)."""
     page = HTML / (docname + ".html")
     if not page.exists():
-        _absent(f"no built page {page}")
+        absent(f"no built page {page}")
     text = page.read_text(encoding="utf-8")
     menu = re.search(r'<div class="dropdown dropdown-download-buttons">.*?</ul>', text, re.S)
     assert menu, f"{page}: no download menu"
@@ -382,7 +377,7 @@ def test_page_offers_its_notebook_for_download(cleaned, docname):
 def test_pages_without_code_offer_no_notebook(docname):
     page = HTML / (docname + ".html")
     if not page.exists():
-        _absent(f"no built page {page}")
+        absent(f"no built page {page}")
     assert "btn-download-notebook-button" not in page.read_text(encoding="utf-8")
 
 

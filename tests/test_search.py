@@ -12,7 +12,6 @@ skipped, saying so; under CI (``CI`` set) that is a failure.
 from __future__ import annotations
 
 import html
-import os
 import re
 import sys
 import time
@@ -21,22 +20,16 @@ from pathlib import Path
 
 import pytest
 from browser import Browser, find_chromium
+from built import HTML, absent
 from docutils import nodes
 from docutils.core import publish_doctree
 
 ROOT = Path(__file__).resolve().parents[1]
-HTML = Path(os.environ.get("DRAGON_BOOK_HTML", ROOT / "_build" / "html"))
 INDEX = HTML / "_static" / "section-index.js"
 sys.path.insert(0, str(ROOT / "book" / "_ext"))
 import section_search  # noqa: E402
 
 INDEX_BUDGET_BYTES = 1_000_000
-
-
-def _absent(reason: str):
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI builds the book and checks it in a browser)")
-    pytest.skip(reason)
 
 
 def _chapter_pages() -> list[str]:
@@ -47,9 +40,9 @@ def _chapter_pages() -> list[str]:
 @pytest.fixture(scope="module")
 def index() -> dict:
     if not (HTML / "index.html").exists():
-        _absent(f"no built book in {HTML}: 'bash scripts/run book' builds it")
+        absent(f"no built book in {HTML}: 'bash scripts/run book' builds it")
     if not INDEX.exists():
-        _absent(f"no {INDEX}: the book was built without section_search; rebuild it")
+        absent(f"no {INDEX}: the book was built without section_search; rebuild it")
     return section_search.parse(INDEX.read_text(encoding="utf-8"))
 
 
@@ -57,7 +50,7 @@ def index() -> dict:
 def browser(index):
     executable = find_chromium()
     if executable is None:
-        _absent("no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM)")
+        absent("no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM)")
     with Browser(executable, width=1280, height=1200) as chromium:
         yield chromium
 
