@@ -25,6 +25,8 @@ sys.path.insert(0, str(root / "scripts"))
 
 from build_book import measure_figures  # noqa: E402
 
+from dragon_lib.viz import legibility  # noqa: E402
+
 
 def keep_figures(notebook: Path, folder: Path) -> None:
     """Write every PNG output of the executed ``notebook`` into ``folder``."""
@@ -58,17 +60,13 @@ def check(chapter: Path, work: Path, keep: Path | None = None) -> int:
         return 1
     if keep is not None:
         keep_figures(notebook, keep)
-    seen: dict[str, dict] = {}
-    for path in sorted(report.glob("*.jsonl")):
-        for line in path.read_text().splitlines():
-            entry = json.loads(line)
-            seen.setdefault(entry["sha256"], entry)
-    bad = [e for e in seen.values() if e["smallest_px"] < 11.0 - 1e-9 or e["overlaps"]]
+    seen = legibility.records(report)
+    bad = [(where, m) for where, m in seen.values() if not m.ok]
     print(f"{chapter}: {len(seen)} figures measured, {len(bad)} not legible")
     kinds: dict[tuple, int] = {}
-    for e in bad:
-        overlaps = "; ".join(f"{a!r} / {b!r}" for a, b in e["overlaps"][:4])
-        key = (e["where"], e["width_px"], round(e["smallest_px"], 1), e["smallest"], overlaps)
+    for where, m in bad:
+        overlaps = "; ".join(f"{a!r} / {b!r}" for a, b in m.overlaps[:4])
+        key = (where, m.width_px, round(m.smallest_px, 1), m.smallest, overlaps)
         kinds[key] = kinds.get(key, 0) + 1
     for (where, width, px, text, overlaps), n in sorted(kinds.items()):
         print(f"  {n:3d} x {where}: {width} px wide, smallest {px} px ({text!r}) {overlaps}")

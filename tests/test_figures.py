@@ -27,15 +27,6 @@ REPORT = Path(os.environ.get(legibility.REPORT_ENV, ROOT / "_build" / "figure-re
 PAGES = sorted((HTML / "book").glob("*.html")) if (HTML / "book").exists() else []
 
 
-def _records() -> dict[str, dict]:
-    records: dict[str, dict] = {}
-    for path in sorted(REPORT.glob("*.jsonl")):
-        for line in path.read_text(encoding="utf-8").splitlines():
-            entry = json.loads(line)
-            records.setdefault(entry["sha256"], entry)
-    return records
-
-
 def _images(page: Path) -> list[tuple[str, str]]:
     """(what, SHA-256) of every image the page shows: cell outputs' PNG files, widget
     states (base64 in the page's widget state) and animations (their first frame)."""
@@ -63,22 +54,15 @@ def _images(page: Path) -> list[tuple[str, str]]:
 def test_every_figure_is_legible_where_it_is_shown(page):
     if not REPORT.exists():
         absent(f"no {REPORT}: 'bash scripts/run book' records the figures")
-    records = _records()
+    records = legibility.records(REPORT)
     problems = []
     for what, digest in _images(page):
-        entry = records.get(digest)
-        if entry is None:
+        if digest not in records:
             problems.append(f"{what}: never measured")
             continue
-        measured = legibility.Legibility(
-            entry["width_px"],
-            entry["shown_px"],
-            entry["smallest_px"],
-            entry["smallest"],
-            tuple(tuple(pair) for pair in entry["overlaps"]),
-        )
+        where, measured = records[digest]
         if not measured.ok:
-            problems.append(f"{what} ({entry['where']}): {measured.describe()}")
+            problems.append(f"{what} ({where}): {measured.describe()}")
     assert not problems, f"{len(problems)} figures:\n" + "\n".join(sorted(set(problems)))
 
 

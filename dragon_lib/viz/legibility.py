@@ -38,6 +38,7 @@ __all__ = [
     "png_width",
     "record",
     "record_book_figures",
+    "records",
 ]
 
 COLUMN_PX = 672
@@ -224,6 +225,19 @@ def record(folder: str | os.PathLike, png: bytes, measured: Legibility, where: s
     entry = {"sha256": hashlib.sha256(png).hexdigest(), "where": where, **asdict(measured)}
     with open(folder / f"figures-{os.getpid()}.jsonl", "a", encoding="utf-8") as f:
         f.write(json.dumps(entry) + "\n")
+
+
+def records(folder: str | os.PathLike) -> dict[str, tuple[str, Legibility]]:
+    """What :func:`record` wrote into ``folder``: for each image's SHA-256, where it was
+    shown and its measure (the first record of an image shown more than once)."""
+    found: dict[str, tuple[str, Legibility]] = {}
+    for path in sorted(Path(folder).glob("*.jsonl")):
+        for line in path.read_text(encoding="utf-8").splitlines():
+            entry = json.loads(line)
+            digest, where = entry.pop("sha256"), entry.pop("where")
+            entry["overlaps"] = tuple(tuple(pair) for pair in entry["overlaps"])
+            found.setdefault(digest, (where, Legibility(**entry)))
+    return found
 
 
 def record_book_figures() -> bool:

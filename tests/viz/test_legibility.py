@@ -105,9 +105,12 @@ def test_a_record_is_keyed_by_the_images_digest(tmp_path):
     fig, ax = plt.subplots(figsize=(4, 3))
     ax.set_title("recorded")
     png = _png(fig)
-    L.record(tmp_path, png, L.legibility(fig, png), "cell")
+    measured = L.legibility(fig, png)
+    L.record(tmp_path, png, measured, "cell")
+    L.record(tmp_path, png, L.Legibility(1, 1, 1.0, "later", ()), "again")  # the first kept
+    assert L.records(tmp_path) == {hashlib.sha256(png).hexdigest(): ("cell", measured)}
     (path,) = tmp_path.glob("*.jsonl")
-    entry = json.loads(path.read_text())
+    entry = json.loads(path.read_text().splitlines()[0])
     assert entry["sha256"] == hashlib.sha256(png).hexdigest() and entry["where"] == "cell"
     assert entry["smallest"] == "0.0" or entry["smallest_px"] > 0
     plt.close(fig)
