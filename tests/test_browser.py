@@ -862,11 +862,13 @@ def test_a_widget_works_in_jupyterlab_with_its_kernel(jupyterlab, tmp_path):
         assert after, f"the slider did not step to 30 s: {tab.evaluate(shown)}"
         assert after["text"] == ["t = 30 s"] and after["src"] != before["src"]
         tab.screenshot(SHOTS / "jupyterlab_coil_in_explorer.png")
-        _run_cell(tab, 1)
-        said = _wait_for(
-            tab,
+        output = (
             "document.querySelectorAll('.jp-Notebook .jp-Cell')[1]"
-            ".querySelector('.jp-OutputArea-output')?.innerText",
-            timeout=30,
+            ".querySelector('.jp-OutputArea-output')?.innerText"
         )
+        for _ in range(2):  # under load a Shift+Enter can land before the cell takes focus
+            _run_cell(tab, 1)
+            said = _wait_for(tab, output, timeout=30)
+            if said:
+                break
         assert "kernel: {'t': 30.0} t = 30 s" in said, said
