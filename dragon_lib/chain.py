@@ -28,9 +28,29 @@ fold), it jumps to the next hump, more than a turn further round: the rear handl
 across the spiral, and no continuous motion of the benches follows the head any more.
 :func:`leap_angle` finds the polar angle of the handle ahead at that fold.
 
-All head positions (the time axis) are solved at once with numpy; the loop runs over
-the handles, each depending on the one ahead. Every result is checked: each spacing is
-recomputed from the positions.
+**The whole chain at once.** Writing the constraint of bench :math:`i` as
+:math:`G_i(\theta_i, \theta_{i+1}) = 0`, the chain is a system whose Jacobian is lower
+bidiagonal: Newton's step :math:`\delta` solves
+:math:`A_i\delta_i + B_i\delta_{i+1} = -G_i` with :math:`\delta_0 = 0` (the head is
+given), :math:`A_i = \partial G_i/\partial\theta_i`,
+:math:`B_i = \partial G_i/\partial\theta_{i+1} = \partial F/\partial\Delta > 0`. That is
+the linear recurrence :math:`\delta_{i+1} = a_i\delta_i + c_i`,
+:math:`a_i = -A_i/B_i`, :math:`c_i = -G_i/B_i`, solved for every handle and every moment at
+once with a cumulative product and a cumulative sum:
+:math:`\delta_{k+1} = P_k\sum_{j\le k} c_j/P_j`, :math:`P_k = \prod_{j\le k} a_j`
+(:math:`a_i = \mathrm{d}\theta_{i+1}/\mathrm{d}\theta_i`, the chain's own gearing, near 1
+on the contest's spiral, so the products neither overflow nor vanish). The first guess puts
+each handle one spacing of arc length behind the one ahead (:math:`s(\theta)` inverted by
+Newton's method); the whole-chain steps repeat until the largest is below 1e-7 rad (its
+error squares at every step, so what is left is below round-off). This is the fast path, about 40 times faster than a loop over the handles
+when there are few moments: the loop's cost is numpy's overhead per handle, not its
+arithmetic.
+
+Every result is checked, whichever solver gave it: each spacing is recomputed from the
+positions, and every angle step must lie in :math:`(0, \pi]`, where the root is unique and
+so the nearest. Moments that fail (a bench near the centre spanning more than half a
+turn, or a whole-chain Newton that did not settle) are solved again handle by handle, the
+loop over the handles solving all those moments at once with numpy.
 
 :func:`chord_roots` lists *every* root of :math:`F` up to a given angle step (a grid scan
 and ``brentq``), independently of the solver: the chapter shows them, and the tests check
@@ -231,6 +251,67 @@ def leap_angle(b: float, d: float) -> float | None:
     return None
 
 
+_WHOLE_MAX_STEPS = 12  # whole-chain Newton steps before the rows go handle by handle
+# rad: a step no larger than this ends the iteration. Newton's error squares at every
+# step, with a constant of about 0.1 / rad on the contest's spiral (measured: steps of
+# 2.4e-3, 4.7e-7, 3e-14 rad), so what is left after it is below round-off (the final
+# check makes sure of it)
+_WHOLE_STEP_TOL = 1e-7
+
+
+def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray) -> np.ndarray:
+    """Polar angles of all handles by Newton's method on the whole chain at once (see the
+    module's notes), shape ``(n, n_benches + 1)``; NaN or off-branch where it did not
+    settle (the caller checks every row)."""
+    d = spacings_m
+    reach = np.concatenate([[0.0], np.cumsum(d)])
+    with np.errstate(all="ignore"):
+        # First guess: each handle a spacing of arc length behind the one ahead. With
+        # 2 s / b = theta^2 + ln theta + (1/2 + ln 2) + O(1/theta^2), the arc length
+        # from the head fixes theta^2 + ln theta, solved by two fixed-point steps.
+        head = theta_head[:, None]
+        target = head * head + np.log(head) + (2.0 / b) * reach[None, :]
+        theta = np.sqrt(target)
+        for _ in range(2):
+            theta = np.sqrt(target - np.log(theta))
+        theta[:, 0] = theta_head
+        d2 = (d / b) ** 2
+        every = np.arange(theta.shape[0])
+        active = every  # rows (moments) not yet settled
+        for _ in range(_WHOLE_MAX_STEPS):
+            if active.size == 0:
+                break
+            rows = theta if active.size == every.size else theta[active]
+            front, rear = rows[:, :-1], rows[:, 1:]
+            step = rear - front
+            sine = np.sin(0.5 * step)
+            half4 = 4.0 * sine * sine  # 4 sin^2(step / 2)
+            both = front * rear
+            # 2 step + 2 theta_i theta_{i+1} sin(step), with sin(step) = 2 sin cos(step / 2)
+            common = 2.0 * step + 4.0 * both * sine * np.sqrt(1.0 - 0.25 * half4)
+            g = step * step + both * half4 - d2  # G / b^2
+            dg_rear = common + front * half4  # dG/dtheta_{i+1} / b^2
+            gearing = np.cumprod((common - rear * half4) / dg_rear, axis=1)  # -dG/dtheta_i
+            gearing_rear = dg_rear * gearing
+            np.negative(g, out=g)
+            np.divide(g, gearing_rear, out=g)
+            delta = np.cumsum(g, axis=1)
+            delta *= gearing
+            if active.size == every.size:
+                rear += delta
+            else:
+                theta[active, 1:] = rear + delta
+            active = active[_unsettled(delta)]
+    return theta
+
+
+def _unsettled(delta: np.ndarray) -> np.ndarray:
+    """Rows of a whole-chain Newton step to step again: a largest step above
+    ``_WHOLE_STEP_TOL`` (a row gone NaN or infinite is left for the caller's check)."""
+    biggest = np.max(np.abs(delta), axis=1, initial=0.0)
+    return np.isfinite(biggest) & (biggest > _WHOLE_STEP_TOL)
+
+
 def _positions(theta: np.ndarray, b: float) -> np.ndarray:
     r = b * theta
     return np.stack([r * np.cos(theta), r * np.sin(theta)], axis=-1)
@@ -248,10 +329,10 @@ def spiral_chain(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Polar angles and positions of all handles, given the head's polar angle.
 
-    A fast pass takes two Newton steps per handle for all moments at once; every
-    result is then checked (spacing recomputed from the positions, angle step inside
-    ``(0, pi]``). Moments that fail the check, if any, are solved again with the
-    safeguarded solver.
+    A fast pass solves the whole chain at once by Newton's method (see the module's
+    notes); every result is then checked (spacing recomputed from the positions, angle
+    step inside ``(0, pi]``). Moments that fail the check, if any, are solved again handle
+    by handle: two Newton steps, then six, then the safeguarded solver.
 
     Parameters
     ----------
@@ -283,9 +364,11 @@ def spiral_chain(
     # Two Newton steps suffice on the contest's spiral; where the check fails (tight
     # turns near the centre), more steps, then the safeguarded solver.
     redo = np.ones(theta_head.size, dtype=bool)
-    for steps in (_FAST_NEWTON_STEPS, 3 * _FAST_NEWTON_STEPS, None):
+    for steps in ("whole", None):
         th = theta[redo]
-        for i, d in enumerate(spacings_m):
+        if steps == "whole":
+            th = _whole_chain(th[:, 0], b, spacings_m)
+        for i, d in enumerate(spacings_m if steps != "whole" else ()):
             if steps is None:
                 th[:, i + 1] = th[:, i] + _safeguarded_root(th[:, i], b, d)
             else:
@@ -339,8 +422,11 @@ def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.nda
     """Path parameters and positions of all handles on the U-turn's path.
 
     Handle ``i + 1`` is the nearest point behind handle ``i`` along ``path`` (smaller path
-    parameter ``q``) at the straight-line distance ``spacings_m[i]``. All moments are
-    solved at once, handle by handle:
+    parameter ``q``) at the straight-line distance ``spacings_m[i]``. All moments and all
+    handles are first solved at once, by Newton's method on the whole chain (as
+    :func:`spiral_chain` does); a moment where any bench fails the acceptance below (the
+    spacing, and the nearest root) is solved again handle by handle, all such moments at
+    once:
 
     * a bench with both handles on one piece is solved there: on the coil-in spiral by
       its chain solver, on the coil-out spiral by the same looking inwards, on an arc
@@ -375,10 +461,28 @@ def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.nda
     q_head = np.asarray(q_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
     nb = spacings_m.size
+    uniform = nb > 1 and bool(np.all(spacings_m[1:] == spacings_m[1]))
+    q, xy, ok = _whole_path_chain(q_head, path, spacings_m)  # the fast path: then check
+    if ok.all():
+        return _checked(q, xy, spacings_m)
+    redo = np.flatnonzero(~ok)
+    q[redo], xy[redo] = _path_chain_handles(q_head[redo], path, spacings_m, uniform)
+    return _checked(q, xy, spacings_m)
+
+
+def _checked(q: np.ndarray, xy: np.ndarray, spacings_m: np.ndarray):
+    error = _spacing_error(xy, spacings_m)
+    if np.any(error > 0):
+        raise RuntimeError(f"path_chain: a handle spacing is off by {error.max():.3g} m")
+    return q, xy
+
+
+def _path_chain_handles(q_head, path, spacings_m, uniform: bool):
+    """:func:`path_chain` handle by handle (for the rows the whole-chain pass leaves)."""
+    nb = spacings_m.size
     q = np.empty((q_head.size, nb + 1))
     xy = np.empty(q.shape + (2,))
     b, theta_a = path.spiral.b, path.theta_a
-    uniform = nb > 1 and bool(np.all(spacings_m[1:] == spacings_m[1]))
     inward = q_head <= 0  # the whole dragon on the coil-in spiral
     entry = np.full(q_head.size, nb)
     if inward.any():
@@ -402,10 +506,67 @@ def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.nda
             row_index = np.broadcast_to(r[:, None], handle.shape)[keep]
             q[row_index, handle[keep]] = theta_a - theta[:, 1:][keep]
             xy[row_index, handle[keep]] = chain_xy[:, 1:][keep]
-    error = _spacing_error(xy, spacings_m)
-    if np.any(error > 0):
-        raise RuntimeError(f"path_chain: a handle spacing is off by {error.max():.3g} m")
     return q, xy
+
+
+def _spiral_curvature_radius(theta: np.ndarray, path) -> np.ndarray:
+    """Radius of curvature of the path's spirals at polar angle ``theta``, m."""
+    q = 1.0 + theta * theta
+    return path.spiral.b * q * np.sqrt(q) / (1.0 + q)
+
+
+def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
+    """Every handle on the U-turn's path by Newton's method on the whole chain at once
+    (the spiral's method, see the module's notes, with the path's frame for the
+    derivatives), from a guess one spacing of arc behind the handle ahead.
+
+    Returns ``(q, xy, ok)``: ``ok`` (n,) marks the rows where every bench passes the
+    handle-by-handle solver's own acceptance (:func:`path_chain`): the spacing right, and
+    the nearest root: an angle step in ``(0, pi]`` for a bench on one piece (``q`` is the
+    polar angle on the spirals and the turning angle on the arcs, where such a root is
+    unique), an arc between 0 and 1.6 spacings for a bench across a junction.
+    """
+    d = spacings_m
+    phi = path.turn_angle
+    reach = np.concatenate([[0.0], np.cumsum(d)])
+    s_head = path.arc_length(q_head)[:, None]
+    q = path.q_at(s_head - reach[None, :])
+    # then a chord's arc on the osculating circle at the bench's middle: 2 rho asin(d/2rho)
+    r1, r2 = path.radii
+    mid = 0.5 * (q[:, 1:] + q[:, :-1])
+    th = np.where(mid <= 0, path.theta_a - mid, path.theta_a + mid - 2 * phi)
+    on_arc = (mid > 0) & (mid < 2 * phi)
+    rho = np.where(on_arc, np.where(mid <= phi, r1, r2), _spiral_curvature_radius(th, path))
+    arc = 2.0 * rho * np.arcsin(np.minimum(d / (2.0 * rho), 1.0))
+    q[:, 1:] = path.q_at(s_head - np.cumsum(arc, axis=1))
+    q[:, 0] = q_head
+    with np.errstate(all="ignore"):
+        active = np.arange(q.shape[0])  # rows (moments) not yet settled
+        for _ in range(_WHOLE_MAX_STEPS):
+            if active.size == 0:
+                break
+            rows = q[active]
+            xy, tangent, ds_dq = path._frame(rows)
+            dx, dy = xy[:, 1:, 0] - xy[:, :-1, 0], xy[:, 1:, 1] - xy[:, :-1, 1]  # rear - front
+            tx, ty = tangent[..., 0], tangent[..., 1]
+            g = dx * dx + dy * dy - d * d
+            dg_rear = 2.0 * (dx * tx[:, 1:] + dy * ty[:, 1:]) * ds_dq[:, 1:]
+            dg_front = -2.0 * (dx * tx[:, :-1] + dy * ty[:, :-1]) * ds_dq[:, :-1]
+            gearing = np.cumprod(-dg_front / dg_rear, axis=1)
+            delta = gearing * np.cumsum(-g / (dg_rear * gearing), axis=1)
+            q[active, 1:] = rows[:, 1:] + delta
+            active = active[_unsettled(delta)]
+        xy = path._frame(q)[0]
+        front, rear = q[:, :-1], q[:, 1:]
+        dist = np.sqrt(np.sum((xy[:, 1:] - xy[:, :-1]) ** 2, axis=-1))
+        tol = 0.1 * _SPACING_TOL_M * (1.0 + np.abs(xy[:, :-1]).sum(axis=-1))
+        piece = (q > 0).astype(np.int8) + (q > phi) + (q >= 2 * phi)
+        step = front - rear
+        same = piece[:, :-1] == piece[:, 1:]
+        arc = path.arc_length(front) - path.arc_length(rear)
+        nearest = np.where(same, (step > 0) & (step <= math.pi), (arc > 0) & (arc < 1.6 * d))
+        ok = np.all(nearest & (np.abs(dist - d) <= tol), axis=1)
+    return q, xy, ok
 
 
 def _path_chain_rows(q_head, path, spacings_m, q_out, xy_out, rows, hand_off: bool):

@@ -196,33 +196,35 @@ class UTurnPath:
         return q <= 0, (q > 0) & (q <= phi), (q > phi) & (q < 2 * phi), q >= 2 * phi
 
     def _frame(self, q: np.ndarray):
-        """Positions, unit tangents (direction of travel) and ds/dq at ``q``."""
+        """Positions, unit tangents (direction of travel) and ds/dq at ``q``.
+
+        Every point is computed by the same few array operations whichever piece it is
+        on (``numpy.where`` picks each piece's values), so one call costs the same for a
+        point or a whole chain of them at every moment.
+        """
         q = np.asarray(q, dtype=float)
-        (r1, r2, phi), pts, starts, _, spiral = self._geometry
+        (r1, r2, phi), pts, (start1, start2), _, spiral = self._geometry
         b = spiral.b
+        inward, arc1, arc2, outward = self._pieces(q)
+        on_spiral = inward | outward
+        # coil-out: the coil-in spiral turned by pi, travelled outwards; arc 1 turns right
+        # (clockwise) from A, arc 2 left into B
+        th = np.where(inward, self.theta_a - q, self.theta_a + q - 2 * phi)
+        angle = np.where(on_spiral, th, np.where(arc1, start1 - q, start2 + (q - phi)))
+        c, s = np.cos(angle), np.sin(angle)
+        root = np.sqrt(1.0 + th * th)
+        r_spiral = np.where(inward, b, -b) * th
+        r_arc = np.where(arc1, r1, r2)
+        sign = np.where(arc1, -1.0, 1.0)
+        cx = np.where(arc1, pts["C1"][0], pts["C2"][0])
+        cy = np.where(arc1, pts["C1"][1], pts["C2"][1])
         xy = np.empty(q.shape + (2,))
         tangent = np.empty(q.shape + (2,))
-        ds_dq = np.empty(q.shape)
-        inward, arc1, arc2, outward = self._pieces(q)
-        for mask, sign in ((inward, 1.0), (outward, -1.0)):
-            if mask.any():  # coil-out: coil-in turned by pi, travelled outwards
-                th = self.theta_a - q[mask] if sign > 0 else self.theta_a + q[mask] - 2 * phi
-                c, s = np.cos(th), np.sin(th)
-                root = np.sqrt(1.0 + th * th)
-                r = sign * b * th
-                xy[mask, 0], xy[mask, 1] = r * c, r * s
-                tangent[mask, 0], tangent[mask, 1] = (th * s - c) / root, -(s + th * c) / root
-                ds_dq[mask] = b * root
-        for mask, centre, r, a0, sign, offset in (
-            (arc1, pts["C1"], r1, starts[0], -1.0, 0.0),
-            (arc2, pts["C2"], r2, starts[1], 1.0, phi),
-        ):
-            if mask.any():  # arc 1 turns right (clockwise) from A, arc 2 left into B
-                ang = a0 + sign * (q[mask] - offset)
-                c, s = np.cos(ang), np.sin(ang)
-                xy[mask, 0], xy[mask, 1] = centre[0] + r * c, centre[1] + r * s
-                tangent[mask, 0], tangent[mask, 1] = -sign * s, sign * c
-                ds_dq[mask] = r
+        xy[..., 0] = np.where(on_spiral, r_spiral * c, cx + r_arc * c)
+        xy[..., 1] = np.where(on_spiral, r_spiral * s, cy + r_arc * s)
+        tangent[..., 0] = np.where(on_spiral, (th * s - c) / root, -sign * s)
+        tangent[..., 1] = np.where(on_spiral, -(s + th * c) / root, sign * c)
+        ds_dq = np.where(on_spiral, b * root, r_arc)
         return xy, tangent, ds_dq
 
     def position(self, q: np.ndarray) -> np.ndarray:

@@ -9,6 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from dragon_lib import CONTEST_DRAGON, Spiral
+from dragon_lib import chain as chain_module
 from dragon_lib.chain import chord_roots, leap_angle, spiral_chain, spiral_chord
 
 B = Spiral(0.55).b
@@ -128,3 +129,61 @@ def test_no_leap_where_a_bench_is_shorter_than_half_a_pitch():
     assert leap_angle(b, 1.0) is None
     for th in np.linspace(0.01, 40.0, 200):
         assert chord_roots(th, b, 1.0, 2 * math.pi)[0] <= math.pi
+
+
+def _exact_chain(theta_head: float, b: float, spacings, near, digits: int = 40) -> np.ndarray:
+    """Every handle's angle by mpmath at ``digits`` digits, handle by handle, each root
+    polished from ``near`` (the float chain's step: which root is the nearest is
+    tested above, against chord_roots), rounded to floats once at the end."""
+    import mpmath as mp
+
+    with mp.workdps(digits):
+        bb, th, out = mp.mpf(b), mp.mpf(theta_head), [theta_head]
+        for d, x0 in zip(spacings, near):
+            dd = mp.mpf(float(d))
+
+            def f(x, th=th, dd=dd):
+                return bb**2 * (x**2 + 4 * th * (th + x) * mp.sin(x / 2) ** 2) - dd**2
+
+            th = th + mp.findroot(f, mp.mpf(float(x0)))
+            out.append(float(th))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("t", [-50.0, 0.0, 200.0, 300.0, 412.0, 432.9])
+def test_the_whole_chain_solver_is_right_to_round_off(t):
+    """The fast path (Newton on the whole chain at once) against 40-digit roots: every
+    handle's angle within 4 units in the last place of the tail's angle (about 6e-14
+    rad), tighter than the spacing check it must pass (1e-12 m per metre). spiral_chain
+    returns it wherever no bench spans over half a turn; at 432.9 s (just before the
+    leap) the head bench does, and the safeguarded solver answers instead."""
+    spiral = Spiral(0.55)
+    theta_head = float(spiral.theta_at(spiral.arc_length(THETA0) - t))
+    spacings = CONTEST_DRAGON.spacings_m
+    got = chain_module._whole_chain(np.array([theta_head]), B, spacings)[0]
+    chain = spiral_chain(np.array([theta_head]), B, spacings)[0][0]
+    exact = _exact_chain(theta_head, B, spacings, np.diff(chain))
+    assert np.abs(chain - exact).max() <= 4 * np.spacing(exact.max())
+    if np.diff(chain).max() <= math.pi:
+        assert np.abs(got - exact).max() <= 4 * np.spacing(exact.max())
+        assert np.array_equal(chain, got)
+    else:
+        assert t == 432.9
+
+
+def test_the_handle_by_handle_solver_agrees_where_the_whole_chain_is_not_used(monkeypatch):
+    """With the whole-chain pass disabled (no Newton steps: its first guess fails the
+    check), every moment goes to the safeguarded solver handle by handle; the two agree
+    to round-off, and a moment with a bench over half a turn (t = 440 s, past the leap)
+    goes that way in any case."""
+    spiral = Spiral(0.55)
+    t = np.array([0.0, 150.0, 300.0, 412.0, 440.0])
+    theta_head = spiral.theta_at(spiral.arc_length(THETA0) - t)
+    spacings = CONTEST_DRAGON.spacings_m
+    fast = spiral_chain(theta_head, B, spacings)[0]
+    whole = chain_module._whole_chain(theta_head, B, spacings)
+    assert np.all(np.diff(whole[:4], axis=1) <= math.pi)
+    assert np.diff(fast[4]).max() > math.pi  # at 440 s the tail spans over half a turn
+    monkeypatch.setattr(chain_module, "_WHOLE_MAX_STEPS", 0)
+    slow = spiral_chain(theta_head, B, spacings)[0]
+    assert np.abs(fast - slow).max() <= 8 * np.spacing(fast.max())
