@@ -182,9 +182,42 @@ def _benches(
     """The chain whose front handle is at arc length ``sigma`` (n,) (or polar angle
     ``theta``), with ``spacings``."""
     front = spiral.theta_at(sigma) if theta is None else np.asarray(theta, dtype=float)
-    theta, xy = spiral_chain(front, spiral.b, spacings)
+    return _benches_of(*spiral_chain(front, spiral.b, spacings), spacings, dragon)
+
+
+def _benches_of(theta: np.ndarray, xy: np.ndarray, spacings, dragon: Dragon) -> _Benches:
     rho = np.hypot(0.5 * spacings + dragon.hole_offset_m, 0.5 * dragon.width_m)
-    return _Benches(bench_boxes(xy, dragon), rho, theta, xy)
+    with np.errstate(invalid="ignore"):  # NaN handles (see _node_benches) stay NaN
+        return _Benches(bench_boxes(xy, dragon), rho, theta, xy)
+
+
+_NODE_BLOCK = 32  # nodes solved together, on the longest chain any of them needs
+
+
+def _node_benches(spiral, nodes, spacings, dragon, exists) -> _Benches:
+    """:func:`_benches` at the scan's ``nodes``, each chain only as long as the pairs
+    that exist at the steps beside the node need (``exists``: (steps, pairs m = 2, 3,
+    ...), from the scan's ``valid``); every handle beyond is NaN. The first node (the
+    innermost, where :func:`monotone_benches` is read) always has the whole chain.
+
+    Far out, the body scan's front handle is a bench near the tail, with few benches
+    behind it: most of the chain there would be computed for nothing.
+    """
+    nb = spacings.size
+    last_m = np.where(exists.any(axis=1), exists.shape[1] - np.argmax(exists[:, ::-1], 1), 0)
+    need = np.maximum(np.r_[last_m, 0], np.r_[0, last_m]) + 1  # pair m: handles up to m + 2
+    need[0] = nb - 1
+    benches = np.minimum(need + 1, nb)  # benches (spacings) per node's chain
+    if benches.min() == nb:
+        return _benches(spiral, nodes, spacings, dragon)
+    theta = np.full((nodes.size, nb + 1), np.nan)
+    xy = np.full((nodes.size, nb + 1, 2), np.nan)
+    for lo in range(0, nodes.size, _NODE_BLOCK):
+        block = slice(lo, lo + _NODE_BLOCK)
+        k = int(benches[block].max())
+        front = spiral.theta_at(nodes[block])
+        theta[block, : k + 1], xy[block, : k + 1] = spiral_chain(front, spiral.b, spacings[:k])
+    return _benches_of(theta, xy, spacings, dragon)
 
 
 def _corners(st: _Benches, dragon: Dragon) -> np.ndarray:
@@ -344,20 +377,22 @@ def _scan(
     inner = breaks[(breaks > lo) & (breaks < hi)]
     nodes = np.unique(np.concatenate([np.linspace(lo, hi, n), inner]))
     nodes = nodes[np.r_[True, np.diff(nodes) > 1e-9]]
-    st = _benches(spiral, nodes, spacings, dragon)
+    mid = 0.5 * (nodes[:-1] + nodes[1:])
+    exists = valid(mid[:, None], ms[None, :])  # (steps, pairs): the pairs there are
+    st = _node_benches(spiral, nodes, spacings, dragon, exists)
     b_sp, reach = spiral.b, bench_reach(spacings, dragon)
     # The proof holds for pair (0, m) when benches 0..m are in the monotone regime at the
     # innermost sample (then at every sample further out).
     provable = np.cumprod(monotone_benches(st.theta[0])).astype(bool)
     # Stage 1, on the grid: bounding circles (a lower bound of the clearance) and the
-    # pair's drift over the step, for every pair.
+    # pair's drift over the step, for every pair that exists (a NaN, beyond a node's
+    # chain, is never kept).
     centre = st.boxes.centre
     gap = np.linalg.norm(centre[:, 2:] - centre[:, :1], axis=-1) - st.rho[0] - st.rho[2:]
     dz = handle_drift(b_sp, st.theta[:-1], st.theta[1:])
     drift = reach[0] * (dz[:, :1] + dz[:, 1:2]) + reach[2:] * (dz[:, 2:nb] + dz[:, 3:])
     bound = step_lower_bound(gap[:-1], gap[1:], drift)
-    mid = 0.5 * (nodes[:-1] + nodes[1:])
-    keep = (bound <= cap) & valid(mid[:, None], ms[None, :])
+    keep = (bound <= cap) & exists
     kk, col = np.nonzero(keep)
     mm = ms[col]
     # Stage 2: separations at both ends and the pair's own drift; then halve steps.
