@@ -458,23 +458,24 @@ def path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray) -> tuple[np.nda
     q : numpy.ndarray, shape (n, n_benches + 1)
     xy : numpy.ndarray, shape (n, n_benches + 1, 2)
     """
+    return path_chain_frame(q_head, path, spacings_m)[:2]
+
+
+def path_chain_frame(q_head: np.ndarray, path, spacings_m: np.ndarray):
+    """:func:`path_chain`, and the unit tangents at the handles: ``(q, xy, tangent)``."""
     q_head = np.asarray(q_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
     nb = spacings_m.size
     uniform = nb > 1 and bool(np.all(spacings_m[1:] == spacings_m[1]))
-    q, xy, ok = _whole_path_chain(q_head, path, spacings_m)  # the fast path: then check
-    if ok.all():
-        return _checked(q, xy, spacings_m)
-    redo = np.flatnonzero(~ok)
-    q[redo], xy[redo] = _path_chain_handles(q_head[redo], path, spacings_m, uniform)
-    return _checked(q, xy, spacings_m)
-
-
-def _checked(q: np.ndarray, xy: np.ndarray, spacings_m: np.ndarray):
+    q, xy, tangent, ok = _whole_path_chain(q_head, path, spacings_m)  # fast path, checked
+    if not ok.all():
+        redo = np.flatnonzero(~ok)
+        q[redo], xy[redo] = _path_chain_handles(q_head[redo], path, spacings_m, uniform)
+        tangent[redo] = path.tangent(q[redo])
     error = _spacing_error(xy, spacings_m)
     if np.any(error > 0):
         raise RuntimeError(f"path_chain: a handle spacing is off by {error.max():.3g} m")
-    return q, xy
+    return q, xy, tangent
 
 
 def _path_chain_handles(q_head, path, spacings_m, uniform: bool):
@@ -520,7 +521,7 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
     (the spiral's method, see the module's notes, with the path's frame for the
     derivatives), from a guess one spacing of arc behind the handle ahead.
 
-    Returns ``(q, xy, ok)``: ``ok`` (n,) marks the rows where every bench passes the
+    Returns ``(q, xy, tangent, ok)``: ``ok`` (n,) marks the rows where every bench passes the
     handle-by-handle solver's own acceptance (:func:`path_chain`): the spacing right, and
     the nearest root: an angle step in ``(0, pi]`` for a bench on one piece (``q`` is the
     polar angle on the spirals and the turning angle on the arcs, where such a root is
@@ -556,7 +557,7 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
             delta = gearing * np.cumsum(-g / (dg_rear * gearing), axis=1)
             q[active, 1:] = rows[:, 1:] + delta
             active = active[_unsettled(delta)]
-        xy = path._frame(q)[0]
+        xy, tangent, _ = path._frame(q)
         front, rear = q[:, :-1], q[:, 1:]
         dist = np.sqrt(np.sum((xy[:, 1:] - xy[:, :-1]) ** 2, axis=-1))
         tol = 0.1 * _SPACING_TOL_M * (1.0 + np.abs(xy[:, :-1]).sum(axis=-1))
@@ -566,7 +567,7 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
         arc = path.arc_length(front) - path.arc_length(rear)
         nearest = np.where(same, (step > 0) & (step <= math.pi), (arc > 0) & (arc < 1.6 * d))
         ok = np.all(nearest & (np.abs(dist - d) <= tol), axis=1)
-    return q, xy, ok
+    return q, xy, tangent, ok
 
 
 def _path_chain_rows(q_head, path, spacings_m, q_out, xy_out, rows, hand_off: bool):

@@ -298,16 +298,17 @@ def box_separation(a: Boxes, b: Boxes) -> np.ndarray:
     axes ``u_a, n_a, u_b, n_b``: positive exactly when the boxes are apart, zero when
     they touch, minus the penetration depth when they overlap (see :func:`separation`).
     """
-    dc = b.centre - a.centre
-    na = np.stack([-a.u[..., 1], a.u[..., 0]], -1)
-    nb = np.stack([-b.u[..., 1], b.u[..., 0]], -1)
-    uu = np.abs(np.sum(a.u * b.u, -1))  # |u_a.u_b| = |n_a.n_b|
-    un = np.abs(np.sum(a.u * nb, -1))  # |u_a.n_b| = |n_a.u_b|
+    # in components (n = J u = (-u_y, u_x)), each dot product summed x then y
+    ax, ay, bx, by = a.u[..., 0], a.u[..., 1], b.u[..., 0], b.u[..., 1]
+    dx = b.centre[..., 0] - a.centre[..., 0]
+    dy = b.centre[..., 1] - a.centre[..., 1]
+    uu = np.abs(ax * bx + ay * by)  # |u_a.u_b| = |n_a.n_b|
+    un = np.abs(ax * -by + ay * bx)  # |u_a.n_b| = |n_a.u_b|
     gaps = (
-        np.abs(np.sum(dc * a.u, -1)) - a.half_length - b.half_length * uu - b.half_width * un,
-        np.abs(np.sum(dc * na, -1)) - a.half_width - b.half_length * un - b.half_width * uu,
-        np.abs(np.sum(dc * b.u, -1)) - b.half_length - a.half_length * uu - a.half_width * un,
-        np.abs(np.sum(dc * nb, -1)) - b.half_width - a.half_length * un - a.half_width * uu,
+        np.abs(dx * ax + dy * ay) - a.half_length - b.half_length * uu - b.half_width * un,
+        np.abs(dx * -ay + dy * ax) - a.half_width - b.half_length * un - b.half_width * uu,
+        np.abs(dx * bx + dy * by) - b.half_length - a.half_length * uu - a.half_width * un,
+        np.abs(dx * -by + dy * bx) - b.half_width - a.half_length * un - a.half_width * uu,
     )
     return np.maximum(np.maximum(gaps[0], gaps[1]), np.maximum(gaps[2], gaps[3]))
 
@@ -383,9 +384,10 @@ def candidate_pairs(boxes: Boxes, margin_m: float):
         p = np.concatenate([p, moment + np.tile(bi, n)])
         q = np.concatenate([q, moment + np.tile(bj, n)])
     flat = radius.reshape(-1)
-    dx = centre[p] - centre[q]
+    cx, cy = centre[:, 0].copy(), centre[:, 1].copy()  # contiguous: faster gathers
+    dx, dy = cx[p] - cx[q], cy[p] - cy[q]
     reach_pq = flat[p] + flat[q] + margin_m  # the bounding circles' gap <= margin_m:
-    keep = np.einsum("ij,ij->i", dx, dx) <= reach_pq * reach_pq  # |dx| <= r_p + r_q + margin
+    keep = dx * dx + dy * dy <= reach_pq * reach_pq  # |dx| <= r_p + r_q + margin
     p, q = p[keep], q[keep]
     order = np.argsort(p // nb, kind="stable")  # by moment
     p, q = p[order], q[order]
@@ -424,7 +426,9 @@ def min_separation(
     best_j = np.full(n, -1)
     k, i, j = candidate_pairs(boxes, margin_m)
     if k.size:
-        s = box_separation(select_boxes(boxes, (k, i)), select_boxes(boxes, (k, j)))
+        flat = Boxes(*(f.reshape(n * f.shape[1], *f.shape[2:]) for f in boxes))
+        nb = boxes.centre.shape[1]
+        s = box_separation(select_boxes(flat, k * nb + i), select_boxes(flat, k * nb + j))
         starts = np.flatnonzero(np.r_[True, k[1:] != k[:-1]])  # k is sorted
         smallest = np.minimum.reduceat(s, starts)
         hit = np.flatnonzero(s == np.repeat(smallest, np.diff(np.r_[starts, s.size])))

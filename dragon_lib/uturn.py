@@ -30,7 +30,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.optimize import brentq
 
-from .chain import leap_angle, path_chain
+from .chain import leap_angle, path_chain, path_chain_frame
 from .coiling import Motion
 from .collision import bench_boxes, min_separation
 from .contest import HEAD_SPEED_M_S, RATIO, TURN_RADIUS_M, U_TURN_PITCH_M
@@ -82,9 +82,8 @@ def _arc_range(path: UTurnPath, dragon: Dragon) -> tuple[float, float]:
 
 def _state(path: UTurnPath, s_head: np.ndarray, dragon: Dragon, head_speed: float):
     q_head = path.q_at(np.asarray(s_head, dtype=float))
-    q, xy = path_chain(q_head, path, dragon.spacings_m)
-    rates = path_rates(path.tangent(q), xy, head_speed)
-    return q, xy, rates
+    q, xy, tangent = path_chain_frame(q_head, path, dragon.spacings_m)
+    return q, xy, path_rates(tangent, xy, head_speed)
 
 
 def _touch_offset(path: UTurnPath, d: float) -> float:
