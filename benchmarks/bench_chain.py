@@ -45,8 +45,8 @@ def main() -> None:
     for n in (1, 10, 301, 4000):
         theta_head = spiral.theta_at(start - np.linspace(0.0, 410.0, n))
         repeat = 20 if n < 1000 else 3
-        ours = best(lambda: chain.spiral_chain(theta_head, spiral.b, SPACINGS), repeat)
-        base = best(lambda: spiral_handle_by_handle(theta_head, spiral.b), repeat)
+        ours = best(lambda th=theta_head: chain.spiral_chain(th, spiral.b, SPACINGS), repeat)
+        base = best(lambda th=theta_head: spiral_handle_by_handle(th, spiral.b), repeat)
         got = chain.spiral_chain(theta_head, spiral.b, SPACINGS)[0]
         diff = np.abs(got - spiral_handle_by_handle(theta_head, spiral.b)).max()
         print(
@@ -59,8 +59,8 @@ def main() -> None:
     for n in (1, 10, 201, 4900):
         q_head = path.q_at(np.linspace(-100.0, 390.0, n))
         repeat = 20 if n < 1000 else 3
-        ours = best(lambda: chain.path_chain(q_head, path, SPACINGS), repeat)
-        base = best(lambda: chain._path_chain_handles(q_head, path, SPACINGS, True), repeat)
+        ours = best(lambda q=q_head: chain.path_chain(q, path, SPACINGS), repeat)
+        base = best(lambda q=q_head: chain._path_chain_handles(q, path, SPACINGS, True), repeat)
         got = chain.path_chain(q_head, path, SPACINGS)[0]
         diff = np.abs(got - chain._path_chain_handles(q_head, path, SPACINGS, True)[0]).max()
         print(

@@ -139,7 +139,7 @@ def _exact_chain(theta_head: float, b: float, spacings, near, digits: int = 40) 
 
     with mp.workdps(digits):
         bb, th, out = mp.mpf(b), mp.mpf(theta_head), [theta_head]
-        for d, x0 in zip(spacings, near):
+        for d, x0 in zip(spacings, near, strict=True):
             dd = mp.mpf(float(d))
 
             def f(x, th=th, dd=dd):
