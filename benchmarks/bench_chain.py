@@ -1,10 +1,13 @@
 """Benchmark: the chain solver's two ways, on the coil-in spiral and on the U-turn path.
 
-``spiral_chain`` and ``path_chain`` first solve the whole chain at once (Newton's method
-on all handles and all moments together: the Jacobian is bidiagonal, so each step is a
-cumulative product and a cumulative sum); the baseline is the handle-by-handle loop
-they fall back to (all moments at once, one handle after the other: 223 rounds of numpy
-calls, the library's solver until issue 15). Both run here on the same head positions,
+For fewer than ``chain._WHOLE_ROWS`` (1024) moments, ``spiral_chain`` and ``path_chain``
+solve the whole chain at once (Newton's method on all handles and all moments together:
+the Jacobian is bidiagonal, so each step is a cumulative product and a cumulative sum),
+in blocks of 128 moments; for more, handle by handle (two Newton steps per handle on the
+spiral), where numpy's overhead per call no longer counts. The baseline is the
+handle-by-handle loop they fall back to (all moments at once, one handle after the
+other: 223 rounds of numpy calls, the library's only solver until issue 15), without the
+library's final check of every spacing. Both run here on the same head positions,
 from one moment (a root finder's call) to a whole scan; the largest difference between
 their answers is printed, so a fast wrong answer shows.
 
@@ -25,12 +28,13 @@ SPACINGS = dragon_lib.CONTEST_DRAGON.spacings_m
 
 
 def spiral_handle_by_handle(theta_head, b):
-    """The safeguarded solver, handle by handle (what rows failing the fast pass get)."""
+    """The safeguarded solver, handle by handle (what rows failing the fast pass get),
+    and the positions: what spiral_chain returns, without its check."""
     theta = np.empty((theta_head.size, SPACINGS.size + 1))
     theta[:, 0] = theta_head
     for i, d in enumerate(SPACINGS):
         theta[:, i + 1] = theta[:, i] + chain._safeguarded_root(theta[:, i], b, d)
-    return theta
+    return theta, chain._positions(theta, b)
 
 
 def best(f, repeat: int) -> float:
@@ -41,22 +45,22 @@ def main() -> None:
     spiral = dragon_lib.Spiral(0.55)
     start = spiral.arc_length(32 * math.pi)
     print("spiral_chain (contest Q1/Q2 spiral, 224 handles)")
-    print(f"  {'moments':>8} {'whole chain':>12} {'by handle':>12} {'ratio':>7}  difference")
-    for n in (1, 10, 301, 4000):
+    print(f"  {'moments':>8} {'library':>12} {'handle loop':>12} {'ratio':>7}  difference")
+    for n in (1, 10, 301, 1000, 4000):
         theta_head = spiral.theta_at(start - np.linspace(0.0, 410.0, n))
         repeat = 20 if n < 1000 else 3
         ours = best(lambda th=theta_head: chain.spiral_chain(th, spiral.b, SPACINGS), repeat)
         base = best(lambda th=theta_head: spiral_handle_by_handle(th, spiral.b), repeat)
         got = chain.spiral_chain(theta_head, spiral.b, SPACINGS)[0]
-        diff = np.abs(got - spiral_handle_by_handle(theta_head, spiral.b)).max()
+        diff = np.abs(got - spiral_handle_by_handle(theta_head, spiral.b)[0]).max()
         print(
             f"  {n:>8} {ours * 1e3:>9.2f} ms {base * 1e3:>9.2f} ms {base / ours:>6.1f}x"
             f"  {diff:.1e} rad"
         )
     path = dragon_lib.UTurnPath()
     print("path_chain (contest Q4/Q5 U-turn path, 224 handles)")
-    print(f"  {'moments':>8} {'whole chain':>12} {'by handle':>12} {'ratio':>7}  difference")
-    for n in (1, 10, 201, 4900):
+    print(f"  {'moments':>8} {'library':>12} {'handle loop':>12} {'ratio':>7}  difference")
+    for n in (1, 10, 201, 1000, 4900):
         q_head = path.q_at(np.linspace(-100.0, 390.0, n))
         repeat = 20 if n < 1000 else 3
         ours = best(lambda q=q_head: chain.path_chain(q, path, SPACINGS), repeat)

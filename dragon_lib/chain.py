@@ -251,6 +251,12 @@ def leap_angle(b: float, d: float) -> float | None:
     return None
 
 
+# Moments solved together: 128 rows of a 224-handle chain keep each array (about 230 kB)
+# in the cache; a whole 4000-moment scan at once was 1.5 to 2 times slower (measured)
+_ROW_BLOCK = 128
+# From this many moments on, the handle-by-handle solvers are faster (measured:
+# benchmarks/bench_chain.py); both are checked the same way
+_WHOLE_ROWS = 1024
 _WHOLE_MAX_STEPS = 12  # whole-chain Newton steps before the rows go handle by handle
 # rad: a step no larger than this ends the iteration. Newton's error squares at every
 # step, with a constant of about 0.1 / rad on the contest's spiral (measured: steps of
@@ -358,13 +364,22 @@ def spiral_chain(
     """
     theta_head = np.asarray(theta_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
+    if _ROW_BLOCK < theta_head.size < _WHOLE_ROWS:  # blocks whose arrays stay in the cache
+        parts = [
+            spiral_chain(theta_head[k : k + _ROW_BLOCK], b, spacings_m)
+            for k in range(0, theta_head.size, _ROW_BLOCK)
+        ]
+        return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
     theta = np.empty((theta_head.size, spacings_m.size + 1))
     theta[:, 0] = theta_head
     xy = np.empty(theta.shape + (2,))
-    # Two Newton steps suffice on the contest's spiral; where the check fails (tight
-    # turns near the centre), more steps, then the safeguarded solver.
+    # The whole chain at once for up to _WHOLE_ROWS moments; for more, numpy's overhead
+    # per handle no longer counts, and two Newton steps per handle, handle by handle,
+    # do less arithmetic. Where the check fails (tight turns near the centre), the
+    # safeguarded solver, handle by handle.
+    fast = ("whole",) if theta_head.size < _WHOLE_ROWS else (_FAST_NEWTON_STEPS,)
     redo = np.ones(theta_head.size, dtype=bool)
-    for steps in ("whole", None):
+    for steps in (*fast, None):
         th = theta[redo]
         if steps == "whole":
             th = _whole_chain(th[:, 0], b, spacings_m)
@@ -465,9 +480,20 @@ def path_chain_frame(q_head: np.ndarray, path, spacings_m: np.ndarray):
     """:func:`path_chain`, and the unit tangents at the handles: ``(q, xy, tangent)``."""
     q_head = np.asarray(q_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
+    if _ROW_BLOCK < q_head.size < _WHOLE_ROWS:  # blocks whose arrays stay in the cache
+        parts = [
+            path_chain_frame(q_head[k : k + _ROW_BLOCK], path, spacings_m)
+            for k in range(0, q_head.size, _ROW_BLOCK)
+        ]
+        return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
     nb = spacings_m.size
     uniform = nb > 1 and bool(np.all(spacings_m[1:] == spacings_m[1]))
-    q, xy, tangent, ok = _whole_path_chain(q_head, path, spacings_m)  # fast path, checked
+    if q_head.size >= _WHOLE_ROWS:  # many moments: handle by handle is faster (as above)
+        q, xy = _path_chain_handles(q_head, path, spacings_m, uniform)
+        tangent = path.tangent(q)
+        ok = np.ones(q_head.size, dtype=bool)
+    else:
+        q, xy, tangent, ok = _whole_path_chain(q_head, path, spacings_m)  # checked below
     if not ok.all():
         redo = np.flatnonzero(~ok)
         q[redo], xy[redo] = _path_chain_handles(q_head[redo], path, spacings_m, uniform)
