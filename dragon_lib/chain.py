@@ -536,6 +536,27 @@ def _path_chain_handles(q_head, path, spacings_m, uniform: bool):
     return q, xy
 
 
+def _turning(path, q_lo: np.ndarray, q_hi: np.ndarray) -> np.ndarray:
+    """Total turning of the U-turn path's unit tangent from ``q_lo`` to ``q_hi``
+    (``q_lo <= q_hi``), rad.
+
+    On the arcs ``q`` is the turning angle itself. On a spiral ``r = b theta`` the tangent
+    makes the angle ``theta + atan(theta)`` (up to a constant) with the x axis, increasing
+    in ``theta``, so over a stretch it turns by ``|d theta| + |d atan(theta)|``.
+    """
+    phi, theta_a = path.turn_angle, path.theta_a
+    on_arcs = np.clip(q_hi, 0.0, 2 * phi) - np.clip(q_lo, 0.0, 2 * phi)
+    inner_lo, inner_hi = np.minimum(q_lo, 0.0), np.minimum(q_hi, 0.0)  # coil-in: q <= 0
+    coil_in = (inner_hi - inner_lo) + (
+        np.arctan(theta_a - inner_lo) - np.arctan(theta_a - inner_hi)
+    )
+    outer_lo, outer_hi = np.maximum(q_lo, 2 * phi), np.maximum(q_hi, 2 * phi)  # coil-out
+    coil_out = (outer_hi - outer_lo) + (
+        np.arctan(theta_a + outer_hi - 2 * phi) - np.arctan(theta_a + outer_lo - 2 * phi)
+    )
+    return on_arcs + coil_in + coil_out
+
+
 def _spiral_curvature_radius(theta: np.ndarray, path) -> np.ndarray:
     """Radius of curvature of the path's spirals at polar angle ``theta``, m."""
     q = 1.0 + theta * theta
@@ -547,11 +568,18 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
     (the spiral's method, see the module's notes, with the path's frame for the
     derivatives), from a guess one spacing of arc behind the handle ahead.
 
-    Returns ``(q, xy, tangent, ok)``: ``ok`` (n,) marks the rows where every bench passes the
-    handle-by-handle solver's own acceptance (:func:`path_chain`): the spacing right, and
-    the nearest root: an angle step in ``(0, pi]`` for a bench on one piece (``q`` is the
-    polar angle on the spirals and the turning angle on the arcs, where such a root is
-    unique), an arc between 0 and 1.6 spacings for a bench across a junction.
+    Returns ``(q, xy, tangent, ok)``: ``ok`` (n,) marks the rows where every bench has the
+    spacing right and is the nearest root behind the handle ahead, by one of two
+    sufficient conditions: a bench on one piece steps by an angle in ``(0, pi]`` (``q``
+    is the polar angle on the spirals, where the chord constraint is increasing there,
+    and the turning angle on the arcs, where the chord is); a bench across a junction
+    spans less than a quarter turn of the path's tangent (:func:`_turning`). The chord
+    ``P(q) - P(q_i)`` is the integral of the unit tangent over the arc, so its angle to
+    the tangent at any point of the arc is at most the tangent's total turning: under
+    pi / 2 the chord grows all the way back from the handle ahead, and meets the spacing
+    once. (The handle-by-handle solver, which these rows skip, starts one spacing of arc
+    behind, so near a leap it finds the nearest root where a whole-chain step may not:
+    the test at a 4.2 m U-turn disc caught one.)
     """
     d = spacings_m
     phi = path.turn_angle
@@ -590,8 +618,8 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
         piece = (q > 0).astype(np.int8) + (q > phi) + (q >= 2 * phi)
         step = front - rear
         same = piece[:, :-1] == piece[:, 1:]
-        arc = path.arc_length(front) - path.arc_length(rear)
-        nearest = np.where(same, (step > 0) & (step <= math.pi), (arc > 0) & (arc < 1.6 * d))
+        across = (step > 0) & (_turning(path, rear, front) < 0.5 * math.pi)
+        nearest = np.where(same, (step > 0) & (step <= math.pi), across)
         ok = np.all(nearest & (np.abs(dist - d) <= tol), axis=1)
     return q, xy, tangent, ok
 

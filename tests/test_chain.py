@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dragon_lib import CONTEST_DRAGON, Spiral
+from dragon_lib import CONTEST_DRAGON, Spiral, UTurnPath
 from dragon_lib import chain as chain_module
 from dragon_lib.chain import chord_roots, leap_angle, spiral_chain, spiral_chord
 
@@ -187,3 +187,29 @@ def test_the_handle_by_handle_solver_agrees_where_the_whole_chain_is_not_used(mo
     monkeypatch.setattr(chain_module, "_WHOLE_MAX_STEPS", 0)
     slow = spiral_chain(theta_head, B, spacings)[0]
     assert np.abs(fast - slow).max() <= 8 * np.spacing(fast.max())
+
+
+@pytest.mark.parametrize(("lo", "hi"), [(-3.0, -1.0), (-0.5, 0.5), (0.2, 1.5), (1.0, 3.0)])
+def test_the_path_s_turning_is_the_tangent_s_turning(lo, hi):
+    """chain._turning against the unwrapped angle of the tangent on a fine grid."""
+    path = UTurnPath()
+    q = np.linspace(lo, hi, 200_001)
+    tangent = path.tangent(q)
+    angle = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+    got = chain_module._turning(path, np.array([lo]), np.array([hi]))[0]
+    assert got == pytest.approx(np.abs(np.diff(angle)).sum(), rel=1e-9)
+
+
+@pytest.mark.parametrize("turn_radius", [4.5, 4.2])
+def test_the_whole_path_chain_keeps_only_nearest_roots(turn_radius):
+    """Wherever the whole-chain pass accepts a moment, it is the handle-by-handle answer
+    (the nearest root behind each handle), on a 4.5 m disc and on a 4.2 m one, where the
+    head bench's rear handle leaps (a far root exists close by: the pass met it before
+    its acceptance asked for a quarter turn at most across a junction)."""
+    path = UTurnPath(turn_radius_m=turn_radius)
+    spacings = CONTEST_DRAGON.spacings_m[:12]
+    q_head = path.q_at(np.arange(-5.0, path.length + 25.0, 0.05))
+    q, _, _, ok = chain_module._whole_path_chain(q_head, path, spacings)
+    slow, _ = chain_module._path_chain_handles(q_head, path, spacings, True)
+    assert ok.mean() > 0.5
+    assert np.abs(q[ok] - slow[ok]).max() < 1e-12
