@@ -557,6 +557,25 @@ def _turning(path, q_lo: np.ndarray, q_hi: np.ndarray) -> np.ndarray:
     return on_arcs + coil_in + coil_out
 
 
+def _q_guess(path, s: np.ndarray) -> np.ndarray:
+    """About :meth:`UTurnPath.q_at`, cheaply (a first guess): exact on the arcs; on the
+    spirals, the polar angle from ``2 sigma / b = theta^2 + ln theta + 1/2 + ln 2 +
+    O(1/theta^2)`` (``sigma`` the arc length from the centre) by two fixed-point steps, as
+    :func:`_whole_chain` guesses."""
+    (r1, r2, phi), _, _, sigma_a, spiral = path._geometry
+    b, theta_a = spiral.b, path.theta_a
+    total = (r1 + r2) * phi
+    sigma = np.where(s <= 0, sigma_a - s, sigma_a + s - total)  # on a spiral, from its centre
+    target = 2.0 * sigma / b - (0.5 + math.log(2.0))
+    theta = np.sqrt(np.maximum(target, 1.0))
+    for _ in range(2):
+        theta = np.sqrt(np.maximum(target - np.log(theta), 1.0))
+    on_arcs = np.where(s <= r1 * phi, s / r1, phi + (s - r1 * phi) / r2)
+    return np.where(
+        s <= 0, theta_a - theta, np.where(s >= total, 2 * phi + theta - theta_a, on_arcs)
+    )
+
+
 def _spiral_curvature_radius(theta: np.ndarray, path) -> np.ndarray:
     """Radius of curvature of the path's spirals at polar angle ``theta``, m."""
     q = 1.0 + theta * theta
@@ -585,17 +604,18 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
     phi = path.turn_angle
     reach = np.concatenate([[0.0], np.cumsum(d)])
     s_head = path.arc_length(q_head)[:, None]
-    q = path.q_at(s_head - reach[None, :])
-    # then a chord's arc on the osculating circle at the bench's middle: 2 rho asin(d/2rho)
-    r1, r2 = path.radii
-    mid = 0.5 * (q[:, 1:] + q[:, :-1])
-    th = np.where(mid <= 0, path.theta_a - mid, path.theta_a + mid - 2 * phi)
-    on_arc = (mid > 0) & (mid < 2 * phi)
-    rho = np.where(on_arc, np.where(mid <= phi, r1, r2), _spiral_curvature_radius(th, path))
-    arc = 2.0 * rho * np.arcsin(np.minimum(d / (2.0 * rho), 1.0))
-    q[:, 1:] = path.q_at(s_head - np.cumsum(arc, axis=1))
-    q[:, 0] = q_head
     with np.errstate(all="ignore"):
+        q = _q_guess(path, s_head - reach[None, :])
+        # then a chord's arc on the osculating circle at the bench's middle: 2 rho
+        # asin(d / 2 rho)
+        r1, r2 = path.radii
+        mid = 0.5 * (q[:, 1:] + q[:, :-1])
+        th = np.where(mid <= 0, path.theta_a - mid, path.theta_a + mid - 2 * phi)
+        on_arc = (mid > 0) & (mid < 2 * phi)
+        rho = np.where(on_arc, np.where(mid <= phi, r1, r2), _spiral_curvature_radius(th, path))
+        arc = 2.0 * rho * np.arcsin(np.minimum(d / (2.0 * rho), 1.0))
+        q[:, 1:] = _q_guess(path, s_head - np.cumsum(arc, axis=1))
+        q[:, 0] = q_head
         active = np.arange(q.shape[0])  # rows (moments) not yet settled
         for _ in range(_WHOLE_MAX_STEPS):
             if active.size == 0:

@@ -26,10 +26,12 @@ Explained in chapter "How fast can the head go" (``book/09_head_speed.md``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .chain import spiral_chain
 from .coiling import Motion
 from .contest import (
     HEAD_SPEED_M_S,
@@ -43,6 +45,7 @@ from .paths import UTurnPath
 from .uturn import (
     _BLOCK,
     _arc_range,
+    _Continuity,
     _path,
     _scan_blocks,
     _state,
@@ -63,6 +66,7 @@ __all__ = [
     "factor_products",
     "fastest_handles",
     "fastest_moment",
+    "followers_slower_on_coil_in",
     "head_arc_m",
     "junction_arcs_m",
     "junction_factors",
@@ -185,9 +189,14 @@ def max_head_speed(
     -----
     The ratio of each handle's speed to the head's is a function of the head's position
     only. It is scanned every ``scan_step_m`` over the window; around the four best local
-    maxima of the sampled peak ratio, the ratio of the handle that peaks there is
+    maxima of the sampled peak ratio (those within the largest change between two
+    neighbouring samples of the best), the ratio of the handle that peaks there is
     maximised over the two neighbouring steps by a bracketed search (:func:`_polish`).
-    The tests hold the result against a scan ten times denser.
+    The tests hold the result against a scan ten times denser. Where every bench on the
+    coil-in spiral turns the path by less than a quarter turn
+    (:func:`followers_slower_on_coil_in`, true of the contest's path), each sample's chain
+    is solved only as far as its first handle on the coil-in spiral: the handles behind
+    it are slower.
     """
     limit = check_positive("limit", limit, "m/s")
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
@@ -201,20 +210,28 @@ def max_head_speed(
         "m",
     )
     check_reachable(path, dragon)
-    # The scan, in blocks, until the tail's rear handle has passed the S-curve's end.
-    arcs, best, which = [], [], []
-    for s, _, _, rates in _scan_blocks(path, dragon, start_arc_m, scan_step_m, _BLOCK):
-        ratios = np.abs(rates)
-        k = np.argmax(ratios, axis=1)
-        arcs.append(s)
-        which.append(k)
-        best.append(ratios[np.arange(s.size), k])
-    s, best, which = np.concatenate(arcs), np.concatenate(best), np.concatenate(which)
+    # The scan until the tail's rear handle has passed the S-curve's end.
+    if followers_slower_on_coil_in(path, dragon):
+        s, best, which = _peak_scan(path, dragon, start_arc_m, scan_step_m)
+    else:  # every handle at every sample
+        arcs, best, which = [], [], []
+        for s, _, _, rates in _scan_blocks(path, dragon, start_arc_m, scan_step_m, _BLOCK):
+            ratios = np.abs(rates)
+            k = np.argmax(ratios, axis=1)
+            arcs.append(s)
+            which.append(k)
+            best.append(ratios[np.arange(s.size), k])
+        s, best, which = np.concatenate(arcs), np.concatenate(best), np.concatenate(which)
     # Around the best local maxima of the sampled peak ratio: a bracketed search on the
     # ratio of the handle that peaks there, over the two neighbouring steps.
     interior = np.r_[True, best[1:] >= best[:-1]] & np.r_[best[:-1] >= best[1:], True]
     candidates = np.flatnonzero(interior)
     candidates = candidates[np.argsort(best[candidates])[::-1][:_REFINED]]
+    # A local maximum sampled further below the best sample than the largest change
+    # between two neighbouring samples is not polished: within its two steps it would have
+    # to rise faster than the scan ever saw (a sampled judgement, as the polish is).
+    jump = float(np.abs(np.diff(best)).max(initial=0.0))
+    candidates = candidates[best[candidates] >= best[candidates[0]] - jump]
     values, wheres = _polish(path, dragon, s, best, which, candidates)
     top = int(np.argmax(values))
     peak = (float(values[top]), int(which[candidates[top]]), float(wheres[top]))
@@ -233,6 +250,85 @@ def max_head_speed(
         window_m=(float(start_arc_m), float(s[-1])),
         scan=(s, best, which),
     )
+
+
+def followers_slower_on_coil_in(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON) -> bool:
+    r"""Whether every bench with both handles on the coil-in spiral turns the path's tangent
+    by less than a quarter turn: then its rear handle is strictly slower than its front one,
+    at every moment, and on the coil-in spiral no handle is faster than the first one there.
+
+    The lemma: along a bench's arc, from its front (inner) handle :math:`P_1` to its rear
+    :math:`P_2`, let :math:`arphi(s)` be the tangent's angle. The spiral's curvature
+    :math:`\kappa = (	heta^2 + 2)/(b(	heta^2 + 1)^{3/2})` decreases outwards, so
+    :math:`arphi` is concave and lies above the line :math:`\ell` through its ends. The
+    chord's angle :math:`\chi` solves :math:`\int \sin(arphi - \chi)\,ds = 0`; for the line
+    the root is the middle :math:`m = (arphi(0) + arphi(L))/2` (by symmetry), and with
+    :math:`arphi \ge \ell` and a total turning :math:`	au < \pi/2` (where the sine
+    increases and the integral decreases in :math:`\chi`), :math:`\chi > m`. So the chord
+    makes a larger angle with the front tangent than with the rear one,
+    :math:`lpha_1 = \chi - arphi(0) > arphi(L) - \chi = lpha_2`, and the bench's
+    factor (:func:`bench_factors`) is :math:`\coslpha_1/\coslpha_2 < 1`.
+
+    A bench turns the tangent most at the spiral's innermost point, its front handle at
+    ``A`` (the angle step and the change of the tangent's angle
+    :math:`	heta + rctan	heta` both shrink outwards), so each spacing is checked there.
+    """
+    b, theta_a = path.spiral.b, path.theta_a
+    for d in np.unique(dragon.spacings_m):
+        theta, _ = spiral_chain(np.array([theta_a]), b, np.array([d]))
+        step = float(theta[0, 1] - theta_a)
+        turning = step + math.atan(theta_a + step) - math.atan(theta_a)
+        if not turning < 0.5 * math.pi:
+            return False
+    return True
+
+
+_PEAK_BLOCK = 128  # moments solved together in the scan of the peak ratio
+
+
+def _peak_scan(path: UTurnPath, dragon: Dragon, start_arc_m: float, step_m: float):
+    """``(s, best ratio, which handle)`` at the head arc lengths ``start_arc_m + k step_m``
+    up to the first at which the tail's rear handle has left the S-curve, each moment's
+    chain solved only as far as its first handle on the coil-in spiral.
+
+    Valid where :func:`followers_slower_on_coil_in`: every handle behind that one is
+    slower than it, so the fastest handle is among those solved. The first handle on the
+    coil-in spiral is at most the first ``j`` with ``d_0 + ... + d_{j-1} >= s`` (an arc
+    is never shorter than its chord); with the head itself on the coil-in spiral
+    (``s <= 0``) the head is the fastest, at ratio 1. Each sample's last handle is checked
+    to lie on the coil-in spiral, and every handle solved is watched for leaps (as the
+    full scan does). Until the head is a dragon's length past ``A`` no chain reaches the
+    tail, which is then still on the coil-in spiral; from there on the chains are whole,
+    and the scan stops after the first sample with the tail past ``B``.
+    """
+    spacings = dragon.spacings_m
+    nb, end_q = spacings.size, 2 * path.turn_angle
+    reach = np.concatenate([[0.0], np.cumsum(spacings)])
+    k = max(0, math.floor(-start_arc_m / step_m) - 1)  # samples before k: head at s <= 0
+    while start_arc_m + k * step_m <= 0:
+        k += 1
+    arcs = [start_arc_m + step_m * np.arange(k)]
+    best, which = [np.ones(k)], [np.zeros(k, dtype=int)]
+    continuity = _Continuity(path, step_m)
+    while True:
+        s = start_arc_m + step_m * np.arange(k, k + _PEAK_BLOCK)
+        first_in = np.searchsorted(reach, s, side="left")  # bound on the first coil-in handle
+        last = np.minimum(first_in, nb)  # the last handle solved (the tail: all of them)
+        q, _, rates = _state(path, s, dragon.prefix(int(last.max())), 1.0)
+        rows = np.arange(s.size)
+        if np.any((q[rows, last] > 0) & (first_in <= nb)):  # pragma: no cover - see above
+            raise RuntimeError("max_head_speed: a prefix chain ends before the coil-in spiral")
+        out = np.flatnonzero((first_in > nb) & (q[rows, last] >= end_q))  # the tail past B
+        n = int(out[0]) + 1 if out.size else s.size
+        ratios = np.abs(rates[:n])
+        continuity.check(s[:n], q[:n], ratios)
+        peak = np.argmax(ratios, axis=1)
+        arcs.append(s[:n])
+        which.append(peak)
+        best.append(ratios[rows[:n], peak])
+        if out.size:
+            return np.concatenate(arcs), np.concatenate(best), np.concatenate(which)
+        k += _PEAK_BLOCK
 
 
 def _polish(path, dragon, s, best, which, candidates):

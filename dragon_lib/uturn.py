@@ -200,11 +200,22 @@ class _Continuity:
         self.path, self.step, self.last = path, step_m, None
 
     def check(self, s_head: np.ndarray, q: np.ndarray, ratios: np.ndarray) -> None:
+        """Consecutive samples ``s_head`` (and the last of the previous call): every
+        handle's path parameter ``q`` and speed ratio. A call may hold fewer or more
+        handles than the one before (chains solved only as far as needed): across the
+        two calls, the handles both hold are compared."""
         arc = self.path.arc_length(q)
         if self.last is not None:
-            s_head = np.r_[self.last[0], s_head]
-            arc, ratios = np.vstack([self.last[1], arc]), np.vstack([self.last[2], ratios])
+            width = min(arc.shape[1], self.last[1].size)
+            self._compare(
+                np.r_[self.last[0], s_head[0]],
+                np.vstack([self.last[1][:width], arc[0, :width]]),
+                np.vstack([self.last[2][:width], ratios[0, :width]]),
+            )
         self.last = (s_head[-1], arc[-1], ratios[-1])
+        self._compare(s_head, arc, ratios)
+
+    def _compare(self, s_head: np.ndarray, arc: np.ndarray, ratios: np.ndarray) -> None:
         move = np.diff(arc, axis=0)
         allowed = 3 * self.step * np.maximum(ratios[1:], ratios[:-1]) + 1e-9
         bad = np.argwhere((np.abs(move) > allowed) | (move < -1e-9))

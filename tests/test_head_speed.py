@@ -57,6 +57,39 @@ def test_peak_head_speed_against_a_ten_times_denser_scan():
     assert result.window_m[1] >= tail_exit_arc_m(UTurnPath())
 
 
+@pytest.mark.parametrize(("pitch", "ratio", "radius"), [(1.7, 2.0, 4.5), (2.0, 2.0, 5.0)])
+def test_the_prefix_scan_is_the_full_scan(pitch, ratio, radius):
+    """The scan that solves each chain only as far as its first coil-in handle gives the
+    full scan's peak ratio at every sample (and the same samples): so no faster handle
+    hides behind it. And behind that handle, in the full chains, every handle is slower
+    than the one ahead (the lemma of followers_slower_on_coil_in, here sampled)."""
+    from dragon_lib.head_speed import _peak_scan, followers_slower_on_coil_in
+    from dragon_lib.uturn import _BLOCK, _scan_blocks
+
+    path = UTurnPath(pitch, radius, ratio)
+    assert followers_slower_on_coil_in(path)
+    s, best, _ = _peak_scan(path, Dragon(), -20.0, 0.1)
+    full = list(_scan_blocks(path, Dragon(), -20.0, 0.1, _BLOCK))
+    full_s = np.concatenate([b[0] for b in full])
+    ratios = np.abs(np.concatenate([b[3] for b in full]))
+    q = np.concatenate([b[1] for b in full])
+    np.testing.assert_allclose(s, full_s, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(best, ratios.max(axis=1), rtol=1e-12, atol=0)
+    inward = q <= 0
+    behind = inward[:, 1:] & inward[:, :-1]  # benches with both handles on the coil-in spiral
+    assert behind.sum() > 10_000
+    assert np.all(ratios[:, 1:][behind] < ratios[:, :-1][behind])
+
+
+def test_followers_are_not_assumed_slower_where_a_bench_turns_a_quarter_turn():
+    """A coil-in spiral so tight at the disc that the head bench turns the path by more
+    than a quarter turn: the lemma does not apply, and the full scan is used."""
+    from dragon_lib.head_speed import followers_slower_on_coil_in
+
+    assert not followers_slower_on_coil_in(UTurnPath(1.7, 1.0, 2.0))
+    assert followers_slower_on_coil_in(UTurnPath(1.7, 1.0, 2.0), Dragon(head_length_m=1.0))
+
+
 def test_start_of_the_scan_in_the_one_message_form():
     with pytest.raises(ValueError, match=r"^start_arc_m = 50.0 m is invalid; valid range: "):
         max_head_speed(start_arc_m=50.0)
