@@ -191,32 +191,108 @@ def _benches_of(theta: np.ndarray, xy: np.ndarray, spacings, dragon: Dragon) -> 
         return _Benches(bench_boxes(xy, dragon), rho, theta, xy)
 
 
-_NODE_BLOCK = 32  # nodes solved together, on the longest chain any of them needs
+_NODE_BLOCK = 128  # nodes solved together, on the longest chain any of them needs
+_CUT_CHUNK = 48  # benches added at a time to a block's chains while seeking their cutoff
 
 
-def _node_benches(spiral, nodes, spacings, dragon, exists) -> _Benches:
-    """:func:`_benches` at the scan's ``nodes``, each chain only as long as the pairs
-    that exist at the steps beside the node need (``exists``: (steps, pairs m = 2, 3,
-    ...), from the scan's ``valid``); every handle beyond is NaN. The first node (the
-    innermost, where :func:`monotone_benches` is read) always has the whole chain.
+def radial_cutoff_holds(spiral: Spiral, spacings: np.ndarray, theta_inner) -> bool:
+    r"""Whether :func:`radial_gap` bounds every pair (bench 0, bench ``m``) of a scan: the
+    chain at its innermost node (polar angles ``theta_inner``) is in the monotone regime
+    everywhere (:func:`monotone_benches`, so every handle moves outwards with the front
+    one), and every spacing is at least :math:`(\pi + \pi^2/4)\,b`.
 
-    Far out, the body scan's front handle is a bench near the tail, with few benches
-    behind it: most of the chain there would be computed for nothing.
+    The second condition keeps the line of each bench at least
+    :math:`\sqrt{r_m^2 - d_m^2/4}` from the centre (:math:`r_m` its front handle's
+    radius): that line's distance is :math:`\sqrt{r_m^2 - \kappa^2}` with
+    :math:`\kappa = (r_{m+1}^2 - r_m^2 - d^2)/2d`, and :math:`|\kappa| \le d/2` when
+    :math:`0 \le r_{m+1}^2 - r_m^2 \le 2d^2`, i.e. :math:`2	heta_m\Delta \le \Delta^2 +
+    8	heta_m	heta_{m+1}\sin^2(\Delta/2)`. With :math:`\sin(\Delta/2) \ge \Delta/\pi` on
+    :math:`(0, \pi]` it suffices that :math:`	heta_{m+1}\Delta \ge \pi^2/4`, and from
+    :math:`d \le b\Delta(1 + 	heta_{m+1})`, :math:`	heta_{m+1}\Delta \ge d/b - \pi`.
+    """
+    d_min = float(np.min(spacings))
+    regime = bool(np.all(monotone_benches(np.asarray(theta_inner, dtype=float))))
+    return regime and d_min >= (math.pi + 0.25 * math.pi**2) * spiral.b
+
+
+def radial_gap(spiral, dragon: Dragon, theta_m, d_m, r1_outer):
+    r"""A lower bound of the clearance of bench 0 and a bench ``m`` behind it, m, over a
+    step of a scan, when :func:`radial_cutoff_holds`.
+
+    ``theta_m``: the polar angle of bench ``m``'s front handle at the step's inner node
+    (the smallest it is in the step); ``d_m`` its spacing; ``r1_outer``: the radius of
+    bench 0's rear handle at the outer node (the largest). Every point of bench ``m`` is
+    at least :math:`\sqrt{r_m^2 - d_m^2/4} - w/2` from the centre (its line's distance,
+    see :func:`radial_cutoff_holds`, less half its width), every point of bench 0 at most
+    :math:`r_1 + e + w/2` (its far end, ``e`` the hole offset): the difference separates
+    them. It grows with ``m`` (the radii grow along the chain), so once it exceeds the
+    scan's cap no bench further back can come within the cap either.
+    """
+    r_m = spiral.b * np.asarray(theta_m, dtype=float)
+    line = np.sqrt(np.maximum(r_m * r_m - 0.25 * d_m * d_m, 0.0))
+    return line - dragon.width_m - dragon.hole_offset_m - r1_outer
+
+
+def _node_benches(spiral, nodes, spacings, dragon, exists, cap=math.inf) -> _Benches:
+    """:func:`_benches` at the scan's ``nodes``, each chain only as long as the pairs the
+    scan keeps there need; every handle beyond is NaN. The first node (the innermost,
+    where :func:`monotone_benches` is read) always has the whole chain.
+
+    A pair (bench 0, bench ``m``) is left out of a step when it does not exist there
+    (``exists``: (steps, pairs m = 2, 3, ...), from the scan's ``valid``: far out, the
+    body scan's front handle is a bench near the tail, with few benches behind it) or
+    when :func:`radial_gap` exceeds ``cap`` (benches more than about two turns behind:
+    their clearance, above the cap, is not resolved by the scan anyway). Each block of
+    nodes extends its chains ``_CUT_CHUNK`` benches at a time until every node of the
+    block has passed its cutoff; then every node's chain is extended, if need be, to the
+    cutoff of the step inside it.
     """
     nb = spacings.size
     last_m = np.where(exists.any(axis=1), exists.shape[1] - np.argmax(exists[:, ::-1], 1), 0)
     need = np.maximum(np.r_[last_m, 0], np.r_[0, last_m]) + 1  # pair m: handles up to m + 2
     need[0] = nb - 1
-    benches = np.minimum(need + 1, nb)  # benches (spacings) per node's chain
-    if benches.min() == nb:
-        return _benches(spiral, nodes, spacings, dragon)
+    benches = np.minimum(need + 1, nb)  # benches (spacings) each node's pairs would need
+    b = spiral.b
+    front = spiral.theta_at(nodes)
     theta = np.full((nodes.size, nb + 1), np.nan)
     xy = np.full((nodes.size, nb + 1, 2), np.nan)
-    for lo in range(0, nodes.size, _NODE_BLOCK):
-        block = slice(lo, lo + _NODE_BLOCK)
-        k = int(benches[block].max())
-        front = spiral.theta_at(nodes[block])
-        theta[block, : k + 1], xy[block, : k + 1] = spiral_chain(front, spiral.b, spacings[:k])
+    theta[:1], xy[:1] = spiral_chain(front[:1], b, spacings)
+    extent = np.zeros(nodes.size, dtype=int)  # benches solved at each node
+    extent[0] = nb
+    if nodes.size > 1 and math.isfinite(cap) and radial_cutoff_holds(spiral, spacings, theta[0]):
+        r1 = b * spiral_chain(front, b, spacings[:1])[0][:, 1]
+        r1_outer = np.r_[r1[1:], np.inf]  # per node: its step's outer end (none: the last)
+
+        def gap(rows, m):  # radial_gap of pair m at the step starting at node `rows`
+            return radial_gap(spiral, dragon, theta[rows, m], spacings[m], r1_outer[rows])
+    else:
+        gap = None
+    for lo in range(1, nodes.size, _NODE_BLOCK):
+        rows = np.arange(lo, min(lo + _NODE_BLOCK, nodes.size))
+        target = int(benches[rows].max())
+        j = 0
+        theta[rows, 0] = front[rows]
+        while j < target:
+            k = target if gap is None else min(j + _CUT_CHUNK, target)
+            th, p = spiral_chain(theta[rows, j], b, spacings[j:k])
+            theta[rows, j : k + 1], xy[rows, j : k + 1] = th, p
+            j = k
+            if gap is not None and j < target and np.all(gap(rows, j) > cap):
+                break  # every node of the block is past its cutoff
+        extent[rows] = j
+    if gap is not None:  # each step's cutoff, and the chains its outer node must reach
+        m = np.arange(2, nb)
+        with np.errstate(invalid="ignore"):
+            beyond = gap(np.arange(nodes.size)[:, None], m[None, :]) > cap  # NaN: False
+        cut = np.where(beyond.any(axis=1), 2 + np.argmax(beyond, axis=1), nb)  # first m out
+        cut = np.minimum(cut, benches)  # no pair beyond what exists is needed either
+        short = np.flatnonzero(extent[1:] < cut[:-1]) + 1
+        for k in short:  # rare: the cutoff fell from one node to the next
+            th, p = spiral_chain(theta[[k], extent[k]], b, spacings[extent[k] : cut[k - 1]])
+            theta[k, extent[k] : cut[k - 1] + 1], xy[k, extent[k] : cut[k - 1] + 1] = th[0], p[0]
+            extent[k] = cut[k - 1]
+        if np.any(extent < np.minimum(cut, benches)):  # pragma: no cover - by construction
+            raise RuntimeError("pitch scan: a node's chain stops before its step's cutoff")
     return _benches_of(theta, xy, spacings, dragon)
 
 
@@ -379,7 +455,7 @@ def _scan(
     nodes = nodes[np.r_[True, np.diff(nodes) > 1e-9]]
     mid = 0.5 * (nodes[:-1] + nodes[1:])
     exists = valid(mid[:, None], ms[None, :])  # (steps, pairs): the pairs there are
-    st = _node_benches(spiral, nodes, spacings, dragon, exists)
+    st = _node_benches(spiral, nodes, spacings, dragon, exists, cap)
     b_sp, reach = spiral.b, bench_reach(spacings, dragon)
     # The proof holds for pair (0, m) when benches 0..m are in the monotone regime at the
     # innermost sample (then at every sample further out).

@@ -332,3 +332,61 @@ def test_the_box_function_is_lipschitz_as_the_proof_says():
     assert np.all(np.abs(fx) <= 1 + kappa * (x - y) + 1e-6)
     assert np.all(np.abs(fy) <= 1 + 1e-6)
     assert np.max(np.abs(fy)) > 0.999  # sharp
+
+
+# --- the radial cutoff: benches about two turns behind are left out of the scan -------------
+
+
+@pytest.mark.parametrize("pitch", [0.45, 0.55, 0.8])
+def test_the_radial_gap_is_below_every_clearance_within_its_step(pitch):
+    """radial_gap over a step (its inner node's bench m, its outer node's bench 0) against
+    the exact clearance of every pair (0, m) at five moments inside each step of 0.5 m;
+    and within 0.25 m of it somewhere, so a bound 0.25 m too large would fail here."""
+    from dragon_lib.pitch import radial_cutoff_holds, radial_gap
+
+    spiral = dragon_lib.Spiral(pitch)
+    lo = spiral.arc_length(4.5 / spiral.b)  # from the disc, 150 m of the front handle out
+    hi = lo + 150.0
+    nodes = np.arange(lo, hi, 0.5)
+    inside = (nodes[:-1, None] + 0.5 * np.linspace(0.0, 1.0, 5)[None, :]).ravel()
+    at_nodes = _benches(spiral, nodes, DRAGON.spacings_m, DRAGON)
+    assert radial_cutoff_holds(spiral, DRAGON.spacings_m, at_nodes.theta[0])
+    m = np.arange(2, DRAGON.n_benches)
+    bound = radial_gap(
+        spiral,
+        DRAGON,
+        at_nodes.theta[:-1, m],
+        DRAGON.spacings_m[m],
+        spiral.b * at_nodes.theta[1:, 1:2],
+    )
+    bound = np.repeat(bound, 5, axis=0)  # each step's bound at its five moments
+    st = _benches(spiral, inside, DRAGON.spacings_m, DRAGON)
+    corners = _corners(st, DRAGON)
+    exact = clearance(np.broadcast_to(corners[:, :1], corners[:, m].shape), corners[:, m])
+    assert np.all(exact >= bound)
+    assert np.any(exact < bound + 0.25)
+
+
+def test_the_radial_cutoff_is_not_used_where_its_conditions_fail():
+    """Benches shorter than (pi + pi^2/4) b, and a chain outside the monotone regime."""
+    from dragon_lib.pitch import radial_cutoff_holds
+
+    spiral = dragon_lib.Spiral(0.55)
+    theta = dragon_lib.chain.spiral_chain(np.array([60.0]), spiral.b, DRAGON.spacings_m)[0][0]
+    assert radial_cutoff_holds(spiral, DRAGON.spacings_m, theta)
+    assert not radial_cutoff_holds(spiral, np.full(3, 5.0 * spiral.b), theta[:4])
+    near_centre = dragon_lib.chain.spiral_chain(np.array([3.0]), spiral.b, DRAGON.spacings_m)[0][0]
+    assert not radial_cutoff_holds(spiral, DRAGON.spacings_m, near_centre)
+
+
+@pytest.mark.parametrize("pitch", [0.45, 0.5, 0.55])
+def test_the_scan_with_the_radial_cutoff_finds_what_it_finds_without(pitch, monkeypatch):
+    """path_clearance with and without the cutoff: the same smallest separation, pair,
+    place and proved lower bound."""
+    with_cut = dragon_lib.pitch._path_clearance(pitch, 4.5, DRAGON, 16, 0.1, False, True)
+    monkeypatch.setattr(dragon_lib.pitch, "radial_cutoff_holds", lambda *args: False)
+    without = dragon_lib.pitch._path_clearance(pitch, 4.5, DRAGON, 16, 0.1, False, True)
+    assert with_cut.value_m == without.value_m
+    assert with_cut.benches == without.benches
+    assert with_cut.head_radius_m == without.head_radius_m
+    assert with_cut.lower_bound_m == without.lower_bound_m
