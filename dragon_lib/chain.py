@@ -237,17 +237,27 @@ def leap_angle(b: float, d: float) -> float | None:
         return math.inf if top is None else float(f.F(theta1, top, b, d))
 
     # Beyond radius d the top (>= F(pi) = b^2 (2 theta1 + pi)^2 - d^2) is above d: start
-    # one pitch outside the estimate, or there, and walk in by 0.05 rad to a sign change.
+    # one pitch outside the estimate, or there. Where the hump exists its top's height
+    # grows with theta1 (envelope theorem: dF/dtheta1 >= 0 at every Delta, and
+    # dF/dDelta = 0 at the top), so there is at most one sign change: bisect between
+    # "no hump" (further out) and "a hump above d" (further in) until a point at or below
+    # zero brackets it, then brentq. None if the two meet first.
     pitch = 2 * math.pi * b
     hi = min(d / b, (0.5 * (d - 0.5 * pitch) + pitch) / b)  # > 0, as d and the pitch are
     if not height(hi) > 0:
         hi = d / b
-    step = 0.05
-    while hi > step:
-        lo = hi - step
-        if height(lo) <= 0:
-            return brentq(height, lo, hi, xtol=1e-13, rtol=4 * np.finfo(float).eps)
-        hi = lo
+    lo, x = 0.0, 0.5 * (d - 0.5 * pitch) / b  # the estimate
+    if not 0.0 < x < hi:
+        x = 0.5 * hi
+    while hi - lo > 1e-12 * (1.0 + hi):
+        value = height(x)
+        if value <= 0:
+            return brentq(height, x, hi, xtol=1e-13, rtol=4 * np.finfo(float).eps)
+        if value == math.inf:  # no hump here: the leap, if any, is further out
+            lo = x
+        else:  # a hump still above d: further in
+            hi = x
+        x = 0.5 * (lo + hi)
     return None
 
 
