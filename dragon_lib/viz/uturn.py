@@ -256,11 +256,14 @@ def draw_construction(
     extent_m: float | None = None,
     labels: bool = True,
     legend: bool = True,
+    clear_names: bool = True,
 ) -> Axes:
     """The S-curve's construction on ``ax``: :func:`draw_path`, the benches of ``motion``
     at ``index`` if given, :func:`draw_points` (their names moved clear of the handles'
     names), a square window and a title with the radii and the length; parameters as
-    in :func:`plot_construction`."""
+    in :func:`plot_construction`. ``clear_names=False`` leaves the names where they are
+    first put, for a caller that adds text and clears them itself once it is done (each
+    clearing lays the figure out: a tenth of a second)."""
     path = UTurnPath() if path is None else path
     half = 1.45 * max(space_radius_m, path.turn_radius_m) if extent_m is None else extent_m
     draw_path(ax, path, space_radius_m=space_radius_m)
@@ -282,7 +285,8 @@ def draw_construction(
             fontsize=style.LABEL_PT,
             frameon=False,
         )
-    _clear_point_names(ax)
+    if clear_names:
+        _clear_point_names(ax)
     return ax
 
 
@@ -790,7 +794,14 @@ def draw_u_turn_moment(
     motion = u_turn(
         [t_s], pitch, ratio=ratio, turn_radius=turn_radius, dragon=dragon, allow_leaps=True
     )
-    draw_construction(ax, path, motion=motion, space_radius_m=space_radius_m, extent_m=extent_m)
+    draw_construction(
+        ax,
+        path,
+        motion=motion,
+        space_radius_m=space_radius_m,
+        extent_m=extent_m,
+        clear_names=False,  # cleared below, once the title and the note are there
+    )
     g, i, j = min_separation(bench_boxes(motion.xy, dragon), 0.5)
     fastest = int(np.argmax(motion.speed[0]))
     if i[0] < 0:
@@ -804,7 +815,7 @@ def draw_u_turn_moment(
     )
     broken = chain_breaks(turn_radius, pitch=pitch, ratio=ratio, dragon=dragon)
     if not (broken or keep_place):
-        _clear_point_names(ax)  # again: the title moved the window
+        _clear_point_names(ax)  # now that the title has moved the window
         return ax
     note = ax.annotate(
         _BROKEN_WORDS if broken else "\n" * _BROKEN_WORDS.count("\n"),
@@ -818,7 +829,7 @@ def draw_u_turn_moment(
     if not broken:  # as many blank lines: the window stays where it is in every state
         note.set_gid(None)
         note.get_bbox_patch().set(fc="none", ec="none")
-    _clear_point_names(ax)  # again: the title and the note moved the window
+    _clear_point_names(ax)  # now that the title and the note have moved the window
     return ax
 
 
