@@ -144,6 +144,20 @@ class LimitCycle:
         value = b - self.lam * sech**2
         return value if self.reading == "published" else -value
 
+    def _scalar_rate(self, b: float):
+        """:meth:`rate` for ``odeint``'s one-element state, with ``math`` instead of numpy
+        (the integrator calls it hundreds of times a trajectory; numpy's overhead on one
+        number was 90 % of the cost). The same formula, term for term."""
+        alpha, rc, lam = self.alpha, self.rc, self.lam
+        sign = 1.0 if self.reading == "published" else -1.0
+
+        def rate(r, _theta):
+            e = math.exp(-abs(alpha * (float(r[0]) - rc)))
+            sech = 2 * e / (1 + e * e)
+            return sign * (b - lam * sech**2)
+
+        return rate
+
     def trajectory(self, b: float, n: int = 2001) -> tuple[np.ndarray, np.ndarray]:
         """``(theta, r)``: the spiral from ``odeint`` at ``n`` angles from 0 to ``theta_max``.
 
@@ -159,7 +173,7 @@ class LimitCycle:
         # 1/(alpha |b|) radians: cap the step below that, or odeint can stride over it.
         hmax = min(1.0, 0.1 / (self.alpha * max(abs(b), 1e-6)))
         r = odeint(
-            lambda r, _t: self.rate(r, b),
+            self._scalar_rate(b),
             self.r0,
             theta,
             rtol=1e-10,
