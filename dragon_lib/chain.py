@@ -599,10 +599,12 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
 
     Returns ``(q, xy, tangent, ok)``: ``ok`` (n,) marks the rows where every bench has the
     spacing right and is the nearest root behind the handle ahead, by one of two
-    sufficient conditions: a bench on one piece steps by an angle in ``(0, pi]`` (``q``
-    is the polar angle on the spirals, where the chord constraint is increasing there,
-    and the turning angle on the arcs, where the chord is); a bench across a junction
-    spans less than a quarter turn of the path's tangent (:func:`_turning`). The chord
+    sufficient conditions: a bench on the coil-in spiral or on one arc steps by an angle
+    in ``(0, pi]`` (``q`` is the polar angle on the coil-in spiral, where the chord
+    constraint is increasing there, and the turning angle on the arcs, where the chord
+    is); any other bench (across a junction, or on the coil-out spiral, whose rear handle
+    lies inwards, where the chord need not grow all the way to half a turn) spans less
+    than a quarter turn of the path's tangent (:func:`_turning`). The chord
     ``P(q) - P(q_i)`` is the integral of the unit tangent over the arc, so its angle to
     the tangent at any point of the arc is at most the tangent's total turning: under
     pi / 2 the chord grows all the way back from the handle ahead, and meets the spacing
@@ -647,7 +649,9 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
         tol = 0.1 * _SPACING_TOL_M * (1.0 + np.abs(xy[:, :-1]).sum(axis=-1))
         piece = (q > 0).astype(np.int8) + (q > phi) + (q >= 2 * phi)
         step = front - rear
-        same = piece[:, :-1] == piece[:, 1:]
+        # one piece: the coil-in spiral or an arc (steps in (0, pi]); else, the coil-out
+        # spiral too, the tangent's turning (see the docstring)
+        same = (piece[:, :-1] == piece[:, 1:]) & (piece[:, 1:] < 3)
         across = (step > 0) & (_turning(path, rear, front) < 0.5 * math.pi)
         nearest = np.where(same, (step > 0) & (step <= math.pi), across)
         ok = np.all(nearest & (np.abs(dist - d) <= tol), axis=1)

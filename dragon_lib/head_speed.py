@@ -258,20 +258,20 @@ def followers_slower_on_coil_in(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON
     at every moment, and on the coil-in spiral no handle is faster than the first one there.
 
     The lemma: along a bench's arc, from its front (inner) handle :math:`P_1` to its rear
-    :math:`P_2`, let :math:`arphi(s)` be the tangent's angle. The spiral's curvature
-    :math:`\kappa = (	heta^2 + 2)/(b(	heta^2 + 1)^{3/2})` decreases outwards, so
-    :math:`arphi` is concave and lies above the line :math:`\ell` through its ends. The
-    chord's angle :math:`\chi` solves :math:`\int \sin(arphi - \chi)\,ds = 0`; for the line
-    the root is the middle :math:`m = (arphi(0) + arphi(L))/2` (by symmetry), and with
-    :math:`arphi \ge \ell` and a total turning :math:`	au < \pi/2` (where the sine
+    :math:`P_2`, let :math:`\varphi(s)` be the tangent's angle. The spiral's curvature
+    :math:`\kappa = (\theta^2 + 2)/(b(\theta^2 + 1)^{3/2})` decreases outwards, so
+    :math:`\varphi` is concave and lies above the line :math:`\ell` through its ends. The
+    chord's angle :math:`\chi` solves :math:`\int \sin(\varphi - \chi)\,ds = 0`; for the line
+    the root is the middle :math:`m = (\varphi(0) + \varphi(L))/2` (by symmetry), and with
+    :math:`\varphi \ge \ell` and a total turning :math:`\tau < \pi/2` (where the sine
     increases and the integral decreases in :math:`\chi`), :math:`\chi > m`. So the chord
     makes a larger angle with the front tangent than with the rear one,
-    :math:`lpha_1 = \chi - arphi(0) > arphi(L) - \chi = lpha_2`, and the bench's
-    factor (:func:`bench_factors`) is :math:`\coslpha_1/\coslpha_2 < 1`.
+    :math:`\alpha_1 = \chi - \varphi(0) > \varphi(L) - \chi = \alpha_2`, and the bench's
+    factor (:func:`bench_factors`) is :math:`\cos\alpha_1/\cos\alpha_2 < 1`.
 
     A bench turns the tangent most at the spiral's innermost point, its front handle at
     ``A`` (the angle step and the change of the tangent's angle
-    :math:`	heta + rctan	heta` both shrink outwards), so each spacing is checked there.
+    :math:`\theta + \arctan\theta` both shrink outwards), so each spacing is checked there.
     """
     b, theta_a = path.spiral.b, path.theta_a
     for d in np.unique(dragon.spacings_m):

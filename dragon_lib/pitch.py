@@ -199,20 +199,24 @@ def radial_cutoff_holds(spiral: Spiral, spacings: np.ndarray, theta_inner) -> bo
     r"""Whether :func:`radial_gap` bounds every pair (bench 0, bench ``m``) of a scan: the
     chain at its innermost node (polar angles ``theta_inner``) is in the monotone regime
     everywhere (:func:`monotone_benches`, so every handle moves outwards with the front
-    one), and every spacing is at least :math:`(\pi + \pi^2/4)\,b`.
+    one), every spacing is at least :math:`(\pi + \pi^2/4)\,b`, and the spacings behind
+    the first bench are all alike (then the bound grows with ``m``, the radii growing along
+    the chain, and a pair beyond the first one past the cap is past it too).
 
     The second condition keeps the line of each bench at least
     :math:`\sqrt{r_m^2 - d_m^2/4}` from the centre (:math:`r_m` its front handle's
     radius): that line's distance is :math:`\sqrt{r_m^2 - \kappa^2}` with
     :math:`\kappa = (r_{m+1}^2 - r_m^2 - d^2)/2d`, and :math:`|\kappa| \le d/2` when
-    :math:`0 \le r_{m+1}^2 - r_m^2 \le 2d^2`, i.e. :math:`2	heta_m\Delta \le \Delta^2 +
-    8	heta_m	heta_{m+1}\sin^2(\Delta/2)`. With :math:`\sin(\Delta/2) \ge \Delta/\pi` on
-    :math:`(0, \pi]` it suffices that :math:`	heta_{m+1}\Delta \ge \pi^2/4`, and from
-    :math:`d \le b\Delta(1 + 	heta_{m+1})`, :math:`	heta_{m+1}\Delta \ge d/b - \pi`.
+    :math:`0 \le r_{m+1}^2 - r_m^2 \le 2d^2`, i.e. :math:`2\theta_m\Delta \le \Delta^2 +
+    8\theta_m\theta_{m+1}\sin^2(\Delta/2)`. With :math:`\sin(\Delta/2) \ge \Delta/\pi` on
+    :math:`(0, \pi]` it suffices that :math:`\theta_{m+1}\Delta \ge \pi^2/4`, and from
+    :math:`d \le b\Delta(1 + \theta_{m+1})`, :math:`\theta_{m+1}\Delta \ge d/b - \pi`.
     """
+    spacings = np.asarray(spacings, dtype=float)
     d_min = float(np.min(spacings))
     regime = bool(np.all(monotone_benches(np.asarray(theta_inner, dtype=float))))
-    return regime and d_min >= (math.pi + 0.25 * math.pi**2) * spiral.b
+    alike = bool(np.all(spacings[1:] == spacings[1:2]))  # the bound then grows with m
+    return regime and alike and d_min >= (math.pi + 0.25 * math.pi**2) * spiral.b
 
 
 def radial_gap(spiral, dragon: Dragon, theta_m, d_m, r1_outer):
