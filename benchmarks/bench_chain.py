@@ -64,9 +64,9 @@ def main() -> None:
         q_head = path.q_at(np.linspace(-100.0, 390.0, n))
         repeat = 20 if n < 1000 else 3
         ours = best(lambda q=q_head: chain.path_chain(q, path, SPACINGS), repeat)
-        base = best(lambda q=q_head: chain._path_chain_handles(q, path, SPACINGS, True), repeat)
+        base = best(lambda q=q_head: chain._path_chain_handles(q, path, SPACINGS), repeat)
         got = chain.path_chain(q_head, path, SPACINGS)[0]
-        diff = np.abs(got - chain._path_chain_handles(q_head, path, SPACINGS, True)[0]).max()
+        diff = np.abs(got - chain._path_chain_handles(q_head, path, SPACINGS)[0]).max()
         print(
             f"  {n:>8} {ours * 1e3:>9.2f} ms {base * 1e3:>9.2f} ms {base / ours:>6.1f}x"
             f"  {diff:.1e} rad"

@@ -40,11 +40,12 @@ once with a cumulative product and a cumulative sum:
 :math:`\delta_{k+1} = P_k\sum_{j\le k} c_j/P_j`, :math:`P_k = \prod_{j\le k} a_j`
 (:math:`a_i = \mathrm{d}\theta_{i+1}/\mathrm{d}\theta_i`, the chain's own gearing, near 1
 on the contest's spiral, so the products neither overflow nor vanish). The first guess puts
-each handle one spacing of arc length behind the one ahead (:math:`s(\theta)` inverted by
-Newton's method); the whole-chain steps repeat until the largest is below 1e-7 rad (its
-error squares at every step, so what is left is below round-off). This is the fast path, about 40 times faster than a loop over the handles
-when there are few moments: the loop's cost is numpy's overhead per handle, not its
-arithmetic.
+each handle one spacing of arc length behind the one ahead (:func:`_theta_guess`); the
+whole-chain steps repeat until the largest is below 1e-7 rad (its error squares at every
+step, so what is left is below round-off). For up to about a thousand moments this is the
+fast path, 30 to 90 times faster than a loop over the handles for a few moments
+(``benchmarks/bench_chain.py``): the loop's cost is numpy's overhead per handle, not its
+arithmetic; for more moments the loop is faster, and is used.
 
 Every result is checked, whichever solver gave it: each spacing is recomputed from the
 positions, and every angle step must lie in :math:`(0, \pi]`, where the root is unique and
@@ -275,6 +276,33 @@ _WHOLE_MAX_STEPS = 12  # whole-chain Newton steps before the rows go handle by h
 _WHOLE_STEP_TOL = 1e-7
 
 
+def _in_blocks(solve, heads: np.ndarray, *args) -> tuple[np.ndarray, ...]:
+    """``solve(heads, *args)`` (a tuple of arrays, one row per head) on ``_ROW_BLOCK``
+    heads at a time, joined: blocks whose arrays stay in the cache."""
+    parts = [solve(heads[k : k + _ROW_BLOCK], *args) for k in range(0, heads.size, _ROW_BLOCK)]
+    return tuple(np.concatenate(field) for field in zip(*parts, strict=True))
+
+
+def _theta_guess(target: np.ndarray) -> np.ndarray:
+    """About the polar angle whose arc length from the centre is ``s``, given
+    ``target = 2 s / b - 1/2 - ln 2`` (or anything differing from it by a constant fixed
+    by a known angle): ``2 s / b = theta^2 + ln theta + 1/2 + ln 2 + O(1/theta^2)``,
+    solved for ``theta^2 + ln theta = target`` by two fixed-point steps (angles of at
+    least 1 rad). A first guess for Newton's method."""
+    theta = np.sqrt(np.maximum(target, 1.0))
+    for _ in range(2):
+        theta = np.sqrt(np.maximum(target - np.log(theta), 1.0))
+    return theta
+
+
+def _newton_step(g: np.ndarray, dg_rear: np.ndarray, minus_dg_front: np.ndarray) -> np.ndarray:
+    """Newton's step on a whole chain (see the module's notes): the solution of
+    ``A_i delta_i + B_i delta_{i+1} = -g_i``, ``delta_0 = 0``, with ``B = dg_rear`` and
+    ``A = -minus_dg_front``, for every row at once, shape ``g.shape``."""
+    gearing = np.cumprod(minus_dg_front / dg_rear, axis=1)
+    return gearing * np.cumsum(-g / (dg_rear * gearing), axis=1)
+
+
 def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray) -> np.ndarray:
     """Polar angles of all handles by Newton's method on the whole chain at once (see the
     module's notes), shape ``(n, n_benches + 1)``; NaN or off-branch where it did not
@@ -282,22 +310,18 @@ def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray) -> np
     d = spacings_m
     reach = np.concatenate([[0.0], np.cumsum(d)])
     with np.errstate(all="ignore"):
-        # First guess: each handle a spacing of arc length behind the one ahead. With
-        # 2 s / b = theta^2 + ln theta + (1/2 + ln 2) + O(1/theta^2), the arc length
-        # from the head fixes theta^2 + ln theta, solved by two fixed-point steps.
+        # first guess: each handle a spacing of arc length behind the one ahead (the
+        # head's angle fixes the constant of theta^2 + ln theta)
         head = theta_head[:, None]
-        target = head * head + np.log(head) + (2.0 / b) * reach[None, :]
-        theta = np.sqrt(target)
-        for _ in range(2):
-            theta = np.sqrt(target - np.log(theta))
+        theta = _theta_guess(head * head + np.log(head) + (2.0 / b) * reach[None, :])
         theta[:, 0] = theta_head
         d2 = (d / b) ** 2
-        every = np.arange(theta.shape[0])
-        active = every  # rows (moments) not yet settled
+        n = theta.shape[0]
+        active = np.arange(n)  # rows (moments) not yet settled
         for _ in range(_WHOLE_MAX_STEPS):
             if active.size == 0:
                 break
-            rows = theta if active.size == every.size else theta[active]
+            rows = theta if active.size == n else theta[active]  # all: update in place
             front, rear = rows[:, :-1], rows[:, 1:]
             step = rear - front
             sine = np.sin(0.5 * step)
@@ -307,13 +331,8 @@ def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray) -> np
             common = 2.0 * step + 4.0 * both * sine * np.sqrt(1.0 - 0.25 * half4)
             g = step * step + both * half4 - d2  # G / b^2
             dg_rear = common + front * half4  # dG/dtheta_{i+1} / b^2
-            gearing = np.cumprod((common - rear * half4) / dg_rear, axis=1)  # -dG/dtheta_i
-            gearing_rear = dg_rear * gearing
-            np.negative(g, out=g)
-            np.divide(g, gearing_rear, out=g)
-            delta = np.cumsum(g, axis=1)
-            delta *= gearing
-            if active.size == every.size:
+            delta = _newton_step(g, dg_rear, common - rear * half4)  # -dG/dtheta_i / b^2
+            if active.size == n:
                 rear += delta
             else:
                 theta[active, 1:] = rear + delta
@@ -347,8 +366,9 @@ def spiral_chain(
 
     A fast pass solves the whole chain at once by Newton's method (see the module's
     notes); every result is then checked (spacing recomputed from the positions, angle
-    step inside ``(0, pi]``). Moments that fail the check, if any, are solved again handle
-    by handle: two Newton steps, then six, then the safeguarded solver.
+    step inside ``(0, pi]``). From ``_WHOLE_ROWS`` moments on, the fast pass is two Newton
+    steps per handle, handle by handle, instead (faster there). Moments that fail the
+    check, if any, are solved again with the safeguarded solver, handle by handle.
 
     Parameters
     ----------
@@ -374,12 +394,8 @@ def spiral_chain(
     """
     theta_head = np.asarray(theta_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
-    if _ROW_BLOCK < theta_head.size < _WHOLE_ROWS:  # blocks whose arrays stay in the cache
-        parts = [
-            spiral_chain(theta_head[k : k + _ROW_BLOCK], b, spacings_m)
-            for k in range(0, theta_head.size, _ROW_BLOCK)
-        ]
-        return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+    if _ROW_BLOCK < theta_head.size < _WHOLE_ROWS:
+        return _in_blocks(spiral_chain, theta_head, b, spacings_m)
     theta = np.empty((theta_head.size, spacings_m.size + 1))
     theta[:, 0] = theta_head
     xy = np.empty(theta.shape + (2,))
@@ -387,17 +403,18 @@ def spiral_chain(
     # per handle no longer counts, and two Newton steps per handle, handle by handle,
     # do less arithmetic. Where the check fails (tight turns near the centre), the
     # safeguarded solver, handle by handle.
-    fast = ("whole",) if theta_head.size < _WHOLE_ROWS else (_FAST_NEWTON_STEPS,)
+    fast = "whole" if theta_head.size < _WHOLE_ROWS else _FAST_NEWTON_STEPS
     redo = np.ones(theta_head.size, dtype=bool)
-    for steps in (*fast, None):
+    for steps in (fast, None):
         th = theta[redo]
         if steps == "whole":
             th = _whole_chain(th[:, 0], b, spacings_m)
-        for i, d in enumerate(spacings_m if steps != "whole" else ()):
-            if steps is None:
-                th[:, i + 1] = th[:, i] + _safeguarded_root(th[:, i], b, d)
-            else:
-                th[:, i + 1] = th[:, i] + _newton_steps(th[:, i], b, d, steps)
+        else:
+            for i, d in enumerate(spacings_m):
+                if steps is None:
+                    th[:, i + 1] = th[:, i] + _safeguarded_root(th[:, i], b, d)
+                else:
+                    th[:, i + 1] = th[:, i] + _newton_steps(th[:, i], b, d, steps)
         theta[redo] = th
         xy_redo = _positions(th, b)
         error = _spacing_error(xy_redo, spacings_m)
@@ -490,23 +507,17 @@ def path_chain_frame(q_head: np.ndarray, path, spacings_m: np.ndarray):
     """:func:`path_chain`, and the unit tangents at the handles: ``(q, xy, tangent)``."""
     q_head = np.asarray(q_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
-    if _ROW_BLOCK < q_head.size < _WHOLE_ROWS:  # blocks whose arrays stay in the cache
-        parts = [
-            path_chain_frame(q_head[k : k + _ROW_BLOCK], path, spacings_m)
-            for k in range(0, q_head.size, _ROW_BLOCK)
-        ]
-        return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
-    nb = spacings_m.size
-    uniform = nb > 1 and bool(np.all(spacings_m[1:] == spacings_m[1]))
+    if _ROW_BLOCK < q_head.size < _WHOLE_ROWS:
+        return _in_blocks(path_chain_frame, q_head, path, spacings_m)
     if q_head.size >= _WHOLE_ROWS:  # many moments: handle by handle is faster (as above)
-        q, xy = _path_chain_handles(q_head, path, spacings_m, uniform)
+        q, xy = _path_chain_handles(q_head, path, spacings_m)
         tangent = path.tangent(q)
         ok = np.ones(q_head.size, dtype=bool)
     else:
         q, xy, tangent, ok = _whole_path_chain(q_head, path, spacings_m)  # checked below
     if not ok.all():
         redo = np.flatnonzero(~ok)
-        q[redo], xy[redo] = _path_chain_handles(q_head[redo], path, spacings_m, uniform)
+        q[redo], xy[redo] = _path_chain_handles(q_head[redo], path, spacings_m)
         tangent[redo] = path.tangent(q[redo])
     error = _spacing_error(xy, spacings_m)
     if np.any(error > 0):
@@ -514,9 +525,10 @@ def path_chain_frame(q_head: np.ndarray, path, spacings_m: np.ndarray):
     return q, xy, tangent
 
 
-def _path_chain_handles(q_head, path, spacings_m, uniform: bool):
+def _path_chain_handles(q_head, path, spacings_m):
     """:func:`path_chain` handle by handle (for the rows the whole-chain pass leaves)."""
     nb = spacings_m.size
+    uniform = nb > 1 and bool(np.all(spacings_m[1:] == spacings_m[1]))
     q = np.empty((q_head.size, nb + 1))
     xy = np.empty(q.shape + (2,))
     b, theta_a = path.spiral.b, path.theta_a
@@ -569,17 +581,12 @@ def _turning(path, q_lo: np.ndarray, q_hi: np.ndarray) -> np.ndarray:
 
 def _q_guess(path, s: np.ndarray) -> np.ndarray:
     """About :meth:`UTurnPath.q_at`, cheaply (a first guess): exact on the arcs; on the
-    spirals, the polar angle from ``2 sigma / b = theta^2 + ln theta + 1/2 + ln 2 +
-    O(1/theta^2)`` (``sigma`` the arc length from the centre) by two fixed-point steps, as
-    :func:`_whole_chain` guesses."""
+    spirals, the polar angle from the arc length from the centre by :func:`_theta_guess`."""
     (r1, r2, phi), _, _, sigma_a, spiral = path._geometry
     b, theta_a = spiral.b, path.theta_a
     total = (r1 + r2) * phi
     sigma = np.where(s <= 0, sigma_a - s, sigma_a + s - total)  # on a spiral, from its centre
-    target = 2.0 * sigma / b - (0.5 + math.log(2.0))
-    theta = np.sqrt(np.maximum(target, 1.0))
-    for _ in range(2):
-        theta = np.sqrt(np.maximum(target - np.log(theta), 1.0))
+    theta = _theta_guess(2.0 * sigma / b - (0.5 + math.log(2.0)))
     on_arcs = np.where(s <= r1 * phi, s / r1, phi + (s - r1 * phi) / r2)
     return np.where(
         s <= 0, theta_a - theta, np.where(s >= total, 2 * phi + theta - theta_a, on_arcs)
@@ -638,9 +645,8 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
             tx, ty = tangent[..., 0], tangent[..., 1]
             g = dx * dx + dy * dy - d * d
             dg_rear = 2.0 * (dx * tx[:, 1:] + dy * ty[:, 1:]) * ds_dq[:, 1:]
-            dg_front = -2.0 * (dx * tx[:, :-1] + dy * ty[:, :-1]) * ds_dq[:, :-1]
-            gearing = np.cumprod(-dg_front / dg_rear, axis=1)
-            delta = gearing * np.cumsum(-g / (dg_rear * gearing), axis=1)
+            minus_dg_front = 2.0 * (dx * tx[:, :-1] + dy * ty[:, :-1]) * ds_dq[:, :-1]
+            delta = _newton_step(g, dg_rear, minus_dg_front)
             q[active, 1:] = rows[:, 1:] + delta
             active = active[_unsettled(delta)]
         xy, tangent, _ = path._frame(q)

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .chain import spiral_chain
+from .chain import _turning, spiral_chain
 from .coiling import Motion
 from .contest import (
     HEAD_SPEED_M_S,
@@ -276,9 +276,8 @@ def followers_slower_on_coil_in(path: UTurnPath, dragon: Dragon = CONTEST_DRAGON
     b, theta_a = path.spiral.b, path.theta_a
     for d in np.unique(dragon.spacings_m):
         theta, _ = spiral_chain(np.array([theta_a]), b, np.array([d]))
-        step = float(theta[0, 1] - theta_a)
-        turning = step + math.atan(theta_a + step) - math.atan(theta_a)
-        if not turning < 0.5 * math.pi:
+        behind = np.array([theta_a - theta[0, 1]])  # the rear handle's q, the front at A
+        if not _turning(path, behind, np.zeros(1))[0] < 0.5 * math.pi:
             return False
     return True
 

@@ -210,6 +210,6 @@ def test_the_whole_path_chain_keeps_only_nearest_roots(turn_radius):
     spacings = CONTEST_DRAGON.spacings_m[:12]
     q_head = path.q_at(np.arange(-5.0, path.length + 25.0, 0.05))
     q, _, _, ok = chain_module._whole_path_chain(q_head, path, spacings)
-    slow, _ = chain_module._path_chain_handles(q_head, path, spacings, True)
+    slow, _ = chain_module._path_chain_handles(q_head, path, spacings)
     assert ok.mean() > 0.5
     assert np.abs(q[ok] - slow[ok]).max() < 1e-12

@@ -242,3 +242,13 @@ def test_bisection_table_rows_must_be_a_positive_count():
     assert len(bisection_table(result).rows) == len(result.history)
     with pytest.raises(ValueError, match="rows = 0 is invalid"):
         bisection_table(result, rows=0)
+
+
+@pytest.mark.parametrize("reading", ["published", "inward"])
+def test_the_integrator_s_rate_is_rate(reading):
+    """odeint's one-number right-hand side (math) against the vectorised rate (numpy)."""
+    model = LimitCycle(reading=reading)
+    r = np.linspace(model.rc - 3.0, model.rc + 3.0, 601)
+    scalar = model._scalar_rate(0.07)
+    got = np.array([scalar(np.array([x]), 0.0) for x in r])
+    np.testing.assert_allclose(got, model.rate(r, 0.07), rtol=4e-16, atol=1e-18)
