@@ -88,6 +88,11 @@ def test_followers_are_not_assumed_slower_where_a_bench_turns_a_quarter_turn():
 
     assert not followers_slower_on_coil_in(UTurnPath(1.7, 1.0, 2.0))
     assert followers_slower_on_coil_in(UTurnPath(1.7, 1.0, 2.0), Dragon(head_length_m=1.0))
+    # benches of 2 m spacing turn it by 1.91 rad there: more than the proof's quarter
+    # turn, less than half a turn (a condition loosened to pi would pass them)
+    assert not followers_slower_on_coil_in(
+        UTurnPath(1.7, 1.0, 2.0), Dragon(head_length_m=2.55, body_length_m=2.55)
+    )
 
 
 def test_start_of_the_scan_in_the_one_message_form():
