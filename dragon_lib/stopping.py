@@ -36,6 +36,7 @@ from scipy.optimize import brentq
 from .coiling import Leap, Motion, centre_time, coil_in, first_leap
 from .collision import (
     CORNERS,
+    Boxes,
     Contact,
     bench_boxes,
     bench_outlines,
@@ -356,19 +357,37 @@ def collision_stop(
         )
     args = (pitch, dragon, head_speed, start_turn)
     grid = np.append(np.arange(t_start, t_end, scan_step_s), t_end)
-    previous = None
+    g0 = min_separation(bench_boxes(_motion(grid[:1], *args).xy, dragon), _MARGIN_M)[0][0]
+    if g0 <= 0:
+        raise invalid(
+            "t_start",
+            t_start,
+            f"a moment with every bench clear (benches overlap then: separation {g0:.3g} m)",
+            "s",
+        )
+    # The search looks at the pairs led by benches 0 and 1 (_lead_separation) when a proof
+    # follows, which covers every pair; where it finds no contact, every pair is scanned.
+    found = _search(grid, args, lead=prove)
+    if found is None and prove:
+        found = _search(grid, args, lead=False)
+    if found is not None:
+        return _proved(found, args) if prove else found
+    if leap is not None:
+        return replace(_result(t_end, args, collides=False), t=leap.t, leap=leap)
+    return _result(t_end, args, collides=False)
+
+
+def _search(grid: np.ndarray, args, *, lead: bool) -> CollisionStop | None:
+    """The first contact the coarse scan on ``grid`` finds (its valleys looked into, its
+    bracketing step refined), or None; ``lead``: only the pairs led by bench 0 or 1
+    (:func:`_lead_separation`), else every pair."""
     for lo in range(0, grid.size, _CHUNK):
         times = grid[max(lo - 1, 0) : lo + _CHUNK]
-        boxes = bench_boxes(_motion(times, *args).xy, dragon)
-        g, _, _ = min_separation(boxes, _MARGIN_M)
-        if g[0] <= 0 and previous is None:
-            raise invalid(
-                "t_start",
-                t_start,
-                f"a moment with every bench clear (benches overlap then: separation {g[0]:.3g} m)",
-                "s",
-            )
-        previous = True
+        if lead:
+            boxes, g = _lead_separation(times, args)
+        else:
+            boxes = bench_boxes(_motion(times, *args).xy, args[1])
+            g, _, _ = min_separation(boxes, _MARGIN_M)
         hit = np.flatnonzero(g <= 0)
         end = int(hit[0]) if hit.size else g.size - 1
         # A brief contact can fall between two samples. Where the sampled separation has a
@@ -386,15 +405,54 @@ def collision_stop(
             if bracket is not None:
                 found = _refine(*bracket, args)
                 if found is not None:
-                    return _proved(found, args) if prove else found
+                    return found
         if hit.size:
             found = _refine(times[end - 1], times[end], args)
             if found is not None:
-                return _proved(found, args) if prove else found
+                return found
             raise RuntimeError("collision_stop: a sampled overlap was not found again")
-    if leap is not None:
-        return replace(_result(t_end, args, collides=False), t=leap.t, leap=leap)
-    return _result(t_end, args, collides=False)
+    return None
+
+
+def _lead_separation(times: np.ndarray, args) -> tuple[Boxes, np.ndarray]:
+    """The search's view of ``times``: the boxes of the shortest chain holding every bench
+    that can come within ``_MARGIN_M`` of bench 0 or 1, and the smallest separation of the
+    pairs led by bench 0 or 1 at each moment (at most ``_MARGIN_M``).
+
+    Why those pairs: behind the head every spacing is the same, so the chain behind any
+    handle ``i >= 1`` is a function of that handle's place alone (each next handle is the
+    nearest root of the same equation). Bench pair ``(i, i + m)`` at time ``t`` is thus
+    congruent to pair ``(1, 1 + m)`` at the earlier moment when handle 1 was where handle
+    ``i`` is at ``t``: a first contact is led by bench 0 or 1, unless handle ``i`` is still
+    outside where handle 1 started. That exception, and the chain's length (how far back a
+    bench can still reach the two leading ones, from the handles' radii at the two ends of
+    ``times``), are left to the proof that follows a contact found
+    (:func:`prove_first_contact`, every pair at every instant), which corrects the search
+    where it missed an earlier contact; where the search finds none, ``collision_stop``
+    scans every pair.
+    """
+    pitch, dragon, head_speed, start_turn = args
+    ends = bench_boxes(_motion(times[[0, -1]], *args).xy, dragon)  # (2, n_benches)
+    # The origin in each box's frame: the box's nearest point is this far from the centre
+    # of the spiral, and its farthest (a corner, the radius being convex) at most this far.
+    cx, cy = ends.centre[..., 0], ends.centre[..., 1]
+    ux, uy = ends.u[..., 0], ends.u[..., 1]
+    along, across = np.abs(cx * ux + cy * uy), np.abs(cx * uy - cy * ux)
+    nearest = np.hypot(
+        np.maximum(along - ends.half_length, 0.0), np.maximum(across - ends.half_width, 0.0)
+    )
+    farthest = np.hypot(along + ends.half_length, across + ends.half_width)
+    lead = farthest[:, :2].max(axis=1, keepdims=True)
+    near = np.flatnonzero((nearest <= lead + _MARGIN_M).any(axis=0))
+    prefix = dragon.prefix(int(near.max()) + 3)  # two handles of slack
+    boxes = bench_boxes(_motion(times, pitch, prefix, head_speed, start_turn).xy, prefix)
+    nb = prefix.n_benches
+    i = np.r_[np.zeros(max(nb - 2, 0), int), np.ones(max(nb - 3, 0), int)]
+    j = np.r_[np.arange(2, nb), np.arange(3, nb)]
+    if i.size == 0:
+        return boxes, np.full(times.size, _MARGIN_M)
+    s = box_separation(select_boxes(boxes, (slice(None), i)), select_boxes(boxes, (slice(None), j)))
+    return boxes, np.minimum(s.min(axis=1), _MARGIN_M)
 
 
 def _pair_separation(t, pairs, args):

@@ -104,9 +104,16 @@ def browser():
         yield chromium
 
 
+PAGE_BUDGET_BYTES = 15_000_000  # a page with everything it loads
+BOOK_BUDGET_BYTES = 150_000_000  # the whole built book
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("page", PAGES)
 def test_page_renders_offline(browser, page):
+    """The checks of the module's docstring, and the page's weight: with every file it
+    loads once its widgets have rendered, at most 15 MB (counted by the browser: the bytes
+    of every request the page made). One visit of the page does both."""
     source = next((ROOT / page).parent.glob(Path(page).name + ".*"))
     html = HTML / (page + ".html")
     assert html.exists(), f"{page}: not in the built book ({html})"
@@ -117,7 +124,14 @@ def test_page_renders_offline(browser, page):
 
     tab = browser.page()
     tab.goto(html.as_uri())
+    tab.evaluate(WIDGET_JS)
     seen = tab.evaluate(INSPECT, timeout=90)
+    tab.evaluate(f"__dragon.ready({seen['viewScripts']})", timeout=90)
+    loaded = sum(
+        e["params"].get("encodedDataLength", 0)
+        for e in browser.events(tab.session)
+        if e["method"] == "Network.loadingFinished"
+    )
 
     name = page.replace("/", "_")
     tab.screenshot(SHOTS / f"{name}.png")
@@ -162,6 +176,7 @@ def test_page_renders_offline(browser, page):
         )
 
     assert seen["brokenImages"] == [], f"{page}: images did not load"
+    assert 0 < loaded <= PAGE_BUDGET_BYTES, f"{page}: {loaded / 1e6:.1f} MB loaded"
 
 
 @pytest.mark.slow
@@ -472,10 +487,14 @@ def test_every_widget_follows_its_controls(browser, page):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("page", _widget_pages())
-def test_widget_pages_fit_a_phone(browser, page):
-    """At a 390 px phone width (device emulation) neither the page nor a widget is wider
-    than the screen: the controls wrap and the figures scale."""
+@pytest.mark.parametrize("page", PAGES)
+def test_every_page_fits_a_phone(browser, page):
+    """At a 390 px phone width (device emulation) no page is wider than the screen: an
+    animation's player scales down with its frame, a displayed equation too wide even when
+    set smaller scrolls inside its own box, a line of the handout with no space breaks, a
+    widget's controls wrap and its figures scale. Measured once the formulas are typeset
+    and the widgets rendered (one visit of the page)."""
+    assert (HTML / (page + ".html")).is_file(), f"no page {page}.html in {HTML}"
     tab = browser.page()
     tab.call(
         "Emulation.setDeviceMetricsOverride",
@@ -485,34 +504,6 @@ def test_widget_pages_fit_a_phone(browser, page):
     tab.evaluate(WIDGET_JS)
     expected = tab.evaluate(INSPECT, timeout=90)["viewScripts"]
     tab.evaluate(f"__dragon.ready({expected})", timeout=90)
-    sizes = tab.evaluate(
-        "({page: document.documentElement.scrollWidth, widgets: [...document.querySelectorAll("
-        "'.dragon-explorer')].map(w => Math.ceil(w.getBoundingClientRect().right))})"
-    )
-    box = tab.evaluate(BOX % ".dragon-explorer")
-    if box:
-        x, y, w, h = box
-        tab.screenshot(
-            SHOTS / f"{page.replace('/', '_')}_phone.png",
-            clip={"x": 0, "y": y, "width": 390, "height": min(h, 844)},
-        )
-    assert sizes["page"] <= 390, f"{page}: the page is {sizes['page']} px wide on a 390 px phone"
-    assert all(right <= 390 for right in sizes["widgets"]), f"{page}: {sizes}"
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("page", PAGES)
-def test_every_page_fits_a_phone(browser, page):
-    """At 390 px no page is wider than the screen: an animation's player scales down with
-    its frame, a displayed equation too wide even when set smaller scrolls inside its own
-    box, a line of the handout with no space breaks."""
-    assert (HTML / (page + ".html")).is_file(), f"no page {page}.html in {HTML}"
-    tab = browser.page()
-    tab.call(
-        "Emulation.setDeviceMetricsOverride",
-        {"width": 390, "height": 844, "deviceScaleFactor": 1, "mobile": True},
-    )
-    tab.goto((HTML / (page + ".html")).as_uri())
     _settled(tab, "!window.MathJax || !MathJax.startup || MathJax.startup.document !== undefined")
     time.sleep(1.5)  # the typesetting and the equations' fitting
     seen = tab.evaluate(
@@ -525,37 +516,26 @@ def test_every_page_fits_a_phone(browser, page):
           .map(right),
         equations: eqs.filter(m => right(m) > 390 ||
           (m.scrollWidth > m.clientWidth + 1 && getComputedStyle(m).overflowX !== 'auto')).length,
+        widgets: [...document.querySelectorAll('.dragon-explorer')].map(right),
       };
     })()"""
     )
-    assert seen["page"] <= 390, f"{page}: {seen}"
+    box = tab.evaluate(BOX % ".dragon-explorer")
+    if box:
+        x, y, w, h = box
+        tab.screenshot(
+            SHOTS / f"{page.replace('/', '_')}_phone.png",
+            clip={"x": 0, "y": y, "width": 390, "height": min(h, 844)},
+        )
+    assert seen["page"] <= 390, f"{page}: the page is {seen['page']} px wide on a 390 px phone"
     assert all(r <= 390 for r in seen["players"]), f"{page}: {seen}"
     assert seen["equations"] == 0, f"{page}: {seen}"
+    assert all(r <= 390 for r in seen["widgets"]), f"{page}: {seen}"
+    if EXPLORER_CALL.search(next((ROOT / page).parent.glob(Path(page).name + ".*")).read_text()):
+        assert seen["widgets"], f"{page}: the chapter builds a widget but none rendered"
 
 
 # --- budgets and the zip -------------------------------------------------------------------
-
-PAGE_BUDGET_BYTES = 15_000_000  # a page with everything it loads
-BOOK_BUDGET_BYTES = 150_000_000  # the whole built book
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("page", PAGES)
-def test_page_weight_within_budget(browser, page):
-    """Every page, with every file it loads once its widgets have rendered, is at most
-    15 MB (counted by the browser: the bytes of every request the page made)."""
-    assert (HTML / (page + ".html")).is_file(), f"no page {page}.html in {HTML}"
-    tab = browser.page()
-    tab.goto((HTML / (page + ".html")).as_uri())
-    tab.evaluate(WIDGET_JS)
-    expected = tab.evaluate(INSPECT, timeout=90)["viewScripts"]
-    tab.evaluate(f"__dragon.ready({expected})", timeout=90)
-    loaded = sum(
-        e["params"].get("encodedDataLength", 0)
-        for e in browser.events(tab.session)
-        if e["method"] == "Network.loadingFinished"
-    )
-    assert 0 < loaded <= PAGE_BUDGET_BYTES, f"{page}: {loaded / 1e6:.1f} MB loaded"
 
 
 def test_built_book_within_budget():

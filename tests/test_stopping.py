@@ -307,3 +307,55 @@ def test_the_proof_corrects_a_contact_too_brief_for_the_samples():
     assert proved.proof.proved and prove_first_contact(proved).proved
     with pytest.raises(RuntimeError, match="benches overlap before the contact"):
         prove_first_contact(sampled)
+
+
+# --- the search: pairs led by bench 0 or 1 ------------------------------------------------
+
+
+@pytest.mark.parametrize(("i", "m", "t"), [(5, 9, 300.0), (40, 11, 150.0), (120, 2, 400.0)])
+def test_a_pair_behind_is_the_pair_led_by_bench_1_earlier(i, m, t):
+    """The search's premise (stopping._lead_separation): with equal spacings behind the
+    head, bench pair (i, i + m) at t has the shape of pair (1, 1 + m) at the moment t'
+    when handle 1 was where handle i is at t. t' found by brentq on handle 1's angle."""
+    from scipy.optimize import brentq
+
+    from dragon_lib.collision import bench_boxes, box_separation, select_boxes
+
+    theta_i = dragon_lib.coil_in([t]).theta[0, i]
+    short = dragon_lib.CONTEST_DRAGON.prefix(2)
+    earlier = brentq(
+        lambda s: dragon_lib.coil_in([s], dragon=short).theta[0, 1] - theta_i,
+        0.0,
+        t,
+        xtol=1e-13,
+    )
+    assert 0 < earlier < t - 1.6 * (i - 1)  # handle 1 is i - 1 spacings of arc ahead
+    now, then = (dragon_lib.coil_in([s]).xy[0] for s in (t, earlier))
+    assert np.allclose(now[i : i + m + 2], then[1 : m + 3], rtol=0, atol=1e-9)
+    a, b = bench_boxes(now), bench_boxes(then)
+    pair_now = box_separation(select_boxes(a, i), select_boxes(a, i + m))
+    pair_then = box_separation(select_boxes(b, 1), select_boxes(b, 1 + m))
+    assert abs(pair_now - pair_then) <= 1e-9
+
+
+@pytest.mark.parametrize("pitch", [0.41, 0.425, 0.5, 0.55, 0.6125, 0.63])
+def test_the_lead_search_finds_what_scanning_every_pair_finds(pitch):
+    from dragon_lib import stopping
+
+    args = (pitch, dragon_lib.CONTEST_DRAGON, 1.0, 16.0)
+    grid = np.arange(0.0, collision_stop(pitch, prove=False).t + 3.0, 1.0)  # past the contact
+    lead = stopping._search(grid, args, lead=True)
+    every = stopping._search(grid, args, lead=False)
+    assert lead is not None and every is not None
+    assert (lead.t, lead.benches) == (every.t, every.benches)
+    assert lead.benches[0] in (0, 1)
+
+
+def test_where_the_lead_search_finds_nothing_every_pair_is_scanned(monkeypatch):
+    from dragon_lib import stopping
+
+    expected = collision_stop()
+    blind = lambda times, args: (None, np.full(len(times), stopping._MARGIN_M))  # noqa: E731
+    monkeypatch.setattr(stopping, "_lead_separation", blind)
+    again = collision_stop()
+    assert (again.t, again.benches) == (expected.t, expected.benches) and again.proof.proved
