@@ -69,6 +69,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
+from ._vec import norm
 from .symbolic import spiral_functions
 from .validation import check_number, check_positive
 
@@ -354,7 +355,7 @@ def _positions(theta: np.ndarray, b: float) -> np.ndarray:
 
 def _spacing_error(xy: np.ndarray, spacings_m: np.ndarray) -> np.ndarray:
     """``|chord - d| - tol`` per bench, m: positive where a spacing is off."""
-    chord = np.sqrt(np.sum(np.diff(xy, axis=1) ** 2, axis=-1))
+    chord = norm(np.diff(xy, axis=1))
     tol = _SPACING_TOL_M * (1.0 + np.abs(xy[:, 1:, 0]) + np.abs(xy[:, 1:, 1]))
     return np.abs(chord - spacings_m) - tol
 
@@ -651,7 +652,7 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
             active = active[_unsettled(delta)]
         xy, tangent, _ = path._frame(q)
         front, rear = q[:, :-1], q[:, 1:]
-        dist = np.sqrt(np.sum((xy[:, 1:] - xy[:, :-1]) ** 2, axis=-1))
+        dist = norm(xy[:, 1:] - xy[:, :-1])
         tol = 0.1 * _SPACING_TOL_M * (1.0 + np.abs(xy[:, :-1]).sum(axis=-1))
         piece = (q > 0).astype(np.int8) + (q > phi) + (q >= 2 * phi)
         step = front - rear

@@ -40,6 +40,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ._vec import dot, norm
 from .dragon import CONTEST_DRAGON, Dragon
 from .validation import check_number, check_positive, invalid
 
@@ -77,7 +78,7 @@ EDGES = ("front end", "right side", "rear end", "left side")
 def outlines(front: np.ndarray, rear: np.ndarray, hole_offset_m: float, width_m: float):
     """Corners (..., 4, 2) of rectangles with handle centres ``front`` and ``rear`` (..., 2)."""
     axis = front - rear
-    u = axis / np.linalg.norm(axis, axis=-1, keepdims=True)
+    u = axis / norm(axis)[..., None]
     n = np.stack([-u[..., 1], u[..., 0]], axis=-1)
     tip, tail, half = front + hole_offset_m * u, rear - hole_offset_m * u, 0.5 * width_m * n
     return np.stack([tip + half, tip - half, tail - half, tail + half], axis=-2)
@@ -134,7 +135,7 @@ def _normals(corners: np.ndarray) -> np.ndarray:
     edges = np.stack(
         [corners[..., 1, :] - corners[..., 0, :], corners[..., 2, :] - corners[..., 1, :]], -2
     )
-    edges /= np.linalg.norm(edges, axis=-1, keepdims=True)
+    edges /= norm(edges)[..., None]
     return np.stack([-edges[..., 1], edges[..., 0]], axis=-1)  # left of a clockwise edge
 
 
@@ -150,8 +151,8 @@ def _separation(a: np.ndarray, b: np.ndarray):
 
 def _point_segment_distance(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
     d = s1 - s0
-    t = np.clip(np.sum((p - s0) * d, -1) / np.sum(d * d, -1), 0.0, 1.0)
-    return np.linalg.norm(p - (s0 + t[..., None] * d), axis=-1)
+    t = np.clip(dot(p - s0, d) / dot(d, d), 0.0, 1.0)
+    return norm(p - (s0 + t[..., None] * d))
 
 
 def _polygon_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -283,7 +284,7 @@ def bench_boxes(xy: np.ndarray, dragon: Dragon = CONTEST_DRAGON) -> Boxes:
     xy = np.asarray(xy, dtype=float)
     front, rear = xy[..., :-1, :], xy[..., 1:, :]
     axis = front - rear
-    d = np.linalg.norm(axis, axis=-1)
+    d = norm(axis)
     half_length = 0.5 * d + dragon.hole_offset_m
     half_width = np.full_like(d, 0.5 * dragon.width_m)
     return Boxes(0.5 * (front + rear), axis / d[..., None], half_length, half_width)

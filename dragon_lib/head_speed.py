@@ -31,6 +31,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ._vec import dot, norm
 from .chain import _turning, spiral_chain
 from .coiling import Motion
 from .contest import (
@@ -483,10 +484,10 @@ def bench_angles_deg(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
         ``cos(alpha_i) / cos(beta_i)``.
     """
     e = motion.xy[:, :-1] - motion.xy[:, 1:]
-    e /= np.linalg.norm(e, axis=-1, keepdims=True)
+    e /= norm(e)[..., None]
     tangent = motion.path.tangent(motion.theta)
-    front = np.sum(tangent[:, :-1] * e, axis=-1)
-    rear = np.sum(tangent[:, 1:] * e, axis=-1)
+    front = dot(tangent[:, :-1], e)
+    rear = dot(tangent[:, 1:], e)
     return np.degrees(np.arccos(np.clip(front, -1, 1))), np.degrees(np.arccos(np.clip(rear, -1, 1)))
 
 

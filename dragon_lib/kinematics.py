@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._vec import dot, norm
 from .paths import Spiral
 from .symbolic import spiral_functions
 
@@ -72,8 +73,8 @@ def path_rates(tangent: np.ndarray, xy: np.ndarray, head_rate_m_s) -> np.ndarray
         The head's ``ds/dt``, m/s.
     """
     e = xy[:, :-1] - xy[:, 1:]
-    e /= np.linalg.norm(e, axis=-1, keepdims=True)
-    ratio = np.sum(tangent[:, :-1] * e, axis=-1) / np.sum(tangent[:, 1:] * e, axis=-1)
+    e /= norm(e)[..., None]
+    ratio = dot(tangent[:, :-1], e) / dot(tangent[:, 1:], e)
     rates = np.empty(xy.shape[:2])
     rates[:, 0] = head_rate_m_s
     np.cumprod(ratio, axis=1, out=rates[:, 1:])

@@ -78,6 +78,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
+from ._vec import norm
 from .chain import spiral_chain
 from .coiling import Motion, coil_in, first_leap
 from .collision import (
@@ -468,7 +469,7 @@ def _scan(
     # pair's drift over the step, for every pair that exists (a NaN, beyond a node's
     # chain, is never kept).
     centre = st.boxes.centre
-    gap = np.linalg.norm(centre[:, 2:] - centre[:, :1], axis=-1) - st.rho[0] - st.rho[2:]
+    gap = norm(centre[:, 2:] - centre[:, :1]) - st.rho[0] - st.rho[2:]
     dz = handle_drift(b_sp, st.theta[:-1], st.theta[1:])
     drift = reach[0] * (dz[:, :1] + dz[:, 1:2]) + reach[2:] * (dz[:, 2:nb] + dz[:, 3:])
     bound = step_lower_bound(gap[:-1], gap[1:], drift)

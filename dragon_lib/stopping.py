@@ -33,6 +33,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.optimize import brentq
 
+from ._vec import norm
 from .coiling import Leap, Motion, centre_time, coil_in, first_leap
 from .collision import (
     CORNERS,
@@ -505,8 +506,8 @@ def _corner_speed_bound(motion: Motion) -> float:
     front, rear = v[:, :-1], v[:, 1:]
     d = motion.dragon.spacings_m
     rho = np.hypot(0.5 * d + motion.dragon.hole_offset_m, 0.5 * motion.dragon.width_m)
-    centre = 0.5 * np.linalg.norm(front + rear, axis=-1)
-    turn = np.linalg.norm(front - rear, axis=-1) / d
+    centre = 0.5 * norm(front + rear)
+    turn = norm(front - rear) / d
     return float((centre + rho * turn).max())
 
 

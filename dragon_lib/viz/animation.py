@@ -40,12 +40,30 @@ class CoilInAnimation(FuncAnimation):
         super().__init__(*args, **kwargs)
 
     def save(self, filename, writer=None, *args, savefig_kwargs=None, **kwargs):
+        """``FuncAnimation.save``, the figure laid out once: for its first frame.
+
+        Every frame has the same axes; only what they show changes. So the frames after
+        the first are drawn in its layout instead of each laying the figure out again
+        (a constrained layout costs as much as drawing the frame)."""
         if self._embedding and self.frame_format == "jpeg":  # from to_jshtml
             savefig_kwargs = {
                 "pil_kwargs": {"quality": self.JPEG_QUALITY},
                 **(savefig_kwargs or {}),
             }
-        return super().save(filename, writer, *args, savefig_kwargs=savefig_kwargs, **kwargs)
+        fig, engine = self._fig, self._fig.get_layout_engine()
+        canvas = fig.canvas
+
+        def laid_out(event) -> None:
+            canvas.mpl_disconnect(connection)
+            fig.set_layout_engine("none")
+
+        connection = canvas.mpl_connect("draw_event", laid_out) if engine is not None else None
+        try:
+            return super().save(filename, writer, *args, savefig_kwargs=savefig_kwargs, **kwargs)
+        finally:
+            if connection is not None:
+                fig.canvas.mpl_disconnect(connection)
+                fig.set_layout_engine(engine)
 
     def to_jshtml(self, fps=None, embed_frames=True, default_mode=None) -> str:
         self._embedding = True

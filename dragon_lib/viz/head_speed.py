@@ -54,7 +54,7 @@ from ..validation import check_integer, check_positive
 from . import style
 from .coiling import plot_speed_profile
 from .dragon import plot_dragon
-from .labels import clear_after_layout
+from .labels import clear_after_layout, fix_layout
 from .widgets import Explorer, explorer, grid
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -521,6 +521,7 @@ def plot_speed_state(
     fig.colorbar(dots, ax=ax, label="handle speed (m/s)", shrink=0.8)
     draw_handle_speeds(bx, motion, index, limit_m_s=limit_m_s)
     _clear_angles(ax)  # again, the figure complete
+    fix_layout(fig)  # laid out when the angles were cleared: drawn as it is
     return fig
 
 

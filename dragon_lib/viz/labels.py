@@ -25,7 +25,7 @@ from . import style
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
-__all__ = ["annotate_clear", "clear_after_layout", "label_offsets"]
+__all__ = ["annotate_clear", "clear_after_layout", "fix_layout", "label_offsets"]
 
 TURNS_DEG = (0, 30, -30, 60, -60, 95, -95, 135, -135, 180)
 """Directions tried, degrees from the preferred one, in order."""
@@ -162,12 +162,14 @@ def clear_after_layout(ax: Axes, labels: Sequence, places, *, pad_pt: float) -> 
     from matplotlib.text import Text
 
     get_renderer = getattr(ax.figure.canvas, "get_renderer", None)
-    if not labels or get_renderer is None:  # pragma: no cover - the book's canvases have one
+    if get_renderer is None:  # pragma: no cover - the book's canvases have one
         return
     renderer = get_renderer()
     layout = ax.figure.get_layout_engine()
-    if layout is not None:
+    if layout is not None:  # laid out even with no labels: fix_layout may follow
         layout.execute(ax.figure)
+    if not labels:
+        return
     gap = pad_pt * ax.figure.dpi / 72.0
     for label in labels:
         others = [
@@ -188,3 +190,13 @@ def clear_after_layout(ax: Axes, labels: Sequence, places, *, pad_pt: float) -> 
             label.xyann = xyann
             if ha is not None:
                 label.set(ha=ha, va=va)
+
+
+def fix_layout(fig) -> None:
+    """Keep ``fig``'s axes where its layout last put them: the layout the names were
+    cleared for (:func:`clear_after_layout`), so that drawing the figure does not lay it
+    out again (a constrained layout is most of a widget state's drawing time) and move the
+    axes under the names. Call it once the figure is complete, after its last
+    :func:`clear_after_layout` (which lays it out, labels or none).
+    ``fig.set_layout_engine("constrained")`` undoes it."""
+    fig.set_layout_engine("none")

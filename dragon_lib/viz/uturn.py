@@ -55,7 +55,7 @@ from ..validation import invalid
 from . import style
 from .animation import CoilInAnimation, closed_animation
 from .dragon import plot_dragon
-from .labels import clear_after_layout
+from .labels import clear_after_layout, fix_layout
 from .stopping import plot_contact
 from .widgets import Explorer, explorer, grid
 
@@ -880,9 +880,12 @@ def plot_u_turn_moment(
     if keep_place or chain_breaks(turn_radius, pitch=pitch, ratio=ratio, dragon=dragon):
         lines = _BROKEN_WORDS.count("\n") + 1
         note_in = (lines * _BROKEN_STYLE["linespacing"] + 1) * style.LABEL_PT / 72.0  # + gap
+    new = ax is None
     ax = style.axes(ax, (style.WIDGET_IN, 1.06 * style.WIDGET_IN + note_in))
     kw = {"pitch": pitch, "dragon": dragon, "space_radius_m": space_radius_m}
     draw_u_turn_moment(ax, ratio, turn_radius, t_s, extent_m=extent_m, keep_place=keep_place, **kw)
+    if new:  # laid out when the names were cleared: drawn as it is
+        fix_layout(ax.figure)
     return ax.figure
 
 
