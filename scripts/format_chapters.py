@@ -55,8 +55,9 @@ def lift_comments(code: str) -> str:
     return "\n".join(out) + ("\n" if code.endswith("\n") else "")
 
 
-STRING_LINE = re.compile(
-    r"^(?P<indent>\s+)(?P<prefix>[rRfFuU]{0,2})(?P<q>[\"'])(?P<text>.*)(?P=q)(?P<tail>,?)$"
+STRING_LINE = re.compile(  # not a triple-quoted string (a docstring): its pieces would break
+    r"^(?P<indent>\s+)(?P<prefix>[rRfFuU]{0,2})(?P<q>[\"'])(?!(?P=q){2})(?P<text>.*)(?P=q)"
+    r"(?P<tail>,?)$"
 )
 
 

@@ -247,3 +247,30 @@ def test_chapters_link_each_other_by_document_not_by_file():
         for m in re.finditer(r"\]\((?!https?:)[^)\s]*\.(?:md|ipynb)(?:#[^)]*)?\)", md.read_text())
     ]
     assert not file_links, file_links
+
+
+def test_the_formatter_splits_long_strings_but_never_a_docstring():
+    """``format_chapters.split_strings`` cuts a long string argument into adjacent
+    literals; a long docstring line is left whole (cut, it became two literals joined by
+    a quote character: the docstring's text broken)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "format_chapters", PACKAGE.parent / "scripts" / "format_chapters.py"
+    )
+    fmt = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fmt)
+    words = " ".join(["word"] * 30)
+    argument = f'    "{words}",\n'
+    split = fmt.split_strings(argument)
+    assert split.count("\n") > 1 and all(len(line) <= 76 for line in split.splitlines())
+    assert "".join(eval(f"[{split}]")) == words  # the same string, in pieces
+    docstring = f'    """{words}"""\n'
+    assert fmt.split_strings(docstring) == docstring
+    broken = re.compile(r'"""[^"\n]* "\n\s*"[^"\n]*"""')  # what the old cut left
+    found = [
+        md.name
+        for md in sorted((PACKAGE.parent / "book").glob("*.md"))
+        if broken.search(md.read_text())
+    ]
+    assert not found, f"docstrings cut into adjacent literals in {found}"
