@@ -19,3 +19,4 @@ chapters:
       - file: book/10_lesson_2
       - file: book/10_handout
   - file: book/11_sensitivity
+  - file: book/12_own_solver
