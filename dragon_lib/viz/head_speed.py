@@ -507,6 +507,8 @@ def plot_speed_state(
         :func:`draw_handle_speeds` (``Line2D`` with gid ``"speed"``, the straddling
         benches as bands, the fastest handles circled). Side by side (``stacked=False``),
         the first is on the left.
+        Laid out once, its angles placed for that layout, which is then kept
+        (:func:`dragon_lib.viz.labels.fix_layout`).
     """
     if stacked:
         fig, (ax, bx) = plt.subplots(

@@ -870,6 +870,8 @@ def plot_u_turn_moment(
         fastest handle's speed, m/s. If :func:`dragon_lib.uturn.chain_breaks`, a red
         warning (text gid ``"broken"``) under the legend says that the state cannot be
         reached by a continuous motion.
+        A new figure is laid out once, its point names placed for that layout, which
+        is then kept (:func:`dragon_lib.viz.labels.fix_layout`).
 
     Notes
     -----

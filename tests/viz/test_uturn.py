@@ -369,3 +369,26 @@ def test_benches_and_pair_panels():
     np.testing.assert_allclose(
         np.array([p.vertices[:4] for p in pair.get_paths()]), corners[[0, 16]]
     )
+
+
+def test_a_u_turn_moment_is_drawn_in_the_layout_its_names_were_placed_for():
+    """plot_u_turn_moment lays its figure out once, places the point names for that
+    layout and fixes it (labels.fix_layout): drawing it, even at another dpi, moves no
+    axes; and an animation's frames keep the first frame's layout, the engine restored
+    after saving."""
+    from dragon_lib.viz.widgets import render_png
+
+    fig = up.plot_u_turn_moment(2.0, 4.5, 5.0)
+    before = [ax.get_position().bounds for ax in fig.axes]
+    render_png(fig)  # draws at the widget dpi
+    assert [ax.get_position().bounds for ax in fig.axes] == before
+    fig.set_layout_engine("constrained")  # undone: a draw lays it out again
+    fig.axes[0].set_title("a\nmuch\ntaller\ntitle")
+    fig.canvas.draw()
+    assert fig.axes[0].get_position().bounds != before[0]
+    plt.close(fig)
+
+    anim = up.animate_u_turn(np.array([0.0, 5.0, 10.0]))
+    engine = anim._fig.get_layout_engine()
+    anim.to_jshtml()
+    assert anim._fig.get_layout_engine() is engine
