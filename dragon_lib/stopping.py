@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.optimize import brentq
 
-from ._vec import norm
+from ._vec import dot, norm
 from .coiling import Leap, Motion, centre_time, coil_in, first_leap
 from .collision import (
     CORNERS,
@@ -436,9 +436,9 @@ def _lead_separation(times: np.ndarray, args) -> tuple[Boxes, np.ndarray]:
     ends = bench_boxes(_motion(times[[0, -1]], *args).xy, dragon)  # (2, n_benches)
     # The origin in each box's frame: the box's nearest point is this far from the centre
     # of the spiral, and its farthest (a corner, the radius being convex) at most this far.
-    cx, cy = ends.centre[..., 0], ends.centre[..., 1]
-    ux, uy = ends.u[..., 0], ends.u[..., 1]
-    along, across = np.abs(cx * ux + cy * uy), np.abs(cx * uy - cy * ux)
+    c, u = ends.centre, ends.u
+    along = np.abs(dot(c, u))
+    across = np.abs(c[..., 0] * u[..., 1] - c[..., 1] * u[..., 0])
     nearest = np.hypot(
         np.maximum(along - ends.half_length, 0.0), np.maximum(across - ends.half_width, 0.0)
     )

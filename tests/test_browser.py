@@ -37,6 +37,18 @@ PAGES = _toc_pages()
 EXPLORER_CALL = re.compile(r"\w_explorer\(")  # a cell building a widget (viz.*.*_explorer)
 ANIMATION_CALL = re.compile(r"\banimate_\w+\(")
 
+
+def _widget_pages() -> list[str]:
+    found = []
+    for page in PAGES:
+        source = next((ROOT / page).parent.glob(Path(page).name + ".*"), None)
+        if source is not None and EXPLORER_CALL.search(source.read_text()):
+            found.append(page)
+    return found
+
+
+WIDGET_PAGES = _widget_pages()  # the pages whose chapter builds a widget
+
 # Waits until MathJax has typeset, the widgets have rendered, the fonts and images have
 # loaded; then reports what the page shows.
 INSPECT = r"""
@@ -423,17 +435,8 @@ def _drag(tab, start: list[float], end_x: float) -> None:
     )
 
 
-def _widget_pages() -> list[str]:
-    found = []
-    for page in PAGES:
-        source = next((ROOT / page).parent.glob(Path(page).name + ".*"), None)
-        if source is not None and EXPLORER_CALL.search(source.read_text()):
-            found.append(page)
-    return found
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("page", _widget_pages())
+@pytest.mark.parametrize("page", WIDGET_PAGES)
 def test_every_widget_follows_its_controls(browser, page):
     """Each slider of each widget moved by keyboard and by drag, each menu changed: the
     page shows the state the library computes for the new values (text and figure), with
@@ -531,7 +534,7 @@ def test_every_page_fits_a_phone(browser, page):
     assert all(r <= 390 for r in seen["players"]), f"{page}: {seen}"
     assert seen["equations"] == 0, f"{page}: {seen}"
     assert all(r <= 390 for r in seen["widgets"]), f"{page}: {seen}"
-    if EXPLORER_CALL.search(next((ROOT / page).parent.glob(Path(page).name + ".*")).read_text()):
+    if page in WIDGET_PAGES:
         assert seen["widgets"], f"{page}: the chapter builds a widget but none rendered"
 
 
