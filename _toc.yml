@@ -20,3 +20,5 @@ chapters:
       - file: book/10_handout
   - file: book/11_sensitivity
   - file: book/12_own_solver
+  - file: book/13_writing_up
+  - file: book/14_paper

@@ -26,6 +26,15 @@ The assembled HTML lives outside ``_build/html`` (its links to the book's files 
 ``../html``), so the zip of ``_build/html`` stays as it is. The PDF goes beside the zip,
 ``_build/bench-dragon-book.pdf``. Chinese characters need a CJK font installed (Debian:
 ``fonts-noto-cjk``); Chromium embeds every font it uses.
+
+The contest paper (the chapter ``book/14_paper``, in Chinese) is printed a second time on
+its own, as a contest paper: ``_build/html/bench-dragon-paper.pdf``, inside the HTML book
+(its page links to it) and added to the book's zip. Its print has the contest's layout:
+the paper's title and 摘要 on the first sheet; the sections numbered 一、二、… and 1.1,
+1.2, … (the book's own numbers, "14.3", are removed; 摘要, 参考文献 and 附录 have none);
+A4 with 2.5 cm margins, serif CJK text, page numbers; no English note, no code cells
+(the paper has only outputs: tables, figures and the appendix's code). What was measured
+goes beside the assembled HTML, ``_build/pdf/bench-dragon-paper.json``.
 """
 
 from __future__ import annotations
@@ -39,6 +48,7 @@ import re
 import subprocess
 import sys
 import time
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -83,7 +93,8 @@ PDF_CSS = """
 .pdf-contents li.pdf-level-2 { padding-left: 2.2em; font-size: 0.95em; }
 .pdf-contents a { color: inherit; text-decoration: none; }
 .pdf-contents .pdf-leader { flex: 1; border-bottom: 1px dotted #999; }
-.pdf-contents .pdf-page { font-variant-numeric: tabular-nums; min-width: 2em; text-align: right; }
+.pdf-contents .pdf-page { font-variant-numeric: tabular-nums; flex: none; width: 2.4em;
+                          text-align: right; }  /* "000" and "241" take the same room */
 .pdf-mark-host { position: relative; }
 .pdf-mark { position: absolute; left: 0; top: 0; font-size: 2px; line-height: 1;
             color: #fefefe; white-space: nowrap; }
@@ -347,9 +358,9 @@ def assemble(
     return relocate(document, html_dir, work_dir), entries
 
 
-def _print(tab, path: Path) -> int:
+def _print(tab, path: Path, options: dict = PRINT) -> int:
     """Print the tab's document to ``path`` (streamed: the PDF is tens of MB); its pages."""
-    handle = tab.call("Page.printToPDF", PRINT, timeout=600)["stream"]
+    handle = tab.call("Page.printToPDF", options, timeout=600)["stream"]
     with path.open("wb") as out:
         while True:
             chunk = tab.call("IO.read", {"handle": handle, "size": 1 << 20}, timeout=120)
@@ -385,6 +396,27 @@ def marker_pages(pages: list[str], count: int) -> list[int]:
     if missing:
         raise RuntimeError(f"contents entries {missing} were not found in the first print")
     return [found[i] for i in range(count)]
+
+
+def heading_pages(pages: list[str], entries, guess: list[int]) -> list[int]:
+    """The page (from 1) on which each contents entry's heading (its number, the first word
+    of its title) is printed: on its guessed page if it is there, else on the nearest page
+    after the contents that has it."""
+    found = []
+    for (_, number, title, _), page in zip(entries, guess, strict=True):
+        word = html.unescape(re.sub(r"<[^>]+>", "", title)).split()[0]
+        # the number at a line's start and the word on the page: pdftotext does not always
+        # keep them together (a heading above a table: "14.6.\n\n符号说明")
+        heading = re.compile(rf"^{re.escape(number)}\s", re.MULTILINE)
+        # not on the contents' own sheets, which list every heading too
+        near = sorted(range(min(guess), len(pages) + 1), key=lambda n: abs(n - page))
+        where = next(
+            (n for n in near if heading.search(pages[n - 1]) and word in pages[n - 1]), None
+        )
+        if where is None:
+            raise RuntimeError(f"contents: the heading {number} {word} is on no page")
+        found.append(where)
+    return found
 
 
 def build_pdf(html_dir: Path = HTML_DIR, target: Path | None = None) -> dict:
@@ -423,6 +455,26 @@ def build_pdf(html_dir: Path = HTML_DIR, target: Path | None = None) -> dict:
         numbers = marker_pages(pdf_text(first), len(entries))
         tab.evaluate(FILL_PAGES % numbers)
         again = _print(tab, partial)
+        # Chromium does not always lay a document out the same way twice: a heading near
+        # a sheet's end (a Chinese one after a list) was seen on alternate sheets in
+        # alternate prints of the same document. Each heading is looked for where the
+        # contents says it is; if one is not there, the same document is printed again,
+        # and only then the contents corrected, until a print agrees with its contents.
+        for attempt in range(6):
+            found = heading_pages(pdf_text(partial), entries, numbers)
+            if found == numbers:
+                break
+            if os.environ.get("DRAGON_PDF_DEBUG"):
+                moved = [
+                    (e[1], a, b) for e, a, b in zip(entries, numbers, found, strict=True) if a != b
+                ]
+                print("contents moved:", moved, file=sys.stderr)
+            if attempt % 2:
+                numbers = found
+                tab.evaluate(FILL_PAGES % numbers)
+            again = _print(tab, partial)
+        else:
+            raise RuntimeError("no print agreed with its contents in six prints")
     if again != pages:
         raise RuntimeError(f"the second print has {again} pages, the first {pages}")
     partial.replace(target)
@@ -444,6 +496,187 @@ def build_pdf(html_dir: Path = HTML_DIR, target: Path | None = None) -> dict:
     return record
 
 
+PAPER_PAGE = "14_paper"  # the chapter that is the contest paper
+PAPER_PDF_NAME = "bench-dragon-paper.pdf"  # in the HTML book: html/bench-dragon-paper.pdf
+BOOK_ZIP_NAME = "bench-dragon-book.zip"  # scripts/build_book.py's, beside the HTML book
+PAPER_MARGIN_IN = 2.5 / 2.54  # the contest's margins: 2.5 cm all round
+PAPER_TEXT_WIDTH_PX = round((210 / 25.4 - 2 * PAPER_MARGIN_IN) * 96)
+# Unnumbered sections of a contest paper (the rest are 一、二、…, their sections 1.1, …)
+PAPER_UNNUMBERED = ("paper-abstract", "paper-references", "paper-appendix")
+
+PAPER_CSS = """
+@page { size: A4; }
+html { font-size: 12pt; }
+body, .bd-article, p, li, td, th, caption {
+  font-family: "Noto Serif CJK SC", "Noto Serif CJK", "Noto Serif", serif; }
+.bd-article { line-height: 1.65; text-align: justify; }
+.bd-main .bd-content, .bd-article-container, .bd-main .bd-content .bd-article-container .bd-article {
+  max-width: none; margin: 0; padding: 0; }
+.paper-note, a.headerlink, .cell_input, button.toggle-button, details.hide:not([open]),
+.bd-main .bd-content .bd-article-container article.bd-article h1 { display: none !important; }
+.paper-title p { text-align: center; font-size: 18pt; font-weight: 700; margin: 0 0 0.8em; }
+section[id="paper-abstract"] { break-after: page; }
+section[id="paper-abstract"] > h2 { text-align: center; }
+h2 { font-size: 15pt; margin: 1.1em 0 0.5em; }
+h3 { font-size: 13pt; margin: 0.9em 0 0.4em; }
+h2, h3 { break-after: avoid; break-inside: avoid; font-weight: 700; }
+.paper-caption p { text-align: center; font-size: 10.5pt; margin: 0.2em 0 1.2em; }
+figure, img, table, .math.notranslate, .cell_output { break-inside: avoid; }
+.cell:has(+ .paper-caption), .cell:has(+ .paper-caption) .cell_output { break-after: avoid; }
+.paper-caption { break-before: avoid; }
+.cell_output:has(pre) { break-inside: auto; }  /* the appendix's code flows over sheets */
+table.dragon-table { margin: 0.6em auto; font-size: 10.5pt; }
+table.dragon-table caption { caption-side: top; font-weight: 700; text-align: center; }
+table { margin-left: auto; margin-right: auto; }
+.cell_output img { display: block; margin: 0 auto; max-width: 88%; max-height: 150mm; }
+pre { white-space: pre-wrap; overflow-wrap: anywhere; font-size: 8pt; line-height: 1.35; }
+"""
+
+PAPER_PRINT = {
+    **PRINT,
+    "marginTop": PAPER_MARGIN_IN,
+    "marginBottom": PAPER_MARGIN_IN,
+    "marginLeft": PAPER_MARGIN_IN,
+    "marginRight": PAPER_MARGIN_IN,
+    "footerTemplate": (
+        '<div style="width:100%;text-align:center;font-size:10px;color:#333;">'
+        '<span class="pageNumber"></span></div>'
+    ),
+}
+
+
+def assemble_paper(html_dir: Path = HTML_DIR, work_dir: Path = WORK_DIR) -> str:
+    """The contest paper's page as a document of its own, for a file in ``work_dir``: the
+    book's section numbers removed, its numbered sections marked for the paper's own."""
+    page = read_page(html_dir / "book" / f"{PAPER_PAGE}.html")
+    article = re.sub(r'<span class="section-number">[^<]*</span>', "", page.article)
+    article = re.sub(r'<a class="headerlink"[^>]*>.*?</a>', "", article, flags=re.DOTALL)
+    article = number_paper_sections(article)
+    title = re.search(r'<div class="paper-title[^"]*">\s*<p>(.*?)</p>', article, re.DOTALL)
+    name = html.unescape(re.sub(r"<[^>]+>", "", title.group(1))).strip() if title else "Paper"
+    document = f"""<!DOCTYPE html>
+<html lang="zh-CN">
+<head>
+<title>{html.escape(name)}</title>
+{shared_head([page])}
+<style>{PAPER_CSS}</style>
+</head>
+<body data-default-mode="">
+<main id="main-content" class="bd-main" role="main"><div class="bd-content">
+<div class="bd-article-container"><article class="bd-article">
+{article}
+</article></div></div></main>
+</body>
+</html>
+"""
+    return relocate(document, html_dir, work_dir)
+
+
+CHINESE_NUMERALS = "一二三四五六七八九十"
+PAPER_HEADING = re.compile(
+    r'<section id="([^"]+)"[^>]*>((?:\s*<span id="[^"]*"></span>)*)\s*<h([23])>'
+)
+
+
+def number_paper_sections(article: str) -> str:
+    """The paper's sections numbered as a contest paper's: 一、二、… for each h2 (but
+    :data:`PAPER_UNNUMBERED`), 1.1, 1.2, … for the h3 in them."""
+    count = {"section": 0, "sub": 0, "numbered": False}
+
+    def number(found: re.Match) -> str:
+        ident, level = found.group(1), found.group(3)
+        if level == "2":
+            count["numbered"], count["sub"] = ident not in PAPER_UNNUMBERED, 0
+            if not count["numbered"]:
+                return found.group(0)
+            count["section"] += 1
+            if count["section"] > len(CHINESE_NUMERALS):
+                raise ValueError(f"the paper has more than {len(CHINESE_NUMERALS)} sections")
+            label = CHINESE_NUMERALS[count["section"] - 1] + "、"
+        elif count["numbered"]:
+            count["sub"] += 1
+            label = f"{count['section']}.{count['sub']} "
+        else:
+            return found.group(0)
+        return f'{found.group(0)}<span class="paper-number">{label}</span>'
+
+    return PAPER_HEADING.sub(number, article)
+
+
+def build_paper_pdf(html_dir: Path = HTML_DIR, target: Path | None = None) -> dict:
+    """Print the contest paper (``html_dir/bench-dragon-paper.pdf``), add it to the book's
+    zip, and keep what was measured beside the assembled HTML (``bench-dragon-paper.json``:
+    its pages, images and headings). Returns that record."""
+    started = time.monotonic()
+    work_dir = html_dir.parent / "pdf"
+    work_dir.mkdir(parents=True, exist_ok=True)
+    target = target or html_dir / PAPER_PDF_NAME
+    document = work_dir / PAPER_PDF_NAME.replace(".pdf", ".html")
+    document.write_text(assemble_paper(html_dir, work_dir), encoding="utf-8")
+    executable = find_chromium()
+    if executable is None:
+        raise RuntimeError("no Chromium (apt install chromium, or set DRAGON_CHROMIUM)")
+    partial = target.with_suffix(".pdf.partial")
+    with Browser(executable, width=PAPER_TEXT_WIDTH_PX, height=1400) as browser:
+        tab = browser.page()
+        tab.goto(document.as_uri(), timeout=180)
+        tab.evaluate(READY, timeout=240)
+        if tab.exceptions() or tab.failed_requests():
+            raise RuntimeError(f"{document}: {tab.exceptions()} {tab.failed_requests()}")
+        tab.call("Emulation.setEmulatedMedia", {"media": "print"})
+        too_wide = tab.evaluate(FIT)
+        if too_wide:
+            raise RuntimeError("wider than the sheet:\n" + "\n".join(too_wide))
+        tab.evaluate(UNLINK_FILES)
+        images = tab.evaluate(IMAGES)
+        if images["broken"]:
+            raise RuntimeError(f"images that did not load: {images['broken']}")
+        headings = tab.evaluate(PAPER_HEADINGS)
+        pages = _print(tab, partial, PAPER_PRINT)
+    partial.replace(target)
+    zipped = html_dir.parent / BOOK_ZIP_NAME
+    if zipped.exists():
+        add_to_zip(zipped, target, target.relative_to(html_dir).as_posix())
+    record = {
+        "pdf": str(target),
+        "html": str(document),
+        "pages": pages,
+        "images": images["shown"],
+        "headings": headings,
+        "bytes": target.stat().st_size,
+        "seconds": round(time.monotonic() - started, 1),
+    }
+    document.with_suffix(".json").write_text(json.dumps(record, indent=1, ensure_ascii=False))
+    return record
+
+
+# The paper's headings as the print shows them, in order.
+PAPER_HEADINGS = r"""
+[...document.querySelectorAll('article h2, article h3')].filter(h => h.offsetParent !== null)
+  .map(h => ({level: h.tagName === 'H2' ? 1 : 2, text: h.textContent.trim()}))
+"""
+
+
+def add_to_zip(zipped: Path, path: Path, name: str) -> None:
+    """``path`` into the zip as ``name`` (replacing an older copy: the zip is rewritten)."""
+    with zipfile.ZipFile(zipped) as z:
+        present = name in z.namelist()
+    if not present:
+        with zipfile.ZipFile(zipped, "a", compression=zipfile.ZIP_DEFLATED) as z:
+            z.write(path, name)
+        return
+    partial = zipped.with_suffix(".zip.partial")
+    with (
+        zipfile.ZipFile(zipped) as old,
+        zipfile.ZipFile(partial, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=6) as new,
+    ):
+        for item in old.infolist():
+            if item.filename != name:
+                new.writestr(item, old.read(item.filename))
+        new.write(path, name)
+    partial.replace(zipped)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--html", type=Path, default=HTML_DIR, help="the built HTML book")
@@ -456,6 +689,11 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"scripts/book_pdf.py: the book as one PDF: {made['pdf']} ({made['pages']} pages, "
         f"{made['bytes'] / 1e6:.0f} MB, {made['seconds']:.0f} s)"
+    )
+    paper = build_paper_pdf(args.html.resolve())
+    print(
+        f"scripts/book_pdf.py: the contest paper: {paper['pdf']} ({paper['pages']} pages, "
+        f"{paper['seconds']:.0f} s)"
     )
     return 0
 

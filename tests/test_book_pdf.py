@@ -113,8 +113,9 @@ def test_contents_gives_each_headings_page(record, pages):
     assert numbers == sorted(numbers) and numbers[0] > 2, numbers
     for entry in entries:
         first_word = entry["title"].split()[0]
-        heading = re.compile(rf"^{re.escape(entry['number'])}\s+{re.escape(first_word)}", re.M)
-        assert heading.search(pages[entry["page"] - 1]), (
+        heading = re.compile(rf"^{re.escape(entry['number'])}\s", re.M)  # as heading_pages
+        page = pages[entry["page"] - 1]
+        assert heading.search(page) and first_word in page, (
             f"contents: '{entry['number']} {entry['title']}' is not on page {entry['page']}"
         )
 
@@ -211,3 +212,183 @@ def test_chinese_text_is_printed(pages):
         shown |= set(CJK.findall(article))
     assert shown, "the book has Chinese text (the contest's names)"
     assert shown - set(CJK.findall("".join(pages))) == set()
+
+
+# --- the contest paper (book/14_paper, printed on its own by build_paper_pdf) ----------
+
+PAPER_PDF = HTML / book_pdf.PAPER_PDF_NAME
+PAPER_RECORD = HTML.parent / "pdf" / book_pdf.PAPER_PDF_NAME.replace(".pdf", ".json")
+PAPER_SECTIONS = [
+    "摘要",
+    "一、问题重述",
+    "二、问题分析",
+    "三、模型假设",
+    "四、符号说明",
+    "五、模型的建立与求解",
+    "六、模型的检验",
+    "七、灵敏度分析",
+    "八、模型的评价与推广",
+    "参考文献",
+    "附录",
+]
+
+
+def _paper_stale() -> bool:
+    if not (PAPER_PDF.exists() and PAPER_RECORD.exists()):
+        return True
+    sources = [HTML / "book" / f"{book_pdf.PAPER_PAGE}.html", Path(book_pdf.__file__)]
+    return PAPER_PDF.stat().st_mtime < max(path.stat().st_mtime for path in sources)
+
+
+@pytest.fixture(scope="module")
+def paper_record() -> dict:
+    """What ``build_paper_pdf`` measured (the paper printed now if stale)."""
+    _need_built_book()
+    if find_chromium() is None:
+        absent("no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM)")
+    if shutil.which("pdftotext") is None:
+        absent("no poppler-utils (apt install poppler-utils): the PDF cannot be read")
+    PAPER_RECORD.parent.mkdir(parents=True, exist_ok=True)
+    with (PAPER_RECORD.parent / ".lock").open("w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if _paper_stale():
+            book_pdf.build_paper_pdf(HTML)
+    return json.loads(PAPER_RECORD.read_text(encoding="utf-8"))
+
+
+@pytest.fixture(scope="module")
+def paper_pages(paper_record) -> list[str]:
+    return book_pdf.pdf_text(PAPER_PDF)
+
+
+def _six(value: float) -> str:
+    from dragon_lib.tables import rounded
+
+    return f"{rounded(value):.6f}"
+
+
+def test_paper_sections_are_numbered_as_a_contest_papers():
+    """一、二、… for the sections, 1.1, … inside them; 摘要, 参考文献, 附录 unnumbered."""
+    article = "".join(
+        f'<section id="{ident}"><span id="x"></span><h{level}>{title}</h{level}>'
+        for ident, level, title in [
+            ("paper-abstract", 2, "摘要"),
+            ("a", 2, "问题重述"),
+            ("a1", 3, "背景"),
+            ("a2", 3, "问题"),
+            ("b", 2, "分析"),
+            ("b1", 3, "一"),
+            ("paper-references", 2, "参考文献"),
+            ("r1", 3, "not numbered"),
+        ]
+    )
+    numbered = book_pdf.number_paper_sections(article)
+    labels = re.findall(r'<span class="paper-number">([^<]*)</span>([^<]*)', numbered)
+    assert labels == [
+        ("一、", "问题重述"),
+        ("1.1 ", "背景"),
+        ("1.2 ", "问题"),
+        ("二、", "分析"),
+        ("2.1 ", "一"),
+    ]
+
+
+@pytest.mark.slow
+def test_the_paper_opens_with_its_abstract_and_every_answer(paper_pages):
+    """Sheet 1: the title, 摘要 with the five answers (the library's), 关键词; and nothing
+    of the body, which starts on sheet 2."""
+    from dragon_lib.answers import answers
+
+    a = answers()
+    first = paper_pages[0]
+    assert "板凳龙" in first and "摘要" in first and "关键词" in first
+    assert "问题重述" not in first and "一、问题重述" in paper_pages[1]
+    for value in (
+        a["stop_time_s"],
+        a["min_pitch_m"],
+        a["q3"]["proved_pitch_m"],
+        a["q3"]["boundary_only_pitch_m"],
+        *a["u_turn_radii_m"],
+        a["u_turn_length_m"],
+        a["max_head_speed_m_s"],
+    ):
+        assert _six(value) in first, f"{_six(value)} is not in the 摘要"
+
+
+@pytest.mark.slow
+def test_the_paper_has_a_contest_papers_sections_and_length(paper_record, paper_pages):
+    headings = paper_record["headings"]
+    assert [h["text"] for h in headings if h["level"] == 1] == PAPER_SECTIONS
+    subsections = [h["text"] for h in headings if h["level"] == 2]
+    for q, chinese in enumerate("一二三四五", start=1):
+        assert any(s.startswith(f"5.{q} 问题{chinese}") for s in subsections), subsections
+    text = "\n".join(paper_pages)
+    for section in PAPER_SECTIONS:
+        assert section in text
+    # the book's numbers ("14.2. 问题重述") are gone
+    assert not re.search(r"\b14\.\d+\.\s", text), "the book's section numbers are in the paper"
+    assert "The contest paper" not in text and "Show code cell" not in text
+    assert 12 <= paper_record["pages"] == book_pdf.pdf_pages(PAPER_PDF) <= 30
+
+
+@pytest.mark.slow
+def test_the_papers_tables_hold_the_librarys_numbers(paper_pages):
+    """表1-表5 as the statement asks, every value the library's, to six decimals."""
+    from dragon_lib.answers import answers
+
+    a = answers()
+    text = "\n".join(paper_pages)
+    for n in range(1, 8):
+        assert f"表{n}" in text
+    expected = [
+        _six(value)
+        for q in ("q1", "q4")
+        for handle in a[q]["handles"]
+        for key in ("x_m", "y_m", "speed_m_s")
+        for value in handle[key]
+    ]
+    expected += [_six(h[k]) for h in a["q2"]["handles"] for k in ("x_m", "y_m", "speed_m_s")]
+    missing = [number for number in expected if number not in text]
+    assert missing == [], f"table values not in the paper: {missing}"
+    for label in ("龙头 x (m)", "第 51 节龙身 y (m)", "龙尾（后） (m/s)"):
+        assert label.replace(" ", "") in text.replace(" ", "")
+
+
+@pytest.mark.slow
+def test_the_papers_figures_fonts_and_chinese(paper_record, paper_pages):
+    rows = _run("pdfimages", "-list", str(PAPER_PDF)).splitlines()[2:]
+    images = [row for row in rows if row.split()[2] == "image"]
+    assert len(images) == paper_record["images"] == 5
+    for n in range(1, 6):
+        assert f"图{n}" in "\n".join(paper_pages)
+    # every font embedded (Chromium embeds the CJK fonts' glyphs as Type 3 fonts), and
+    # the Chinese text extractable from them
+    fonts = _run("pdffonts", str(PAPER_PDF)).splitlines()[2:]
+    assert fonts and all(" yes " in row for row in fonts), fonts
+    assert len(CJK.findall(paper_pages[0])) > 500, "the 摘要 is in Chinese"
+
+
+@pytest.mark.slow
+def test_the_book_links_the_paper_and_its_zip_holds_it(paper_record):
+    import zipfile
+
+    page = (HTML / "book" / f"{book_pdf.PAPER_PAGE}.html").read_text(encoding="utf-8")
+    assert f'href="../{book_pdf.PAPER_PDF_NAME}"' in page and PAPER_PDF.exists()
+    zipped = HTML.parent / book_pdf.BOOK_ZIP_NAME
+    if zipped.exists():
+        with zipfile.ZipFile(zipped) as z:
+            assert z.getinfo(book_pdf.PAPER_PDF_NAME).file_size == PAPER_PDF.stat().st_size
+
+
+def test_heading_pages_finds_each_heading_nearest_its_guess():
+    """The contents' check after the last print: a heading that moved to the sheet before
+    (or after) the one the markers gave is found there; one on no sheet is an error."""
+    pages = ["1. Intro\ntext", "2. The problem\n2.1. Data", "more\n2.2. Ques", "2.2. Questions"]
+    entries = [
+        (1, "1.", "Intro", "a"),
+        (1, "2.", "The <em>problem</em>", "b"),
+        (2, "2.2.", "Questions", "c"),
+    ]
+    assert book_pdf.heading_pages(pages, entries, [1, 3, 3]) == [1, 2, 4]
+    with pytest.raises(RuntimeError, match="the heading 3. Missing is on no page"):
+        book_pdf.heading_pages(pages, [(1, "3.", "Missing", "d")], [1])

@@ -125,6 +125,16 @@ def test_maths_get_the_books_number_as_a_tag(refs):
     )
 
 
+def test_a_number_opening_the_next_paragraph_is_not_a_label(refs):
+    """MyST's label follows the closing $$ on its line; "(2)" on a later line is text."""
+    text = "$$\na = b \\tag{2}\n$$\n\n(2) has two roots."
+    assert _clean(text, refs) == "$$\na = b \\tag{2}\n$$\n\n(2) has two roots."
+
+
+def test_a_div_keeps_its_content_and_drops_its_class(refs):
+    assert _clean(":::{div} paper-caption\n图1 The *dragon*\n:::", refs) == "图1 The *dragon*"
+
+
 def test_boxes_become_block_quotes_with_their_content(refs):
     text = (
         "````{exercise} Try it\n:label: ex-x\n\nDo {glue:text}`v:.1f`.\n\n```python\nx\n```\n"

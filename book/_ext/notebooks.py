@@ -240,7 +240,9 @@ TARGET_LINE = re.compile(r"^\s*\((?P<label>[^()\s]+)\)=\s*$")
 COMMENT_LINE = re.compile(r"^\s*%")
 OPTION = re.compile(r"^:(?P<key>[\w-]+):(?:\s+(?P<value>.*))?$")
 HEADING = re.compile(r"^(?P<marks>#{1,6})\s+(?P<text>.*?)\s*#*\s*$")
-LABELLED_DOLLARS = re.compile(r"\$\$(?P<math>.+?)\$\$\s*\((?P<label>[^()\s]+)\)", re.DOTALL)
+# a label follows its closing $$ on the same line (MyST's dollarmath); "(2)" starting the
+# next paragraph is text
+LABELLED_DOLLARS = re.compile(r"\$\$(?P<math>.+?)\$\$[ \t]*\((?P<label>[^()\s]+)\)", re.DOTALL)
 LOCAL_LINK = re.compile(
     r"(?<!!)\[(?P<text>[^\]]+)\]\((?P<href>[^()\s:]+\.(?:md|ipynb|rst)(?:#[^()\s]*)?)\)"
 )
@@ -507,6 +509,8 @@ def _directive(ctx: _Context, name: str, argument: str, body: list[str]) -> list
         return _quote(ADMONITIONS[name], _convert(ctx, content, nested=True))
     if name in BOXES:
         return _quote(_inline(ctx, argument.strip()), _convert(ctx, content, nested=True))
+    if name == "div":  # a styled block (a class for the page's CSS): its content as it is
+        return _convert(ctx, content, nested=True)
     if name in ("code-block", "code", "sourcecode"):
         return [f"```{argument.strip()}", *content, "```"]
     if name == "raw":

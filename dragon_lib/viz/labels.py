@@ -25,7 +25,14 @@ from . import style
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
-__all__ = ["annotate_clear", "clear_after_layout", "fix_layout", "label_offsets"]
+__all__ = [
+    "annotate_clear",
+    "clear_after_layout",
+    "fix_layout",
+    "has_font",
+    "label_offsets",
+    "translate",
+]
 
 TURNS_DEG = (0, 30, -30, 60, -60, 95, -95, 135, -135, 180)
 """Directions tried, degrees from the preferred one, in order."""
@@ -200,3 +207,50 @@ def fix_layout(fig) -> None:
     :func:`clear_after_layout` (which lays it out, labels or none).
     ``fig.set_layout_engine("constrained")`` undoes it."""
     fig.set_layout_engine("none")
+
+
+def has_font(family: str) -> bool:
+    """Whether matplotlib finds an installed font of ``family`` (no fallback)."""
+    from matplotlib.font_manager import FontProperties, findfont
+
+    try:
+        findfont(FontProperties(family=family), fallback_to_default=False)
+    except ValueError:
+        return False
+    return True
+
+
+def translate(fig, table: Sequence[tuple[str, str]], font: str | None = None) -> list[str]:
+    """Rewrite every text of ``fig`` in another language, in place.
+
+    ``table`` holds ``(pattern, replacement)`` pairs (regular expressions matched against
+    a text's whole string, tried in order, the first that matches wins; replacements may
+    use the pattern's groups, so "t = 412.47 s: ..." keeps its number). A text that no
+    pattern matches is left as it is. ``font``, a family, is added after each rewritten
+    text's own families, for the glyphs they lack (matplotlib falls back per glyph).
+    Returns the texts left that still hold a word of three or more Latin letters, so that
+    a caller can assert that nothing was missed. The figure's numbers are not touched:
+    the table changes words only.
+    """
+    import re
+
+    from matplotlib.text import Text
+
+    if font is not None and not has_font(font):
+        raise ValueError(f"font = {font!r} is invalid; valid: an installed font family")
+    rules = [(re.compile(pattern, re.DOTALL), replacement) for pattern, replacement in table]
+    left = []
+    for text in fig.findobj(Text):
+        string = text.get_text()
+        if not string.strip():
+            continue
+        for pattern, replacement in rules:
+            if pattern.fullmatch(string):
+                text.set_text(pattern.sub(replacement, string))
+                if font is not None:
+                    text.set_fontfamily([*text.get_fontfamily(), font])
+                break
+        else:
+            if re.search(r"(?<![$\\_{])[A-Za-z]{3,}", string):
+                left.append(string)
+    return left

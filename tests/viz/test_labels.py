@@ -98,3 +98,42 @@ def test_a_name_moves_after_layout_off_another_text_and_stays_if_nothing_is_clea
     clear_after_layout(ax, [name], lambda _: crowded, pad_pt=1.0)
     assert name.xyann == (0, 12)  # nowhere clear: the first place
     plt.close(fig)
+
+
+def test_translate_rewrites_whole_texts_keeps_their_numbers_and_reports_the_rest():
+    from dragon_lib.viz.labels import translate
+
+    fig, ax = plt.subplots()
+    ax.set_title("t = 412.473838 s: head bench and body bench 8, touching")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("handle speed (m/s)")
+    ax.text(0.5, 0.5, "head bench")  # matched whole: "head" alone must not match it
+    table = (
+        (r"head", "龙头"),
+        (r"head bench", "龙头板凳"),
+        (r"t = (\S+) s: head bench and body bench (\d+), touching", r"t = \1 s：第 \2 节"),
+    )
+    left = translate(fig, table)
+    assert ax.get_title() == "t = 412.473838 s：第 8 节"
+    assert ax.texts[0].get_text() == "龙头板凳"
+    assert ax.get_xlabel() == "x (m)"  # no word to translate
+    assert left == ["handle speed (m/s)"]  # no pattern for it: reported
+    plt.close(fig)
+
+
+def test_translate_adds_the_font_to_what_it_rewrote_and_refuses_a_missing_one():
+    import pytest
+
+    from dragon_lib.viz.labels import has_font, translate
+
+    fig, ax = plt.subplots()
+    ax.set_title("head")
+    ax.set_xlabel("x (m)")
+    assert has_font("DejaVu Sans") and not has_font("No Such Font 12345")
+    with pytest.raises(ValueError, match="font = 'No Such Font 12345' is invalid"):
+        translate(fig, [(r"head", "龙头")], font="No Such Font 12345")
+    assert ax.get_title() == "head"  # nothing rewritten before the error
+    translate(fig, [(r"head", "龙头")], font="DejaVu Sans")
+    assert ax.title.get_fontfamily()[-1] == "DejaVu Sans"
+    assert "DejaVu Sans" not in ax.xaxis.label.get_fontfamily()
+    plt.close(fig)
