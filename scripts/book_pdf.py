@@ -528,8 +528,11 @@ figure, img, table, .math.notranslate, .cell_output { break-inside: avoid; }
 table.dragon-table { margin: 0.6em auto; font-size: 10.5pt; }
 table.dragon-table caption { caption-side: top; font-weight: 700; text-align: center; }
 table { margin-left: auto; margin-right: auto; }
-.cell_output img { display: block; margin: 0 auto; max-width: 88%; max-height: 150mm; }
-pre { white-space: pre-wrap; overflow-wrap: anywhere; font-size: 8pt; line-height: 1.35; }
+.cell_output { text-align: center; }
+.bd-article .cell_output img { display: block !important; margin: 0 auto !important;
+                               max-width: 88%; max-height: 150mm; }
+pre { white-space: pre-wrap; overflow-wrap: anywhere; font-size: 7.5pt; line-height: 1.35;
+      text-align: left; }
 """
 
 PAPER_PRINT = {
