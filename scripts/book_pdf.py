@@ -524,7 +524,11 @@ h2, h3 { break-after: avoid; break-inside: avoid; font-weight: 700; }
 figure, img, table, .math.notranslate, .cell_output { break-inside: avoid; }
 .cell:has(+ .paper-caption), .cell:has(+ .paper-caption) .cell_output { break-after: avoid; }
 .paper-caption { break-before: avoid; }
-.cell_output:has(pre) { break-inside: auto; }  /* the appendix's code flows over sheets */
+.cell:has(pre), .cell:has(pre) .cell_output, .cell:has(pre) .output,
+.cell:has(pre) div.highlight, .cell:has(pre) pre {
+  break-inside: auto !important; overflow: visible !important; display: block !important; }
+  /* the appendix's code flows over sheets (a box that scrolls cannot be broken) */
+p:has(+ .cell) { break-after: avoid; }  /* "带符号距离 (4):" stays with its code */
 table.dragon-table { margin: 0.6em auto; font-size: 10.5pt; }
 table.dragon-table caption { caption-side: top; font-weight: 700; text-align: center; }
 table { margin-left: auto; margin-right: auto; }
