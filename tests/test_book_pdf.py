@@ -358,8 +358,8 @@ def test_the_papers_tables_hold_the_librarys_numbers(paper_pages):
 def test_the_papers_figures_fonts_and_chinese(paper_record, paper_pages):
     rows = _run("pdfimages", "-list", str(PAPER_PDF)).splitlines()[2:]
     images = [row for row in rows if row.split()[2] == "image"]
-    assert len(images) == paper_record["images"] == 5
-    for n in range(1, 6):
+    assert len(images) == paper_record["images"] == 6
+    for n in range(1, 7):
         assert f"图{n}" in "\n".join(paper_pages)
     # every font embedded (Chromium embeds the CJK fonts' glyphs as Type 3 fonts), and
     # the Chinese text extractable from them

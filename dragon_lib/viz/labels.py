@@ -230,7 +230,9 @@ def translate(fig, table: Sequence[tuple[str, str]], font: str | None = None) ->
     text's own families, for the glyphs they lack (matplotlib falls back per glyph).
     Returns the texts left that still hold a word of three or more Latin letters, so that
     a caller can assert that nothing was missed. The figure's numbers are not touched:
-    the table changes words only.
+    the table changes words only. A rewritten text that mixes Chinese with mathtext
+    (``$...$``, drawn with matplotlib's own fonts, which have no Chinese glyphs) is a
+    ``ValueError``.
     """
     import re
 
@@ -246,7 +248,13 @@ def translate(fig, table: Sequence[tuple[str, str]], font: str | None = None) ->
             continue
         for pattern, replacement in rules:
             if pattern.fullmatch(string):
-                text.set_text(pattern.sub(replacement, string))
+                new = pattern.sub(replacement, string)
+                if "$" in new and re.search(r"[\u3000-\u9fff\uff00-\uffef]", new):
+                    raise ValueError(  # mathtext draws with its own fonts: no CJK glyphs
+                        f"table is invalid: {new!r} mixes Chinese with mathtext ($...$); "
+                        "valid: plain text (r₁ rather than r$_1$)"
+                    )
+                text.set_text(new)
                 if font is not None:
                     text.set_fontfamily([*text.get_fontfamily(), font])
                 break

@@ -137,3 +137,17 @@ def test_translate_adds_the_font_to_what_it_rewrote_and_refuses_a_missing_one():
     assert ax.title.get_fontfamily()[-1] == "DejaVu Sans"
     assert "DejaVu Sans" not in ax.xaxis.label.get_fontfamily()
     plt.close(fig)
+
+
+def test_translate_refuses_chinese_inside_mathtext():
+    import pytest
+
+    from dragon_lib.viz.labels import translate
+
+    fig, ax = plt.subplots()
+    ax.set_ylabel("smallest separation $g(t)$")
+    with pytest.raises(ValueError, match="mixes Chinese with mathtext"):
+        translate(fig, [(r"smallest separation (\$g\(t\)\$)", r"最小间隙 \1")])
+    translate(fig, [(r"smallest separation \$g\(t\)\$", "最小间隙 g(t)")])
+    assert ax.get_ylabel() == "最小间隙 g(t)"
+    plt.close(fig)
