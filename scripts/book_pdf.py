@@ -358,6 +358,38 @@ def assemble(
     return relocate(document, html_dir, work_dir), entries
 
 
+def _browser(width_px: int) -> Browser:
+    """Headless Chromium with a window as wide as the sheet's text."""
+    executable = find_chromium()
+    if executable is None:
+        raise RuntimeError("no Chromium (apt install chromium, or set DRAGON_CHROMIUM)")
+    return Browser(executable, width=width_px, height=1400)
+
+
+def _ready_to_print(browser: Browser, document: Path):
+    """Open ``document`` in a tab, wait for its formulas, widgets, fonts and images, switch
+    to the print styles, fit what is wider than the sheet and unlink the book's files.
+    Returns the tab, what READY found (widgets saved, rendered) and the images shown;
+    fails on a script error, a failed request, a widget not rendered, something still too
+    wide or an image that did not load."""
+    tab = browser.page()
+    tab.goto(document.as_uri(), timeout=180)
+    ready = tab.evaluate(READY, timeout=240)
+    if ready["widgets"] < ready["views"]:
+        raise RuntimeError(f"widgets did not render: {ready}")
+    if tab.exceptions() or tab.failed_requests():
+        raise RuntimeError(f"{document}: {tab.exceptions()} {tab.failed_requests()}")
+    tab.call("Emulation.setEmulatedMedia", {"media": "print"})
+    too_wide = tab.evaluate(FIT)
+    if too_wide:
+        raise RuntimeError("wider than the sheet:\n" + "\n".join(too_wide))
+    tab.evaluate(UNLINK_FILES)
+    images = tab.evaluate(IMAGES)
+    if images["broken"]:
+        raise RuntimeError(f"images that did not load: {images['broken']}")
+    return tab, ready, images
+
+
 def _print(tab, path: Path, options: dict = PRINT) -> int:
     """Print the tab's document to ``path`` (streamed: the PDF is tens of MB); its pages."""
     handle = tab.call("Page.printToPDF", options, timeout=600)["stream"]
@@ -430,27 +462,10 @@ def build_pdf(html_dir: Path = HTML_DIR, target: Path | None = None) -> dict:
     document = work_dir / PDF_NAME.replace(".pdf", ".html")
     text, entries = assemble(html_dir, work_dir)
     document.write_text(text, encoding="utf-8")
-    executable = find_chromium()
-    if executable is None:
-        raise RuntimeError("no Chromium (apt install chromium, or set DRAGON_CHROMIUM)")
     first = work_dir / "first-print.pdf"
     partial = target.with_suffix(".pdf.partial")
-    with Browser(executable, width=TEXT_WIDTH_PX, height=1400) as browser:
-        tab = browser.page()
-        tab.goto(document.as_uri(), timeout=180)
-        ready = tab.evaluate(READY, timeout=240)
-        if ready["widgets"] < ready["views"]:
-            raise RuntimeError(f"widgets did not render: {ready}")
-        if tab.exceptions() or tab.failed_requests():
-            raise RuntimeError(f"{document}: {tab.exceptions()} {tab.failed_requests()}")
-        tab.call("Emulation.setEmulatedMedia", {"media": "print"})
-        too_wide = tab.evaluate(FIT)
-        if too_wide:
-            raise RuntimeError("wider than the sheet:\n" + "\n".join(too_wide))
-        tab.evaluate(UNLINK_FILES)
-        images = tab.evaluate(IMAGES)
-        if images["broken"]:
-            raise RuntimeError(f"images that did not load: {images['broken']}")
+    with _browser(TEXT_WIDTH_PX) as browser:
+        tab, ready, images = _ready_to_print(browser, document)
         pages = _print(tab, first)
         numbers = marker_pages(pdf_text(first), len(entries))
         tab.evaluate(FILL_PAGES % numbers)
@@ -464,11 +479,6 @@ def build_pdf(html_dir: Path = HTML_DIR, target: Path | None = None) -> dict:
             found = heading_pages(pdf_text(partial), entries, numbers)
             if found == numbers:
                 break
-            if os.environ.get("DRAGON_PDF_DEBUG"):
-                moved = [
-                    (e[1], a, b) for e, a, b in zip(entries, numbers, found, strict=True) if a != b
-                ]
-                print("contents moved:", moved, file=sys.stderr)
             if attempt % 2:
                 numbers = found
                 tab.evaluate(FILL_PAGES % numbers)
@@ -620,24 +630,9 @@ def build_paper_pdf(html_dir: Path = HTML_DIR, target: Path | None = None) -> di
     target = target or html_dir / PAPER_PDF_NAME
     document = work_dir / PAPER_PDF_NAME.replace(".pdf", ".html")
     document.write_text(assemble_paper(html_dir, work_dir), encoding="utf-8")
-    executable = find_chromium()
-    if executable is None:
-        raise RuntimeError("no Chromium (apt install chromium, or set DRAGON_CHROMIUM)")
     partial = target.with_suffix(".pdf.partial")
-    with Browser(executable, width=PAPER_TEXT_WIDTH_PX, height=1400) as browser:
-        tab = browser.page()
-        tab.goto(document.as_uri(), timeout=180)
-        tab.evaluate(READY, timeout=240)
-        if tab.exceptions() or tab.failed_requests():
-            raise RuntimeError(f"{document}: {tab.exceptions()} {tab.failed_requests()}")
-        tab.call("Emulation.setEmulatedMedia", {"media": "print"})
-        too_wide = tab.evaluate(FIT)
-        if too_wide:
-            raise RuntimeError("wider than the sheet:\n" + "\n".join(too_wide))
-        tab.evaluate(UNLINK_FILES)
-        images = tab.evaluate(IMAGES)
-        if images["broken"]:
-            raise RuntimeError(f"images that did not load: {images['broken']}")
+    with _browser(PAPER_TEXT_WIDTH_PX) as browser:
+        tab, _, images = _ready_to_print(browser, document)
         headings = tab.evaluate(PAPER_HEADINGS)
         pages = _print(tab, partial, PAPER_PRINT)
     partial.replace(target)

@@ -45,28 +45,30 @@ def _run(*command: str) -> str:
     return subprocess.run(command, capture_output=True, text=True, check=True).stdout
 
 
-def _stale() -> bool:
-    if not (PDF.exists() and RECORD.exists()):
-        return True
-    sources = [*(HTML / "book").glob("*.html"), *(HTML / "_static").glob("*.*")]
-    sources.append(Path(book_pdf.__file__))
-    return PDF.stat().st_mtime < max(path.stat().st_mtime for path in sources)
-
-
-@pytest.fixture(scope="module")
-def record() -> dict:
-    """What ``build_pdf`` measured when it printed the PDF (printed now if stale)."""
+def _printed(pdf: Path, record: Path, pages: list[Path], build) -> dict:
+    """What ``build`` measured when it printed ``pdf`` (``record``), printed now if either
+    is missing or older than the built ``pages``, their stylesheets and scripts, or the
+    script that prints them."""
     _need_built_book()
     if find_chromium() is None:
         absent("no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM)")
     if shutil.which("pdftotext") is None:
         absent("no poppler-utils (apt install poppler-utils): the PDF cannot be read")
-    RECORD.parent.mkdir(parents=True, exist_ok=True)
-    with (RECORD.parent / ".lock").open("w") as lock:  # one printer among test workers
+    record.parent.mkdir(parents=True, exist_ok=True)
+    with (record.parent / ".lock").open("w") as lock:  # one printer among test workers
         fcntl.flock(lock, fcntl.LOCK_EX)
-        if _stale():
-            book_pdf.build_pdf(HTML)
-    return json.loads(RECORD.read_text(encoding="utf-8"))
+        sources = [*pages, *(HTML / "_static").glob("*.*"), Path(book_pdf.__file__)]
+        if not (pdf.exists() and record.exists()) or pdf.stat().st_mtime < max(
+            path.stat().st_mtime for path in sources
+        ):
+            build(HTML)
+    return json.loads(record.read_text(encoding="utf-8"))
+
+
+@pytest.fixture(scope="module")
+def record() -> dict:
+    """What ``build_pdf`` measured when it printed the PDF (printed now if stale)."""
+    return _printed(PDF, RECORD, list((HTML / "book").glob("*.html")), book_pdf.build_pdf)
 
 
 @pytest.fixture(scope="module")
@@ -233,27 +235,11 @@ PAPER_SECTIONS = [
 ]
 
 
-def _paper_stale() -> bool:
-    if not (PAPER_PDF.exists() and PAPER_RECORD.exists()):
-        return True
-    sources = [HTML / "book" / f"{book_pdf.PAPER_PAGE}.html", Path(book_pdf.__file__)]
-    return PAPER_PDF.stat().st_mtime < max(path.stat().st_mtime for path in sources)
-
-
 @pytest.fixture(scope="module")
 def paper_record() -> dict:
     """What ``build_paper_pdf`` measured (the paper printed now if stale)."""
-    _need_built_book()
-    if find_chromium() is None:
-        absent("no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM)")
-    if shutil.which("pdftotext") is None:
-        absent("no poppler-utils (apt install poppler-utils): the PDF cannot be read")
-    PAPER_RECORD.parent.mkdir(parents=True, exist_ok=True)
-    with (PAPER_RECORD.parent / ".lock").open("w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if _paper_stale():
-            book_pdf.build_paper_pdf(HTML)
-    return json.loads(PAPER_RECORD.read_text(encoding="utf-8"))
+    page = HTML / "book" / f"{book_pdf.PAPER_PAGE}.html"
+    return _printed(PAPER_PDF, PAPER_RECORD, [page], book_pdf.build_paper_pdf)
 
 
 @pytest.fixture(scope="module")
@@ -392,3 +378,11 @@ def test_heading_pages_finds_each_heading_nearest_its_guess():
     assert book_pdf.heading_pages(pages, entries, [1, 3, 3]) == [1, 2, 4]
     with pytest.raises(RuntimeError, match="the heading 3. Missing is on no page"):
         book_pdf.heading_pages(pages, [(1, "3.", "Missing", "d")], [1])
+
+
+def test_the_zip_the_paper_joins_is_the_one_the_build_writes():
+    """book_pdf names the book's zip without importing build_book (which loads Jupyter
+    Book): the two names must agree, or the paper would go into a zip nobody reads."""
+    source = (ROOT / "scripts" / "build_book.py").read_text(encoding="utf-8")
+    (name,) = re.findall(r'^ZIP_NAME = "([^"]+)"', source, re.MULTILINE)
+    assert book_pdf.BOOK_ZIP_NAME == name

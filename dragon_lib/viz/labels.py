@@ -15,6 +15,7 @@ places its names after the layout). The book's figures are measured as drawn
 from __future__ import annotations
 
 import functools
+import re
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
@@ -234,8 +235,6 @@ def translate(fig, table: Sequence[tuple[str, str]], font: str | None = None) ->
     (``$...$``, drawn with matplotlib's own fonts, which have no Chinese glyphs) is a
     ``ValueError``.
     """
-    import re
-
     from matplotlib.text import Text
 
     if font is not None and not has_font(font):
