@@ -274,3 +274,33 @@ def test_the_formatter_splits_long_strings_but_never_a_docstring():
         if broken.search(md.read_text())
     ]
     assert not found, f"docstrings cut into adjacent literals in {found}"
+
+
+def test_every_chapter_becomes_a_notebook_for_nbmake(tmp_path):
+    """``scripts/chapters.py`` (the test command's first step) writes one notebook per
+    chapter, in one process, with the chapter's cells as jupytext reads them; the cover,
+    which has no code and no jupytext header, is left out."""
+    import importlib.util
+
+    import jupytext
+
+    spec = importlib.util.spec_from_file_location(
+        "chapters", PACKAGE.parent / "scripts" / "chapters.py"
+    )
+    chapters = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(chapters)
+    book = PACKAGE.parent / "book"
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / "stale.ipynb").write_text("{}")
+    written = chapters.write_notebooks(tmp_path / "out")
+    names = sorted(p.stem for p in written)
+    expected = sorted(md.stem for md in book.glob("*.md") if md.stem != "index")
+    assert names == expected and len(names) >= 17
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [f"{n}.ipynb" for n in names]
+    for path in written:
+        cells = jupytext.read(path)["cells"]
+        source = jupytext.read(book / f"{path.stem}.md")["cells"]
+        assert [(c["cell_type"], c["source"]) for c in cells] == [
+            (c["cell_type"], c["source"]) for c in source
+        ]
+    assert "code" in {c["cell_type"] for c in jupytext.read(written[0])["cells"]}
