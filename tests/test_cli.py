@@ -116,17 +116,43 @@ def test_answers_text(capsys):
         (["answers", "--speed-limit", "0"], "speed_limit = 0.0 m/s is invalid"),
     ],
 )
-def test_bad_input_is_one_line_and_exit_2(tmp_path, argv, message):
+def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, message):
     (tmp_path / "file.txt").write_text("not a directory")
     argv = [a.format(tmp=tmp_path) for a in argv]
+    status, out, err = _in_process(argv, capsys)
+    assert status == 2
+    assert out == ""
+    lines = err.splitlines()
+    assert len(lines) == 1 and message in lines[0] and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]  # nothing written
+
+
+def _in_process(argv, capsys):
+    """``main(argv)``'s exit status (argparse's own exits included), stdout and stderr."""
+    try:
+        status = main(argv)
+    except SystemExit as exit:  # argparse: a bad option or --help
+        status = exit.code
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["answers", "--pitch", "-0.55"], "pitch = -0.55 m is invalid"),
+        (["answers", "--pitch", "abc"], "argument --pitch: invalid float value: 'abc'"),
+    ],
+)
+def test_bad_input_from_the_shell_is_one_line_and_exit_2(argv, message):
+    """The same as a user sees it, in a process of its own (the cases above call ``main``):
+    the model's ValueError and argparse's own error each end in one line, no traceback."""
     proc = subprocess.run(
         [sys.executable, "-m", "dragon_lib", *argv], capture_output=True, text=True, timeout=120
     )
-    assert proc.returncode == 2
-    assert proc.stdout == ""
+    assert proc.returncode == 2 and proc.stdout == ""
     lines = proc.stderr.splitlines()
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in proc.stderr
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]  # nothing written
 
 
 def test_output_file_that_is_a_directory(tmp_path):
@@ -141,18 +167,16 @@ def test_output_file_that_is_a_directory(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["result1.xlsx"]
 
 
-def test_help_explains_every_command():
-    for argv in (["--help"], ["answers", "--help"], ["export", "--help"]):
-        proc = subprocess.run(
-            [sys.executable, "-m", "dragon_lib", *argv], capture_output=True, text=True
-        )
-        assert proc.returncode == 0 and "usage:" in proc.stdout
+def test_help_explains_every_command(capsys):
     proc = subprocess.run(
-        [sys.executable, "-m", "dragon_lib", "export", "--help"], capture_output=True, text=True
+        [sys.executable, "-m", "dragon_lib", "--help"], capture_output=True, text=True
     )
-    assert (
-        "--digits" in proc.stdout and "--duration" in proc.stdout and "result1.xlsx" in proc.stdout
-    )
+    assert proc.returncode == 0 and "usage: python -m dragon_lib" in proc.stdout
+    for command in ("answers", "export", "figures", "sensitivity"):
+        status, out, _ = _in_process([command, "--help"], capsys)
+        assert status == 0 and "usage:" in out and command in proc.stdout
+    _, out, _ = _in_process(["export", "--help"], capsys)
+    assert "--digits" in out and "--duration" in out and "result1.xlsx" in out
 
 
 def test_sensitivity_prints_the_module_s_results(capsys):
