@@ -147,7 +147,11 @@ def test_a_kernel_records_every_figure_it_shows(tmp_path, monkeypatch):
         data = shell.display_formatter.formatters["image/png"](fig)
         png = data[0] if isinstance(data, tuple) else data
         png = png if isinstance(png, bytes) else __import__("base64").b64decode(png)
-        entries = [json.loads(line) for p in tmp_path.glob("*.jsonl") for line in p.open()]
+        entries = [
+            json.loads(line)
+            for p in tmp_path.glob("*.jsonl")
+            for line in p.read_text().splitlines()
+        ]
         assert [e["sha256"] for e in entries] == [hashlib.sha256(png).hexdigest()]
         assert entries[0]["smallest_px"] < L.MIN_TEXT_PX
         plt.close(fig)

@@ -2,6 +2,8 @@
 draw the computed values (dragon_lib.uturn, tested in tests/test_uturn.py), where they
 should, and are composed of draw_* panels that draw on the Axes they are given."""
 
+from pathlib import Path
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -287,15 +289,15 @@ def test_explorer_has_the_break_radius_among_its_states():
     pytest.importorskip("ipywidgets")
     from dragon_lib.viz.widgets import render_png
 
-    explorer = up.u_turn_explorer(
-        t_s=5.0, ratio_grid=(1.0, 2.0, 1.0), radius_grid=(4.0, 4.5, 0.5), time_grid=(0, 10, 5)
+    explorer = up.u_turn_explorer(  # 12 states, 1 s each
+        t_s=0.0, ratio_grid=(1.0, 2.0, 1.0), radius_grid=(4.0, 4.5, 0.5), time_grid=(0, 10, 10)
     )
     ratio, radius, t = explorer.kwargs_widgets
     r_star = model.chain_break_radius()
     assert explorer.grids["turn_radius"].values == (4.0, r_star, 4.5)
-    assert explorer.kwargs == {"ratio": 2.0, "turn_radius": 4.5, "t_s": 5.0}
-    assert ratio.description.startswith("ratio k") and explorer.n_states == 2 * 3 * 3
-    radius.index, ratio.index, t.index = 0, 0, 2  # R = 4 m, k = 1, t = 10 s
+    assert explorer.kwargs == {"ratio": 2.0, "turn_radius": 4.5, "t_s": 0.0}
+    assert ratio.description.startswith("ratio k") and explorer.n_states == 2 * 3 * 2
+    radius.index, ratio.index, t.index = 0, 0, 1  # R = 4 m, k = 1, t = 10 s
     png, _ = explorer.shown()
     assert png == render_png(up.plot_u_turn_moment(1.0, 4.0, 10.0))
     plt.close("all")
@@ -317,7 +319,7 @@ MOVED = (
 
 
 def test_the_computations_live_in_the_model():
-    source = open(up.__file__, encoding="utf-8").read()
+    source = Path(up.__file__).read_text(encoding="utf-8")
     assert "brentq" not in source and "scipy" not in source
     for name in MOVED:
         assert name in model.__all__ and name not in up.__all__
