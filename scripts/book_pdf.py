@@ -45,6 +45,7 @@ import html
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -680,6 +681,9 @@ def add_to_zip(zipped: Path, path: Path, name: str) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # stopped (the test command stops a print it no longer needs): leave by SystemExit,
+    # so that the open Browser closes its Chromium instead of leaving it running
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--html", type=Path, default=HTML_DIR, help="the built HTML book")
     parser.add_argument("--output", type=Path, default=None, help="the PDF to write")

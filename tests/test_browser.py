@@ -125,7 +125,9 @@ BOOK_BUDGET_BYTES = 150_000_000  # the whole built book
 def test_page_renders_offline(browser, page):
     """The checks of the module's docstring, and the page's weight: with every file it
     loads once its widgets have rendered, at most 15 MB (counted by the browser: the bytes
-    of every request the page made). One visit of the page does both."""
+    of every request the page made). Then, on a page with widgets, every control of every
+    widget is moved (:func:`_every_widget_follows_its_controls`). One visit of the page
+    does all three."""
     source = next((ROOT / page).parent.glob(Path(page).name + ".*"))
     html = HTML / (page + ".html")
     assert html.exists(), f"{page}: not in the built book ({html})"
@@ -189,6 +191,8 @@ def test_page_renders_offline(browser, page):
 
     assert seen["brokenImages"] == [], f"{page}: images did not load"
     assert 0 < loaded <= PAGE_BUDGET_BYTES, f"{page}: {loaded / 1e6:.1f} MB loaded"
+    if page in WIDGET_PAGES:
+        _every_widget_follows_its_controls(tab, page, seen["viewScripts"])
 
 
 @pytest.mark.slow
@@ -435,17 +439,11 @@ def _drag(tab, start: list[float], end_x: float) -> None:
     )
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("page", WIDGET_PAGES)
-def test_every_widget_follows_its_controls(browser, page):
-    """Each slider of each widget moved by keyboard and by drag, each menu changed: the
-    page shows the state the library computes for the new values (text and figure), with
-    no kernel, no exception and no network; at 1280 px every figure is shown at its own
-    size (so its 8.5 pt text is 12 px)."""
-    tab = browser.page()
-    tab.goto((HTML / (page + ".html")).as_uri())
-    tab.evaluate(WIDGET_JS)
-    expected = tab.evaluate(INSPECT, timeout=90)["viewScripts"]
+def _every_widget_follows_its_controls(tab, page: str, expected: int) -> None:
+    """Each slider of each widget of the loaded ``page`` moved by keyboard and by drag,
+    each menu changed: the page shows the state the library computes for the new values
+    (text and figure), with no kernel, no exception and no network; at 1280 px every
+    figure is shown at its own size (so its 8.5 pt text is 12 px)."""
     n = tab.evaluate(f"__dragon.ready({expected})", timeout=90)
     assert n >= 1, f"{page}: no explorer rendered"
     for i in range(n):
