@@ -338,7 +338,7 @@ def explorer(
         each rendered state is kept there under a digest of the key, ``name``, ``dpi``,
         the source of ``dragon_lib``, the versions of matplotlib and Pillow and the
         state's values, and reused, by this explorer or another one on another grid; two
-        processes rendering states of the same key take turns (a file lock).
+        processes rendering states of the same key share the work (a lock a state).
 
     Returns
     -------
@@ -481,39 +481,67 @@ def _cached(
     :data:`CACHE_ENV` names, under a digest of ``context`` and the state's values.
 
     A state is kept on its own, not with its grid: another grid through the same value
-    (a lesson's coarser slider over a chapter's widget) reuses it. Processes rendering
-    states of the same ``context`` take turns (a file lock), so none renders a state twice.
+    (a lesson's coarser slider over a chapter's widget) reuses it. Each state has its
+    own lock, so processes rendering states of the same ``context`` share the work and
+    none renders a state twice: a process renders the states no other is rendering,
+    then waits for the others' and reads them.
     """
     folder = os.environ.get(CACHE_ENV)
     if context is None or not folder:
         return {index: render(values) for index, values in combos.items()}
     directory = Path(folder) / context
     directory.mkdir(parents=True, exist_ok=True)
-    states = {}
-    with open(directory / "lock", "w") as lock:
-        _lock(lock)
-        for index, values in combos.items():
-            digest = hashlib.sha256(pickle.dumps(sorted(values.items()), protocol=4))
-            path = directory / f"{digest.hexdigest()[:32]}.pickle"
-            if path.exists():
-                with open(path, "rb") as f:
-                    states[index] = pickle.load(f)
-                continue
-            states[index] = render(values)
-            partial = path.with_suffix(f".{os.getpid()}.tmp")
-            with open(partial, "wb") as f:
-                pickle.dump(states[index], f, protocol=4)
-            os.replace(partial, path)
-    return states
+    paths = {}
+    for index, values in combos.items():
+        digest = hashlib.sha256(pickle.dumps(sorted(values.items()), protocol=4))
+        paths[index] = directory / f"{digest.hexdigest()[:32]}.pickle"
+    states: dict[tuple[int, ...], tuple] = {}
+    busy = []  # being rendered by another process: read them at the end
+    for index, path in paths.items():
+        if path.exists():
+            states[index] = _read_state(path)
+        elif not _render_once(path, combos[index], render, states, index):
+            busy.append(index)
+    for index in busy:  # wait for each, then read it (or render it, if that process failed)
+        _render_once(paths[index], combos[index], render, states, index, wait=True)
+    return {index: states[index] for index in combos}
 
 
-def _lock(file) -> None:
-    """An exclusive lock on ``file`` until it is closed (none where fcntl is missing)."""
+def _render_once(path: Path, values, render, states, index, *, wait: bool = False) -> bool:
+    """Under ``path``'s own lock: read the state if it is there, else render and keep it,
+    into ``states[index]``. False, doing nothing, if another process holds the lock and
+    ``wait`` is false."""
+    with open(path.with_suffix(".lock"), "w") as lock:
+        if not _lock(lock, wait=wait):
+            return False
+        if path.exists():
+            states[index] = _read_state(path)
+            return True
+        states[index] = render(values)
+        partial = path.with_suffix(f".{os.getpid()}.tmp")
+        with open(partial, "wb") as f:
+            pickle.dump(states[index], f, protocol=4)
+        os.replace(partial, path)
+    return True
+
+
+def _read_state(path: Path) -> tuple:
+    with open(path, "rb") as f:
+        return pickle.load(f)
+
+
+def _lock(file, *, wait: bool = True) -> bool:
+    """An exclusive lock on ``file`` until it is closed; without ``wait``, False at once
+    if another process holds it. (No lock where fcntl is missing: True.)"""
     try:
         import fcntl
     except ImportError:  # pragma: no cover - Windows: no lock, at worst both render
-        return
-    fcntl.flock(file.fileno(), fcntl.LOCK_EX)
+        return True
+    try:
+        fcntl.flock(file.fileno(), fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
+    except BlockingIOError:
+        return False
+    return True
 
 
 def _control(g: Grid):

@@ -193,6 +193,43 @@ def test_another_grid_reuses_the_states_it_shares(tmp_path, monkeypatch):
     plt.close("all")
 
 
+def _render_slowly(folder, log) -> None:
+    """In a process of its own: an explorer of six slow states under one key, each
+    rendering written to ``log`` with the process's id."""
+    import os
+    import time
+
+    os.environ[vw.CACHE_ENV] = str(folder)
+
+    def figure(a):
+        with open(log, "a") as f:
+            f.write(f"{os.getpid()} {a}\n")
+        time.sleep(0.3)
+        return _figure(a=a, b="x")
+
+    explorer(figure, {"a": grid("a", 0.0, 1.0, 0.2)}, key="shared")
+
+
+def test_two_processes_share_the_states_of_one_key(tmp_path):
+    """A chapter and its lesson (or a test) building the same widget at once: each state
+    is rendered once, by one of them, and both render (a lock a state, not one for all:
+    one lock made the second wait for all of the first's states)."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")
+    log = tmp_path / "rendered.log"
+    processes = [context.Process(target=_render_slowly, args=(tmp_path, log)) for _ in "ab"]
+    for process in processes:
+        process.start()
+    for process in processes:
+        process.join(60)
+        assert process.exitcode == 0
+    rendered = [line.split() for line in log.read_text().splitlines()]
+    assert sorted(float(a) for _, a in rendered) == [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
+    assert len({pid for pid, _ in rendered}) == 2, rendered
+    assert len(list(tmp_path.glob("*/*.pickle"))) == 6
+
+
 def test_the_cache_key_covers_the_library_source(tmp_path, monkeypatch):
     monkeypatch.setenv(vw.CACHE_ENV, str(tmp_path))
     grids = {"a": grid("a", 0.0, 1.0, 0.5)}
