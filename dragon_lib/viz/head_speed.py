@@ -507,24 +507,38 @@ def plot_speed_state(
         :func:`draw_handle_speeds` (``Line2D`` with gid ``"speed"``, the straddling
         benches as bands, the fastest handles circled). Side by side (``stacked=False``),
         the first is on the left.
-        Laid out once, its angles placed for that layout, which is then kept
-        (:func:`dragon_lib.viz.labels.fix_layout`).
+        Stacked, the panels are where ``_STACKED_BOXES`` puts them, the same for every
+        state; side by side, laid out once (constrained), its angles placed for that
+        layout, which is then kept (:func:`dragon_lib.viz.labels.fix_layout`).
     """
-    if stacked:
-        fig, (ax, bx) = plt.subplots(
-            2, 1, figsize=(style.WIDGET_IN, 9.2), height_ratios=(1.6, 1), layout="constrained"
-        )
+    if stacked:  # the widget's figure: one fixed layout for every state
+        fig = plt.figure(figsize=(style.WIDGET_IN, 9.2))
+        ax, bx, cax = (fig.add_axes(box) for box in _STACKED_BOXES)  # the bar last, as before
     else:
         fig, (ax, bx) = plt.subplots(
             1, 2, figsize=(14, 6.6), width_ratios=(1, 1.15), layout="constrained"
         )
     draw_dragon_in_s_curve(ax, motion, index, window_m=window_m, arrows_bench=arrows_bench)
     dots = next(c for c in ax.collections if c.get_gid() == "handle speeds")
-    fig.colorbar(dots, ax=ax, label="handle speed (m/s)", shrink=0.8)
+    bar = {"cax": cax} if stacked else {"ax": ax, "shrink": 0.8}
+    fig.colorbar(dots, label="handle speed (m/s)", **bar)
     draw_handle_speeds(bx, motion, index, limit_m_s=limit_m_s)
+    ax.apply_aspect()  # the square window's final place, before the angles are placed
     _clear_angles(ax)  # again, the figure complete
     fix_layout(fig)  # laid out when the angles were cleared: drawn as it is
     return fig
+
+
+# The stacked figure's axes, (left, bottom, width, height) as fractions of its
+# 6.5 x 9.2 in: the window, the speeds, the window's colour bar. Fixed, so that a
+# widget's states keep their panels in place as its sliders move and no state pays for
+# a constrained layout (half of its drawing time); room for the widest tick labels of
+# any state (the union of the constrained layouts of the widget's states), tested.
+_STACKED_BOXES = (
+    (0.115, 0.462, 0.700, 0.500),
+    (0.115, 0.052, 0.700, 0.323),
+    (0.862, 0.507, 0.029, 0.414),
+)
 
 
 # --- the factors bench by bench -------------------------------------------------------------

@@ -37,6 +37,7 @@ __all__ = [
     "legibility",
     "png_width",
     "record",
+    "redraw_after_crop",
     "record_book_figures",
     "records",
 ]
@@ -124,6 +125,7 @@ def legibility(
         buffer = io.BytesIO()
         fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight")
         png = buffer.getvalue()
+        redraw_after_crop(fig)
     width = png_width(png) if png is not None else int(width_px)
     own = width * shown_scale
     scale = shown_scale * min(1.0, column_px / own)
@@ -151,6 +153,21 @@ def legibility(
             if dx > pad and dy > pad:
                 overlaps.append((texts[a].get_text(), texts[b].get_text()))
     return Legibility(width, min(own, column_px), smallest_px, smallest, tuple(overlaps))
+
+
+def redraw_after_crop(fig: Figure) -> None:
+    """Draw ``fig`` again, without rendering, if its axes are placed by hand (no layout
+    engine), after a cropped save (``bbox_inches="tight"``, as Jupyter shows figures).
+
+    An axis label's distance from its axis is kept in pixels of the last drawing, the
+    cropped one, which is shifted by the crop; the tick labels are measured afresh. Here
+    the crop is the empty margin round the hand-placed axes, so a label would be
+    measured up to that margin away from where it is drawn (a colour bar's label
+    "overlapping" its tick labels). A laid-out figure fills its canvas to the layout's
+    pad (4 pt), which bounds the shift; not redrawn (a second layout costs a draw).
+    """
+    if fig.get_layout_engine() is None:
+        fig.draw_without_rendering()
 
 
 def as_shown(measured: Legibility, width_px: int, dpi_ratio: float = 1.0) -> Legibility:
@@ -277,6 +294,7 @@ def record_book_figures() -> bool:
             if png:
                 width = png_width(png)
                 scale = meta["width"] / width if meta and "width" in meta else 1.0
+                redraw_after_crop(fig)  # Jupyter's PNG is cropped
                 record(folder, png, legibility(fig, png, shown_scale=scale), "cell")
             return data
 

@@ -615,7 +615,8 @@ def plot_pitch_state(
         moment marked by a vertical line and a dot. Bottom left (:func:`draw_inner_turns`): the
         inner turns, the closest non-adjacent pair (:func:`dragon_lib.pitch.closest_pair`)
         red and blue, the disc dashed. Bottom right:
-        :func:`dragon_lib.viz.stopping.plot_contact` of that pair. With ``stacked=False``,
+        :func:`dragon_lib.viz.stopping.plot_contact` of that pair; stacked, the panels
+        stay where ``_STACKED_BOXES`` puts them in every state. With ``stacked=False``,
         the three side by side (15 in wide: for a page wider than the book's column).
 
     Notes
@@ -627,14 +628,9 @@ def plot_pitch_state(
         curve = clearance_curve(pitch, turn_radius, turn_radius + 1.5, n=150, dragon=dragon)
     value, pair = closest_pair(pitch, head_radius_m, dragon=dragon)
     motion = motion_at_radius(pitch, head_radius_m, dragon=dragon, start_turn=start_turn)
-    if stacked:
-        fig, grid_axes = plt.subplot_mosaic(
-            [["curve", "curve"], ["turns", "pair"]],
-            figsize=(style.WIDGET_IN, 7.0),
-            height_ratios=(1, 1.3),
-            layout="constrained",
-        )
-        axes = [grid_axes["curve"], grid_axes["turns"], grid_axes["pair"]]
+    if stacked:  # the widget's figure: one fixed layout for every state
+        fig = plt.figure(figsize=(style.WIDGET_IN, 7.0))
+        axes = [fig.add_axes(box) for box in _STACKED_BOXES]
     else:
         fig, axes = plt.subplots(
             1, 3, figsize=(15, 5.4), width_ratios=(1.1, 1, 1), layout="constrained"
@@ -648,6 +644,18 @@ def plot_pitch_state(
         axes[2].set_axis_off()
         axes[2].set_title("no two benches within 30 cm", fontsize=style.TEXT_PT)
     return fig
+
+
+# The stacked figure's axes, (left, bottom, width, height) as fractions of its 6.5 x 7 in:
+# the curve across the top, the inner turns and the closest pair below. Fixed, so that
+# the widget's states keep their panels in place as its sliders move and no state pays
+# for a constrained layout (half of its drawing time); room for the widest tick labels
+# and the two-line title of any state (the union of the constrained layouts), tested.
+_STACKED_BOXES = (
+    (0.098, 0.657, 0.896, 0.309),
+    (0.098, 0.127, 0.405, 0.384),
+    (0.589, 0.127, 0.405, 0.384),
+)
 
 
 def pitch_explorer(

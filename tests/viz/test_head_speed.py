@@ -282,3 +282,29 @@ def test_speed_explorer_head_speed_rescales_exactly():
     measured = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
     assert measured.ok, measured.describe()
     plt.close("all")
+
+
+def test_the_widgets_states_share_one_layout_with_room_for_every_label(answer):
+    """The stacked figure (the widget's) has fixed panels: the same in every state, and
+    every text of every state inside the figure, none overlapping, at the extremes of
+    the widget's grids (the first and last places, the peak; 1 m/s and 2 m/s)."""
+    from dragon_lib.head_speed import at_head_speed
+    from dragon_lib.viz.widgets import render_png
+
+    motion = u_turn([-5.0, 0.0, answer.head_arc_m, 25.0], head_speed=1.0)
+    places = set()
+    for v in (1.0, answer.speed_m_s, 2.0):
+        moment = at_head_speed(motion, v)
+        for k in range(moment.t.size):
+            fig = spp.plot_speed_state(moment, k, limit_m_s=2.0, stacked=True)
+            fig.canvas.draw()
+            places.add(tuple(a.get_position(original=True).bounds for a in fig.axes))
+            inside = fig.get_tightbbox(fig.canvas.get_renderer())
+            width, height = fig.get_size_inches()
+            assert 0 <= inside.x0 and inside.x1 <= width, (v, k, inside)
+            assert 0 <= inside.y0 and inside.y1 <= height, (v, k, inside)
+            png = render_png(fig)  # as the widget shows it
+            shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
+            assert shown.ok, (v, k, shown.describe())
+            plt.close(fig)
+    assert len(places) == 1

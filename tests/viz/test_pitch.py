@@ -297,3 +297,27 @@ def test_step_proof_figure_draws_the_computed_bounds_and_benches(answer):
     for seg, (_, bound) in zip(segments, proof.levels, strict=True):
         assert np.allclose([s[0, 1] for s in seg.get_segments()], 100 * bound)
     plt.close(fig)
+
+
+def test_the_widgets_states_share_one_layout_with_room_for_every_label(answer):
+    """The stacked figure (the widget's) has fixed panels: the same in every state, and
+    every text of every state inside the figure, none overlapping, at the extremes of the
+    widget's grids (its first and last pitch, p*; the disc's edge, the contact, 6 m)."""
+    from dragon_lib.viz.legibility import WIDGET_PX, legibility
+    from dragon_lib.viz.widgets import render_png
+
+    places = set()
+    for p in (0.40, answer.pitch_m, 0.55):
+        curve = pp.clearance_curve(p, 4.5, 6.0, n=150)
+        for r in (4.5, answer.critical.head_radius_m, 6.0):
+            fig = pp.plot_pitch_state(p, r, curve=curve, stacked=True)
+            png = render_png(fig)  # as the widget shows it
+            places.add(tuple(a.get_position(original=True).bounds for a in fig.axes))
+            inside = fig.get_tightbbox(fig.canvas.get_renderer())
+            width, height = fig.get_size_inches()
+            assert 0 <= inside.x0 and inside.x1 <= width, (p, r, inside)
+            assert 0 <= inside.y0 and inside.y1 <= height, (p, r, inside)
+            shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
+            assert shown.ok, (p, r, shown.describe())
+            plt.close(fig)
+    assert len(places) == 1
