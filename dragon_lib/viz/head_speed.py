@@ -523,7 +523,6 @@ def plot_speed_state(
     bar = {"cax": cax} if stacked else {"ax": ax, "shrink": 0.8}
     fig.colorbar(dots, label="handle speed (m/s)", **bar)
     draw_handle_speeds(bx, motion, index, limit_m_s=limit_m_s)
-    ax.apply_aspect()  # the square window's final place, before the angles are placed
     _clear_angles(ax)  # again, the figure complete
     fix_layout(fig)  # laid out when the angles were cleared: drawn as it is
     return fig

@@ -176,6 +176,8 @@ def clear_after_layout(ax: Axes, labels: Sequence, places, *, pad_pt: float) -> 
     layout = ax.figure.get_layout_engine()
     if layout is not None:  # laid out even with no labels: fix_layout may follow
         layout.execute(ax.figure)
+    else:  # placed by hand: an equal-aspect window takes its final place only now
+        ax.apply_aspect()
     if not labels:
         return
     gap = pad_pt * ax.figure.dpi / 72.0
