@@ -181,18 +181,22 @@ def clear_after_layout(ax: Axes, labels: Sequence, places, *, pad_pt: float) -> 
     if not labels:
         return
     gap = pad_pt * ax.figure.dpi / 72.0
+
+    def box(text):  # the text's own box (not an annotation's arrow), where it is now:
+        if hasattr(text, "update_positions"):  # an annotation's offset is set at a draw
+            text.update_positions(renderer)  # or a layout; a figure placed by hand has
+        return Text.get_window_extent(text, renderer).padded(gap)  # had neither
+
     for label in labels:
         others = [
-            Text.get_window_extent(t, renderer).padded(gap)
-            for t in ax.texts
-            if t is not label and t.get_visible() and t.get_text().strip()
+            box(t) for t in ax.texts if t is not label and t.get_visible() and t.get_text().strip()
         ]
         options = list(places(label))
         for xyann, ha, va in options:
             label.xyann = xyann
             if ha is not None:
                 label.set(ha=ha, va=va)
-            mine = Text.get_window_extent(label, renderer).padded(gap)
+            mine = box(label)
             if not any(mine.overlaps(other) for other in others):
                 break
         else:  # none clear: back to the first

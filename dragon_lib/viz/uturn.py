@@ -870,8 +870,10 @@ def plot_u_turn_moment(
         fastest handle's speed, m/s. If :func:`dragon_lib.uturn.chain_breaks`, a red
         warning (text gid ``"broken"``) under the legend says that the state cannot be
         reached by a continuous motion.
-        A new figure is laid out once, its point names placed for that layout, which
-        is then kept (:func:`dragon_lib.viz.labels.fix_layout`).
+        A new figure with ``keep_place`` (the widget's) has its panel where
+        ``_STATE_BOX`` puts it, in every state; another new figure is laid out once,
+        its point names placed for that layout, which is then kept
+        (:func:`dragon_lib.viz.labels.fix_layout`).
 
     Notes
     -----
@@ -883,12 +885,27 @@ def plot_u_turn_moment(
         lines = _BROKEN_WORDS.count("\n") + 1
         note_in = (lines * _BROKEN_STYLE["linespacing"] + 1) * style.LABEL_PT / 72.0  # + gap
     new = ax is None
-    ax = style.axes(ax, (style.WIDGET_IN, 1.06 * style.WIDGET_IN + note_in))
+    size = (style.WIDGET_IN, 1.06 * style.WIDGET_IN + note_in)
+    if new and keep_place:  # the widget's states: one fixed panel, no layout each
+        ax = plt.figure(figsize=(size[0], size[1] + _STATE_ROOM_IN)).add_axes(_STATE_BOX)
+    else:
+        ax = style.axes(ax, size)
     kw = {"pitch": pitch, "dragon": dragon, "space_radius_m": space_radius_m}
     draw_u_turn_moment(ax, ratio, turn_radius, t_s, extent_m=extent_m, keep_place=keep_place, **kw)
     if new:  # laid out when the names were cleared: drawn as it is
         fix_layout(ax.figure)
     return ax.figure
+
+
+# The widget's panel, (left, bottom, width, height) as fractions of its figure: the
+# same in every state (its titles have the same lines, its ticks the same window), so
+# fixed, and no state pays for a layout (40 % of its drawing time). The figure is
+# 0.3 in taller than the other new ones (6.5 by 7.9 in with the warning's place), the
+# panel as large as a constrained layout made it: that layout, which does not converge
+# here (the warning hangs from the legend it moves), cut off the first of the title's
+# three lines in every state, and the warning's last line; tested: every text inside.
+_STATE_ROOM_IN = 0.3
+_STATE_BOX = (0.0843, 0.2200, 0.9093, 0.7083)
 
 
 def draw_pair(

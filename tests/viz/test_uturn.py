@@ -374,13 +374,13 @@ def test_benches_and_pair_panels():
 
 
 def test_a_u_turn_moment_is_drawn_in_the_layout_its_names_were_placed_for():
-    """plot_u_turn_moment lays its figure out once, places the point names for that
-    layout and fixes it (labels.fix_layout): drawing it, even at another dpi, moves no
-    axes; and an animation's frames keep the first frame's layout, the engine restored
-    after saving."""
+    """plot_u_turn_moment, outside the widget (no warning's place kept), lays its figure
+    out once, places the point names for that layout and fixes it (labels.fix_layout):
+    drawing it, even at another dpi, moves no axes; and an animation's frames keep the
+    first frame's layout, the engine restored after saving."""
     from dragon_lib.viz.widgets import render_png
 
-    fig = up.plot_u_turn_moment(2.0, 4.5, 5.0)
+    fig = up.plot_u_turn_moment(2.0, 4.5, 5.0, keep_place=False)
     before = [ax.get_position().bounds for ax in fig.axes]
     render_png(fig)  # draws at the widget dpi
     assert [ax.get_position().bounds for ax in fig.axes] == before
@@ -394,3 +394,28 @@ def test_a_u_turn_moment_is_drawn_in_the_layout_its_names_were_placed_for():
     engine = anim._fig.get_layout_engine()
     anim.to_jshtml()
     assert anim._fig.get_layout_engine() is engine
+
+
+def test_the_widgets_states_share_one_panel_with_every_text_inside():
+    """The widget's states (new figures keeping the warning's place) have one fixed
+    panel, and every text inside the figure: the title's three lines and, where the
+    state is unreachable, the warning's last line (a constrained layout cut both off);
+    no two labels overlap, the head's name on A included (t = 0)."""
+    from dragon_lib.viz.widgets import render_png
+
+    places = set()
+    for ratio, radius, t in [(2.0, 4.5, 10.0), (2.0, 3.5, 0.0), (1.0, 4.0, 0.0)]:
+        fig = up.plot_u_turn_moment(ratio, radius, t)
+        png = render_png(fig)
+        broken = model.chain_breaks(radius, ratio=ratio)
+        assert broken == (radius == 3.5)  # one unreachable state, with its warning
+        assert any(x.get_gid() == "broken" for x in fig.axes[0].texts) == broken
+        places.add(fig.axes[0].get_position(original=True).bounds)
+        inside = fig.get_tightbbox(fig.canvas.get_renderer())
+        width, height = fig.get_size_inches()
+        assert 0 <= inside.x0 and inside.x1 <= width, (ratio, radius, t, inside)
+        assert 0 <= inside.y0 and inside.y1 <= height, (ratio, radius, t, inside)
+        shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
+        assert shown.ok, (ratio, radius, t, shown.describe())
+        plt.close(fig)
+    assert len(places) == 1
