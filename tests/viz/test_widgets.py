@@ -260,14 +260,19 @@ def _widget_figures():
 
 def test_every_explorer_figure_fits_the_column_with_readable_text():
     """The figures the six explorers render (the same functions they call): at most
-    ``style.WIDGET_IN`` wide, so shown at their own size in a 1280 px window, and no text
-    smaller than ``style.SMALL_PT`` (12.3 px at ``style.WIDGET_DPI``)."""
+    ``style.WIDGET_IN`` wide, so shown at their own size in a 1280 px window, no text
+    smaller than ``style.SMALL_PT`` (12.3 px at ``style.WIDGET_DPI``), and nothing cut
+    off: a widget shows the whole figure, not a crop round what was drawn (the U-turn's
+    cut its title's first line)."""
     from matplotlib.text import Text
 
     for name, fig in _widget_figures():
-        width_in = fig.get_size_inches()[0]
+        width_in, height_in = fig.get_size_inches()
         assert width_in <= style.WIDGET_IN, f"{name}: {width_in} in wide"
-        fig.canvas.draw()
+        render_png(fig)  # as the widget draws it
+        drawn = fig.get_tightbbox(fig.canvas.get_renderer())
+        assert 0 <= drawn.x0 and drawn.x1 <= width_in, f"{name}: {drawn} cut off"
+        assert 0 <= drawn.y0 and drawn.y1 <= height_in, f"{name}: {drawn} cut off"
         sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_text() and t.get_visible()]
         assert min(sizes) >= style.SMALL_PT, f"{name}: text of {min(sizes)} pt"
         plt.close(fig)
