@@ -173,8 +173,9 @@ def test_help_explains_every_command(capsys):
     )
     assert proc.returncode == 0 and "usage: python -m dragon_lib" in proc.stdout
     for command in ("answers", "export", "figures", "sensitivity"):
+        assert command in proc.stdout  # the top-level help lists it
         status, out, _ = _in_process([command, "--help"], capsys)
-        assert status == 0 and "usage:" in out and command in proc.stdout
+        assert status == 0 and "usage:" in out
     _, out, _ = _in_process(["export", "--help"], capsys)
     assert "--digits" in out and "--duration" in out and "result1.xlsx" in out
 

@@ -182,10 +182,13 @@ def clear_after_layout(ax: Axes, labels: Sequence, places, *, pad_pt: float) -> 
         return
     gap = pad_pt * ax.figure.dpi / 72.0
 
-    def box(text):  # the text's own box (not an annotation's arrow), where it is now:
-        if hasattr(text, "update_positions"):  # an annotation's offset is set at a draw
-            text.update_positions(renderer)  # or a layout; a figure placed by hand has
-        return Text.get_window_extent(text, renderer).padded(gap)  # had neither
+    def box(text):
+        """The text's own box (not an annotation's arrow), padded, where it is now: an
+        annotation's offset is set at a draw or a layout, which a figure placed by hand
+        has not had, so it is set here."""
+        if hasattr(text, "update_positions"):
+            text.update_positions(renderer)
+        return Text.get_window_extent(text, renderer).padded(gap)
 
     for label in labels:
         others = [

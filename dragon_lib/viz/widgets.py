@@ -495,34 +495,30 @@ def _cached(
     for index, values in combos.items():
         digest = hashlib.sha256(pickle.dumps(sorted(values.items()), protocol=4))
         paths[index] = directory / f"{digest.hexdigest()[:32]}.pickle"
-    states: dict[tuple[int, ...], tuple] = {}
-    busy = []  # being rendered by another process: read them at the end
-    for index, path in paths.items():
-        if path.exists():
-            states[index] = _read_state(path)
-        elif not _render_once(path, combos[index], render, states, index):
-            busy.append(index)
-    for index in busy:  # wait for each, then read it (or render it, if that process failed)
-        _render_once(paths[index], combos[index], render, states, index, wait=True)
-    return {index: states[index] for index in combos}
+    states = {index: _render_once(path, combos[index], render) for index, path in paths.items()}
+    for index, state in states.items():  # rendered by another process: wait, then read
+        if state is None:  # (or render it, if that process failed)
+            states[index] = _render_once(paths[index], combos[index], render, wait=True)
+    return states
 
 
-def _render_once(path: Path, values, render, states, index, *, wait: bool = False) -> bool:
-    """Under ``path``'s own lock: read the state if it is there, else render and keep it,
-    into ``states[index]``. False, doing nothing, if another process holds the lock and
+def _render_once(path: Path, values, render, *, wait: bool = False) -> tuple | None:
+    """The state kept at ``path``, else ``render(values)``, kept there, under the
+    state's own lock; None, doing nothing, if another process holds that lock and
     ``wait`` is false."""
+    if path.exists():  # kept: no lock needed (a state is written whole, then renamed)
+        return _read_state(path)
     with open(path.with_suffix(".lock"), "w") as lock:
         if not _lock(lock, wait=wait):
-            return False
-        if path.exists():
-            states[index] = _read_state(path)
-            return True
-        states[index] = render(values)
+            return None
+        if path.exists():  # kept while this process waited
+            return _read_state(path)
+        state = render(values)
         partial = path.with_suffix(f".{os.getpid()}.tmp")
         with open(partial, "wb") as f:
-            pickle.dump(states[index], f, protocol=4)
+            pickle.dump(state, f, protocol=4)
         os.replace(partial, path)
-    return True
+    return state
 
 
 def _read_state(path: Path) -> tuple:

@@ -10,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from drawn import assert_drawn_whole  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.container import BarContainer  # noqa: E402
 
@@ -297,13 +298,9 @@ def test_the_widgets_states_share_one_layout_with_room_for_every_label(answer):
         moment = at_head_speed(motion, v)
         for k in range(moment.t.size):
             fig = spp.plot_speed_state(moment, k, limit_m_s=2.0, stacked=True)
-            fig.canvas.draw()
-            places.add(tuple(a.get_position(original=True).bounds for a in fig.axes))
-            inside = fig.get_tightbbox(fig.canvas.get_renderer())
-            width, height = fig.get_size_inches()
-            assert 0 <= inside.x0 and inside.x1 <= width, (v, k, inside)
-            assert 0 <= inside.y0 and inside.y1 <= height, (v, k, inside)
             png = render_png(fig)  # as the widget shows it
+            places.add(tuple(a.get_position(original=True).bounds for a in fig.axes))
+            assert_drawn_whole(fig, v, k)
             shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
             assert shown.ok, (v, k, shown.describe())
             plt.close(fig)

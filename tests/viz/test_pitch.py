@@ -11,6 +11,7 @@ import re  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from drawn import assert_drawn_whole  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
@@ -313,10 +314,7 @@ def test_the_widgets_states_share_one_layout_with_room_for_every_label(answer):
             fig = pp.plot_pitch_state(p, r, curve=curve, stacked=True)
             png = render_png(fig)  # as the widget shows it
             places.add(tuple(a.get_position(original=True).bounds for a in fig.axes))
-            inside = fig.get_tightbbox(fig.canvas.get_renderer())
-            width, height = fig.get_size_inches()
-            assert 0 <= inside.x0 and inside.x1 <= width, (p, r, inside)
-            assert 0 <= inside.y0 and inside.y1 <= height, (p, r, inside)
+            assert_drawn_whole(fig, p, r)
             shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
             assert shown.ok, (p, r, shown.describe())
             plt.close(fig)

@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from drawn import assert_drawn_whole  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON  # noqa: E402
@@ -411,10 +412,7 @@ def test_the_widgets_states_share_one_panel_with_every_text_inside():
         assert broken == (radius == 3.5)  # one unreachable state, with its warning
         assert any(x.get_gid() == "broken" for x in fig.axes[0].texts) == broken
         places.add(fig.axes[0].get_position(original=True).bounds)
-        inside = fig.get_tightbbox(fig.canvas.get_renderer())
-        width, height = fig.get_size_inches()
-        assert 0 <= inside.x0 and inside.x1 <= width, (ratio, radius, t, inside)
-        assert 0 <= inside.y0 and inside.y1 <= height, (ratio, radius, t, inside)
+        assert_drawn_whole(fig, ratio, radius, t)
         shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
         assert shown.ok, (ratio, radius, t, shown.describe())
         plt.close(fig)

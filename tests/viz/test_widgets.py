@@ -12,6 +12,7 @@ import ipywidgets as widgets  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from drawn import assert_drawn_whole  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from dragon_lib.viz import style  # noqa: E402
@@ -267,12 +268,10 @@ def test_every_explorer_figure_fits_the_column_with_readable_text():
     from matplotlib.text import Text
 
     for name, fig in _widget_figures():
-        width_in, height_in = fig.get_size_inches()
+        width_in = fig.get_size_inches()[0]
         assert width_in <= style.WIDGET_IN, f"{name}: {width_in} in wide"
         render_png(fig)  # as the widget draws it
-        drawn = fig.get_tightbbox(fig.canvas.get_renderer())
-        assert 0 <= drawn.x0 and drawn.x1 <= width_in, f"{name}: {drawn} cut off"
-        assert 0 <= drawn.y0 and drawn.y1 <= height_in, f"{name}: {drawn} cut off"
+        assert_drawn_whole(fig, name)
         sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_text() and t.get_visible()]
         assert min(sizes) >= style.SMALL_PT, f"{name}: text of {min(sizes)} pt"
         plt.close(fig)
