@@ -69,7 +69,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from ._vec import norm
+from ._vec import dot, norm
 from .symbolic import spiral_functions
 from .validation import check_number, check_positive
 
@@ -580,6 +580,59 @@ def _turning(path, q_lo: np.ndarray, q_hi: np.ndarray) -> np.ndarray:
     return on_arcs + coil_in + coil_out
 
 
+def _tangent_spread(path, q_lo: np.ndarray, q_hi: np.ndarray) -> np.ndarray:
+    """Largest angle between the path's unit tangents at two points of ``[q_lo, q_hi]``
+    (``q_lo <= q_hi``), rad: at most :func:`_turning`, and less across the S-curve's
+    inflection.
+
+    The tangent turns one way from the coil-in spiral to the end of arc 1 (``q = phi``)
+    and back the other way along arc 2 and the coil-out spiral (tested), so over a
+    stretch its angle is least at ``m = clip(phi, q_lo, q_hi)`` and the spread is the
+    larger of the turnings on ``[q_lo, m]`` and ``[m, q_hi]``.
+    """
+    inflection = np.clip(path.turn_angle, q_lo, q_hi)
+    return np.maximum(_turning(path, q_lo, inflection), _turning(path, inflection, q_hi))
+
+
+def _chord_grows(path, q_rear: np.ndarray, q_front: np.ndarray, front_xy: np.ndarray):
+    """Whether the distance from ``front_xy`` (the point at ``q_front``) to the path's
+    point at ``q`` grows strictly as ``q`` goes back from ``q_front`` to ``q_rear``: a
+    sufficient test, (n,) bools, for a bench between two pieces of the U-turn's path.
+
+    That distance grows wherever ``(F - P(q)) . T(q) > 0`` (``F`` the front point, ``T``
+    the unit tangent at ``P(q)``). On an arc of centre ``C`` this is ``(F - C) . T(q)``,
+    because ``P - C`` is normal to the arc: with ``F`` on the arc itself it holds less
+    than half a turn back, which an arc's part never exceeds here (checked); with ``F``
+    beyond the arc, the tangent turns by less than pi along the arc's part (checked), so
+    ``(F - C) . T > 0`` at both ends of it means all along. On a spiral's part,
+    ``F - P(q)`` is the integral of the tangent from ``q`` to the front, so it holds when
+    no tangent there is a quarter turn from ``T(q)`` (:func:`_tangent_spread`, largest
+    from the part's rear end: the coil-in part is the bench's rear, the coil-out part
+    its front).
+    """
+    phi = path.turn_angle
+    pts = path._geometry[1]
+    quarter = 0.5 * math.pi
+    grows = q_rear < q_front
+    inner = q_rear < 0.0  # a coil-in part, from q_rear on
+    grows &= ~inner | (_tangent_spread(path, q_rear, q_front) < quarter)
+    outer = q_front > 2 * phi  # a coil-out part, from 2 phi (or q_rear) on
+    outer_from = np.maximum(q_rear, 2 * phi)
+    grows &= ~outer | (_tangent_spread(path, outer_from, q_front) < quarter)
+    for lo, hi, centre in ((0.0, phi, pts["C1"]), (phi, 2 * phi, pts["C2"])):
+        a, b = np.clip(q_rear, lo, hi), np.clip(q_front, lo, hi)
+        part = a < b
+        front_here = part & (q_front > lo) & (q_front <= hi)
+        grows &= ~front_here | (q_front - a < math.pi)
+        beyond = part & ~front_here
+        if beyond.any():
+            arm = front_xy - centre
+            ends = path.tangent(np.stack([a, b]))
+            facing = np.all(np.sum(arm * ends, axis=-1) > 0.0, axis=0)
+            grows &= ~beyond | ((b - a < math.pi) & facing)
+    return grows
+
+
 def _q_guess(path, s: np.ndarray) -> np.ndarray:
     """About :meth:`UTurnPath.q_at`, cheaply (a first guess): exact on the arcs; on the
     spirals, the polar angle from the arc length from the centre by :func:`_theta_guess`."""
@@ -611,14 +664,12 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
     in ``(0, pi]`` (``q`` is the polar angle on the coil-in spiral, where the chord
     constraint is increasing there, and the turning angle on the arcs, where the chord
     is); any other bench (across a junction, or on the coil-out spiral, whose rear handle
-    lies inwards, where the chord need not grow all the way to half a turn) spans less
-    than a quarter turn of the path's tangent (:func:`_turning`). The chord
-    ``P(q) - P(q_i)`` is the integral of the unit tangent over the arc, so its angle to
-    the tangent at any point of the arc is at most the tangent's total turning: under
-    pi / 2 the chord grows all the way back from the handle ahead, and meets the spacing
-    once. (The handle-by-handle solver, which these rows skip, starts one spacing of arc
-    behind, so near a leap it finds the nearest root where a whole-chain step may not:
-    the test at a 4.2 m U-turn disc caught one.)
+    lies inwards, where the chord need not grow all the way to half a turn) passes
+    :func:`_chord_grows`: the distance from the handle ahead grows all the way back to
+    the rear handle, so it meets the spacing once there. (The handle-by-handle solver,
+    which these rows skip, starts one spacing of arc behind, so near a leap it finds the
+    nearest root where a whole-chain step may not: the test at a 4.2 m U-turn disc
+    caught one.)
     """
     d = spacings_m
     phi = path.turn_angle
@@ -659,8 +710,9 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
         # one piece: the coil-in spiral or an arc (steps in (0, pi]); else, the coil-out
         # spiral too, the tangent's turning (see the docstring)
         same = (piece[:, :-1] == piece[:, 1:]) & (piece[:, 1:] < 3)
-        across = (step > 0) & (_turning(path, rear, front) < 0.5 * math.pi)
-        nearest = np.where(same, (step > 0) & (step <= math.pi), across)
+        nearest = np.where(same, (step > 0) & (step <= math.pi), False)
+        across = np.nonzero(~same)
+        nearest[across] = _chord_grows(path, rear[across], front[across], xy[:, :-1][across])
         ok = np.all(nearest & (np.abs(dist - d) <= tol), axis=1)
     return q, xy, tangent, ok
 
@@ -695,6 +747,9 @@ def _path_chain_rows(q_head, path, spacings_m, q_out, xy_out, rows, hand_off: bo
                 x[on] = qa[on] - delta
                 single[on] = (delta > 0) & (delta <= math.pi)
         single &= (qa <= 0) | (x >= 2 * phi)  # coil-out rows must stay on it
+        outer = single & (qa >= 2 * phi)  # where the chord need not grow to half a turn
+        if outer.any():
+            single[outer] = _chord_grows(path, x[outer], qa[outer], ahead[outer])
         for lo_q, hi_q, r in ((0.0, phi, r1), (phi, 2 * phi, r2)):
             on = (qa > lo_q) & (qa <= hi_q) & (d < 2 * r)
             if on.any():
@@ -716,11 +771,11 @@ def _path_chain_rows(q_head, path, spacings_m, q_out, xy_out, rows, hand_off: bo
             xs, hs, (ps, _, dss) = _path_newton(
                 path, ahead[polish], start, d, steps=6, tol=tol[polish]
             )
-            arc = path.arc_length(qa[polish]) - path.arc_length(xs)
-            bad = ~(np.abs(hs) <= tol[polish]) | ~(arc > 0) | ~(arc < 1.6 * d)
-            if bad.any():  # not converged, or not the nearest root: bracket it
+            nearest = _chord_grows(path, xs, qa[polish], ahead[polish])
+            bad = ~(np.abs(hs) <= tol[polish]) | ~nearest
+            if bad.any():  # not converged, or not proved the nearest root: search for it
                 k = polish[bad]
-                xs[bad], (ps[bad], _, dss[bad]) = _bracketed(path, ahead[k], qa[k], d, ds_dq[k])
+                xs[bad], (ps[bad], _, dss[bad]) = _first_crossing(path, ahead[k], qa[k], d)
             x[polish], p[polish], ds_new[polish] = xs, ps, dss
         q[act, i + 1], xy[act, i + 1], ds_dq = x, p, ds_new
         if hand_off:
@@ -734,22 +789,63 @@ def _path_chain_rows(q_head, path, spacings_m, q_out, xy_out, rows, hand_off: bo
     return entry
 
 
-def _bracketed(path, ahead, q_ahead, d, ds_dq):
-    """The first crossing behind ``q_ahead``, bracketed by marching back, then Newton."""
-    hi = q_ahead.copy()
-    lo = hi - d / ds_dq
-    p_lo, _, ds_lo = path._frame(lo)
-    short = np.sum((p_lo - ahead) ** 2, axis=-1) < d * d
-    for _ in range(1000):
-        if not short.any():
+def _first_crossing(path, ahead, q_ahead, d):
+    """The nearest point behind ``q_ahead`` on the path at distance ``d`` from ``ahead``
+    (arrays of rows): ``(q, (P, unit tangent, ds/dq))``, proved the nearest.
+
+    Behind ``q_ahead``, at ``sigma`` of arc, let ``h`` be the distance from ``ahead`` and
+    ``c = dh/dsigma``. The rate ``c`` changes by at most ``L = 1/h + kappa`` per metre
+    (the chord's direction turns at ``1/h`` at most, the tangent at the path's largest
+    curvature ``kappa``), so ``h`` stays below ``h + c x + L x^2 / 2`` for ``x`` of arc
+    further back: from a point with ``h < d``, no point before the root ``x`` of that
+    bound is ``d`` away. The search steps back by it each time (``h`` halved at most on
+    the way, hence ``L`` with ``2 / h``), from ``sigma = d`` (nearer, the chord is
+    shorter than the arc), and so skips no point. It stops at a point within the
+    solver's tolerance of ``d`` (a touching point, where the chain leaps, is one), or
+    where ``h`` rises fast enough: over the next ``c / (2 L)`` of arc the rate stays
+    above ``c / 2``, so if ``d - h`` is at most a quarter of ``c`` times that, the
+    crossing is there and is the only one, and Newton's method kept inside that bracket
+    finds it.
+    """
+    s_ahead = path.arc_length(q_ahead)
+    tol = 0.1 * _SPACING_TOL_M * (1.0 + np.abs(ahead).sum(axis=-1))
+    kappa = path.largest_curvature
+    sigma = np.full(q_ahead.shape, float(d))
+    lo, hi = np.empty(q_ahead.shape), np.empty(q_ahead.shape)
+    todo = np.arange(q_ahead.size)
+    for _ in range(10_000):
+        if todo.size == 0:
             break
-        hi[short] = lo[short]
-        lo[short] = lo[short] - 0.5 * d / ds_lo[short]
-        p_lo[short], _, ds_lo[short] = path._frame(lo[short])
-        short = np.sum((p_lo - ahead) ** 2, axis=-1) < d * d
-    else:  # pragma: no cover - the path is unbounded behind
+        q = path.q_at(s_ahead[todo] - sigma[todo])
+        p, tangent, _ = path._frame(q)
+        chord = p - ahead[todo]
+        h = norm(chord)
+        gap = d - h
+        bound = 2.0 / h + kappa
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rate = -dot(chord, tangent) / h  # dh/dsigma: sigma grows backwards
+            span = rate / (2.0 * bound)
+            step = (np.sqrt(rate * rate + 2.0 * bound * gap) - rate) / bound
+        close = gap <= tol[todo]  # at the spacing, to the tolerance
+        found = close | ((rate > 0) & (gap <= 0.25 * rate * span))
+        rows = todo[found]
+        hi[rows] = q[found]
+        behind = sigma[rows] + np.where(close[found], 0.0, span[found])
+        lo[rows] = np.where(close[found], q[found], path.q_at(s_ahead[rows] - behind))
+        sigma[todo[~found]] += np.minimum(np.maximum(step, gap), 0.5 * h)[~found]
+        todo = todo[~found]
+    else:  # pragma: no cover - a distance hugging d over a long stretch
         raise RuntimeError("path_chain: no handle position found behind")
-    x, _, frame = _path_newton(path, ahead, 0.5 * (lo + hi), d, lo, hi)
+    bracketed = lo < hi
+    x = lo.copy()
+    frame = path._frame(x)
+    if bracketed.any():
+        k = np.flatnonzero(bracketed)
+        x[k], _, inner = _path_newton(
+            path, ahead[k], 0.5 * (lo[k] + hi[k]), d, lo[k].copy(), hi[k].copy()
+        )
+        for whole, part in zip(frame, inner, strict=True):
+            whole[k] = part
     return x, frame
 
 

@@ -181,6 +181,15 @@ class UTurnPath:
         return r1 * phi, r2 * phi
 
     @property
+    def largest_curvature(self) -> float:
+        """An upper bound of the path's curvature, 1/m: the arcs', and the spirals' at
+        ``A`` and ``B`` (a spiral's curvature only falls further out; the path never goes
+        inside)."""
+        b, theta = self.spiral.b, self.theta_a
+        spiral = (theta * theta + 2) / (b * (theta * theta + 1) ** 1.5)
+        return max(1.0 / min(self.radii), spiral)
+
+    @property
     def length(self) -> float:
         """Length of the S-curve, m."""
         return sum(self.arc_lengths)

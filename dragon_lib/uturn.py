@@ -398,14 +398,6 @@ class UTurnClearance:
         return self.lower_bound_m > 0
 
 
-def _largest_curvature(path: UTurnPath) -> float:
-    """An upper bound of the path's curvature, 1/m: the arcs', and the spirals' at the entry
-    radius (a spiral's curvature only falls further out; the path never goes inside)."""
-    b, theta = path.pitch_m / (2 * math.pi), path.theta_a
-    spiral = (theta * theta + 2) / (b * (theta * theta + 1) ** 1.5)
-    return max(1.0 / min(path.radii), spiral)
-
-
 def _forward(path: UTurnPath, q: np.ndarray, arc: np.ndarray, spacings: np.ndarray) -> bool:
     r"""Whether every handle is proved to move forward along the path between samples.
 
@@ -435,7 +427,7 @@ def _forward(path: UTurnPath, q: np.ndarray, arc: np.ndarray, spacings: np.ndarr
         ok = monotone_benches(path.theta_a - q)  # the coil-in's polar angles, every sample
         if not (np.all(ok[:-1][spiral]) and np.all(ok[1:][spiral])):
             return False
-    kappa = _largest_curvature(path)
+    kappa = path.largest_curvature
     x_lo, x_hi = xa[~spiral], xb[~spiral]
     y_lo, y_hi = ya[~spiral], (xb - d)[~spiral]
     for _ in range(_BOX_DEPTH + 1):

@@ -200,16 +200,115 @@ def test_the_path_s_turning_is_the_tangent_s_turning(lo, hi):
     assert got == pytest.approx(np.abs(np.diff(angle)).sum(), rel=1e-9)
 
 
+def _tangent_angle(path, q):
+    tangent = path.tangent(q)
+    return np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+
+
+@pytest.mark.parametrize(("radius", "ratio"), [(4.5, 2.0), (4.2, 2.0), (3.0, 1.0), (6.0, 3.5)])
+def test_the_tangent_turns_back_only_at_the_end_of_arc_1(radius, ratio):
+    """What chain._tangent_spread rests on: along the U-turn's path the tangent's angle
+    falls up to the end of arc 1 (q = phi) and rises after it."""
+    path = UTurnPath(turn_radius_m=radius, ratio=ratio)
+    phi = path.turn_angle
+    q = np.linspace(-20.0, 2 * phi + 20.0, 400_001)
+    change = np.diff(_tangent_angle(path, q))
+    middle = 0.5 * (q[1:] + q[:-1])
+    assert np.all(change[middle < phi] < 0) and np.all(change[middle > phi] > 0)
+
+
+@pytest.mark.parametrize(
+    ("lo", "hi"), [(-3.0, -1.0), (-0.5, 0.5), (0.2, 1.5), (1.0, 3.0), (2.5, 6.5), (-1.0, 8.0)]
+)
+def test_the_tangent_spread_is_the_tangents_widest_angle(lo, hi):
+    """chain._tangent_spread against the largest minus the smallest tangent angle on a
+    fine grid, also across arc 1's end (q = 3.02), where it is less than the turning."""
+    path = UTurnPath()
+    q = np.sort(np.append(np.linspace(lo, hi, 200_001), np.clip(path.turn_angle, lo, hi)))
+    angle = _tangent_angle(path, q)
+    got = chain_module._tangent_spread(path, np.array([lo]), np.array([hi]))[0]
+    assert got == pytest.approx(angle.max() - angle.min(), rel=1e-9)
+
+
+@pytest.mark.parametrize("turn_radius", [4.5, 4.2, 3.0])
+def test_chord_grows_only_where_the_distance_grows(turn_radius):
+    """chain._chord_grows against the distance sampled on a fine grid, for random front
+    points and spans over every piece of the path: where it says the distance from the
+    front grows all the way back, it does; it says so for most spans shorter than a
+    bench across a junction, and never for one where the distance turns back."""
+    path = UTurnPath(turn_radius_m=turn_radius)
+    phi = path.turn_angle
+    rng = np.random.default_rng(7)
+    q_front = rng.uniform(-2.0, 2 * phi + 2.0, 400)
+    q_rear = q_front - rng.uniform(0.05, 6.0, 400)
+    front_xy = path.position(q_front)
+    grows = chain_module._chord_grows(path, q_rear, q_front, front_xy)
+    truly = np.empty_like(grows)
+    for k in range(q_front.size):
+        q = np.linspace(q_rear[k], q_front[k], 20_001)
+        dist = np.linalg.norm(path.position(q) - front_xy[k], axis=-1)
+        truly[k] = np.all(np.diff(dist) < 0)
+    assert not np.any(grows & ~truly)
+    assert grows.sum() > 0.5 * truly.sum() and (~truly).sum() > 50
+
+
+def test_every_moment_of_the_u_turn_table_is_certified_whole():
+    """The Q4 table's moments, the head bench across arc 2 included (t = 12 and 14 s),
+    pass the whole-chain pass's check: no moment is solved again handle by handle."""
+    path = UTurnPath()
+    q_head = path.q_at(np.arange(-100.0, 101.0))
+    q, _, _, ok = chain_module._whole_path_chain(q_head, path, CONTEST_DRAGON.spacings_m)
+    assert ok.all()
+    slow, _ = chain_module._path_chain_handles(q_head, path, CONTEST_DRAGON.spacings_m)
+    assert np.abs(q - slow).max() < 1e-12
+
+
+def _nearest_chain_by_scanning(path, q_head, spacings, step_m=0.002):
+    """Each handle at the first point behind the one ahead at its spacing, found with no
+    solver: the distance sampled every ``step_m`` of arc from one spacing behind (nearer,
+    the chord is shorter than the arc), a metre of arc at a time until every row has
+    crossed, then bisected. A crossing and its return within one step could be missed."""
+    q = np.empty((q_head.size, spacings.size + 1))
+    q[:, 0] = q_head
+    for i, d in enumerate(spacings):
+        s_ahead, ahead = path.arc_length(q[:, i]), path.position(q[:, i])
+        lo, hi = np.full(q_head.size, np.nan), s_ahead - d
+        start = d
+        while np.isnan(lo).any():
+            todo = np.flatnonzero(np.isnan(lo))
+            arcs = start + np.arange(1, 501) * step_m
+            s = s_ahead[todo, None] - arcs[None, :]
+            dist = np.linalg.norm(path.position(path.q_at(s)) - ahead[todo, None], axis=-1)
+            far = dist >= d
+            crossed = far.any(axis=1)
+            k = np.argmax(far, axis=1)[crossed]
+            rows = todo[crossed]
+            lo[rows] = s[crossed, k]
+            hi[rows] = np.where(k > 0, s[crossed, np.maximum(k - 1, 0)], hi[rows])
+            hi[todo[~crossed]] = s[~crossed, -1]
+            start = arcs[-1]
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            out = np.linalg.norm(path.position(path.q_at(mid)) - ahead, axis=-1) >= d
+            lo, hi = np.where(out, mid, lo), np.where(out, hi, mid)
+        q[:, i + 1] = path.q_at(0.5 * (lo + hi))
+    return q
+
+
 @pytest.mark.parametrize("turn_radius", [4.5, 4.2])
-def test_the_whole_path_chain_keeps_only_nearest_roots(turn_radius):
-    """Wherever the whole-chain pass accepts a moment, it is the handle-by-handle answer
-    (the nearest root behind each handle), on a 4.5 m disc and on a 4.2 m one, where the
-    head bench's rear handle leaps (a far root exists close by: the pass met it before
-    its acceptance asked for a quarter turn at most across a junction)."""
+def test_the_path_chain_solvers_keep_only_nearest_roots(turn_radius):
+    """Wherever the whole-chain pass accepts a moment, and at every moment of the
+    handle-by-handle solver, each handle is the nearest root behind the one ahead (found
+    by scanning the distance along the path), on a 4.5 m disc and on a 4.2 m one, where
+    the head bench's rear handle leaps: a far root exists close by (the whole-chain pass
+    once accepted one; the handle-by-handle solver took one, 13.2 m into the S-curve,
+    until its roots were proved the nearest)."""
     path = UTurnPath(turn_radius_m=turn_radius)
     spacings = CONTEST_DRAGON.spacings_m[:12]
     q_head = path.q_at(np.arange(-5.0, path.length + 25.0, 0.05))
+    nearest = _nearest_chain_by_scanning(path, q_head, spacings)
     q, _, _, ok = chain_module._whole_path_chain(q_head, path, spacings)
     slow, _ = chain_module._path_chain_handles(q_head, path, spacings)
-    assert ok.mean() > 0.5
-    assert np.abs(q[ok] - slow[ok]).max() < 1e-12
+    assert ok.mean() > 0.9
+    assert np.abs(q[ok] - nearest[ok]).max() < 1e-12
+    assert np.abs(slow - nearest).max() < 1e-12

@@ -314,10 +314,8 @@ def test_a_handle_moves_at_most_its_arc_length_and_nearly_that():
 def test_the_box_function_is_lipschitz_as_the_proof_says():
     """F(x, y) = (P(x) - P(y)) . T(x): |dF/dx| <= 1 + kappa_max (x - y), |dF/dy| <= 1, by
     central differences at random places across the S-curve."""
-    from dragon_lib.uturn import _largest_curvature
-
     path = dragon_lib.UTurnPath()
-    kappa = _largest_curvature(path)
+    kappa = path.largest_curvature
     rng = np.random.default_rng(2)
     x = rng.uniform(-5.0, path.length + 5.0, 4000)
     y = x - rng.uniform(0.5, 4.0, x.size)
