@@ -49,6 +49,7 @@ The chapters of *The Bench Dragon* book import this package; so do the tests and
 command line (``python -m dragon_lib --help``).
 """
 
+from ._memory import keep_freed_memory
 from .coiling import MAX_TURNS, Leap, Motion, centre_time, coil_in, first_leap
 from .dragon import CONTEST_DRAGON, Dragon
 from .head_speed import HeadSpeed, max_head_speed
@@ -56,6 +57,8 @@ from .paths import Spiral, UTurnPath
 from .pitch import MinPitch, PathClearance, min_pitch, path_clearance
 from .stopping import CollisionStop, collision_stop
 from .uturn import UTurnClearance, u_turn, u_turn_clearance
+
+_MALLOC_TUNED = keep_freed_memory()  # no page faults a warm call (see dragon_lib._memory)
 
 __all__ = [
     "CONTEST_DRAGON",

@@ -614,22 +614,24 @@ def _chord_grows(path, q_rear: np.ndarray, q_front: np.ndarray, front_xy: np.nda
     pts = path._geometry[1]
     quarter = 0.5 * math.pi
     grows = q_rear < q_front
-    inner = q_rear < 0.0  # a coil-in part, from q_rear on
-    grows &= ~inner | (_tangent_spread(path, q_rear, q_front) < quarter)
-    outer = q_front > 2 * phi  # a coil-out part, from 2 phi (or q_rear) on
-    outer_from = np.maximum(q_rear, 2 * phi)
-    grows &= ~outer | (_tangent_spread(path, outer_from, q_front) < quarter)
+    inner = np.flatnonzero(q_rear < 0.0)  # a coil-in part, from q_rear on
+    if inner.size:
+        grows[inner] &= _tangent_spread(path, q_rear[inner], q_front[inner]) < quarter
+    outer = np.flatnonzero(q_front > 2 * phi)  # a coil-out part, from 2 phi (or q_rear) on
+    if outer.size:  # the tangent turns one way on the coil-out spiral
+        outer_from = np.maximum(q_rear[outer], 2 * phi)
+        grows[outer] &= _turning(path, outer_from, q_front[outer]) < quarter
     for lo, hi, centre in ((0.0, phi, pts["C1"]), (phi, 2 * phi, pts["C2"])):
         a, b = np.clip(q_rear, lo, hi), np.clip(q_front, lo, hi)
         part = a < b
         front_here = part & (q_front > lo) & (q_front <= hi)
         grows &= ~front_here | (q_front - a < math.pi)
-        beyond = part & ~front_here
-        if beyond.any():
-            arm = front_xy - centre
-            ends = path.tangent(np.stack([a, b]))
+        beyond = np.flatnonzero(part & ~front_here)
+        if beyond.size:
+            arm = front_xy[beyond] - centre
+            ends = path.tangent(np.stack([a[beyond], b[beyond]]))
             facing = np.all(np.sum(arm * ends, axis=-1) > 0.0, axis=0)
-            grows &= ~beyond | ((b - a < math.pi) & facing)
+            grows[beyond] &= (b[beyond] - a[beyond] < math.pi) & facing
     return grows
 
 
