@@ -40,7 +40,8 @@ once with a cumulative product and a cumulative sum:
 :math:`\delta_{k+1} = P_k\sum_{j\le k} c_j/P_j`, :math:`P_k = \prod_{j\le k} a_j`
 (:math:`a_i = \mathrm{d}\theta_{i+1}/\mathrm{d}\theta_i`, the chain's own gearing, near 1
 on the contest's spiral, so the products neither overflow nor vanish). The first guess puts
-each handle one spacing of arc length behind the one ahead (:func:`_theta_guess`); the
+each handle behind the one ahead by its bench's arc on the spiral's osculating circle
+(:func:`_theta_guess`, and the arc's first correction over the spacing); the
 whole-chain steps repeat until the largest is below 1e-7 rad (its error squares at every
 step, so what is left is below round-off). For up to about a thousand moments this is the
 fast path, 30 to 90 times faster than a loop over the handles for a few moments
@@ -271,9 +272,10 @@ _ROW_BLOCK = 128
 _WHOLE_ROWS = 1024
 _WHOLE_MAX_STEPS = 12  # whole-chain Newton steps before the rows go handle by handle
 # rad: a step no larger than this ends the iteration. Newton's error squares at every
-# step, with a constant of about 0.1 / rad on the contest's spiral (measured: steps of
-# 2.4e-3, 4.7e-7, 3e-14 rad), so what is left after it is below round-off (the final
-# check makes sure of it)
+# step, with a constant of about 0.1 / rad on the contest's spiral (measured, Q1's
+# table: largest steps of 2.4e-3, 4.7e-7, 3e-14 rad from a guess of one spacing of arc;
+# 6.6e-4, 6.8e-8 from the osculating circle's arc), so what is left after it is below
+# round-off (the final check makes sure of it)
 _WHOLE_STEP_TOL = 1e-7
 
 
@@ -316,6 +318,16 @@ def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray) -> np
         head = theta_head[:, None]
         theta = _theta_guess(head * head + np.log(head) + (2.0 / b) * reach[None, :])
         theta[:, 0] = theta_head
+        # then each bench's arc on the osculating circle at its middle (radius rho):
+        # d + d^3 / (24 rho^2) to first order, moving each handle further back by the
+        # sum of those extras ahead of it (d(theta^2 + ln theta)/dtheta = 2 theta + 1/theta)
+        mid = 0.5 * (theta[:, 1:] + theta[:, :-1])
+        mid2 = mid * mid
+        top, bottom = mid2 + 2.0, mid2 + 1.0
+        curvature2 = (top * top) / ((b * b) * (bottom * bottom * bottom))
+        extra = np.cumsum((d * d * d / 24.0) * curvature2, axis=1)
+        rear = theta[:, 1:]
+        rear += (2.0 / b) * extra * rear / (2.0 * rear * rear + 1.0)
         d2 = (d / b) ** 2
         n = theta.shape[0]
         active = np.arange(n)  # rows (moments) not yet settled

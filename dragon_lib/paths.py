@@ -207,34 +207,42 @@ class UTurnPath:
     def _frame(self, q: np.ndarray):
         """Positions, unit tangents (direction of travel) and ds/dq at ``q``.
 
-        Every point is computed by the same few array operations whichever piece it is
-        on (``numpy.where`` picks each piece's values), so one call costs the same for a
-        point or a whole chain of them at every moment.
+        Every point is first computed as on a spiral (``numpy.where`` picks the coil-in
+        or the coil-out one), then the few points on the arcs are computed again as on
+        their arc: the same arithmetic for each point as one formula per piece.
         """
-        q = np.asarray(q, dtype=float)
+        shape = np.shape(q)
+        q = np.asarray(q, dtype=float).reshape(-1)
         (r1, r2, phi), pts, (start1, start2), _, spiral = self._geometry
         b = spiral.b
-        inward, arc1, arc2, outward = self._pieces(q)
-        on_spiral = inward | outward
         # coil-out: the coil-in spiral turned by pi, travelled outwards; arc 1 turns right
         # (clockwise) from A, arc 2 left into B
-        th = np.where(inward, self.theta_a - q, self.theta_a + q - 2 * phi)
-        angle = np.where(on_spiral, th, np.where(arc1, start1 - q, start2 + (q - phi)))
-        c, s = np.cos(angle), np.sin(angle)
+        before = q <= phi  # the coil-in spiral (or arc 1, computed again below)
+        th = np.where(before, self.theta_a - q, self.theta_a + q - 2 * phi)
+        c, s = np.cos(th), np.sin(th)
         root = np.sqrt(1.0 + th * th)
-        r_spiral = np.where(inward, b, -b) * th
-        r_arc = np.where(arc1, r1, r2)
-        sign = np.where(arc1, -1.0, 1.0)
-        cx = np.where(arc1, pts["C1"][0], pts["C2"][0])
-        cy = np.where(arc1, pts["C1"][1], pts["C2"][1])
+        r_spiral = np.where(before, b, -b) * th
         xy = np.empty(q.shape + (2,))
         tangent = np.empty(q.shape + (2,))
-        xy[..., 0] = np.where(on_spiral, r_spiral * c, cx + r_arc * c)
-        xy[..., 1] = np.where(on_spiral, r_spiral * s, cy + r_arc * s)
-        tangent[..., 0] = np.where(on_spiral, (th * s - c) / root, -sign * s)
-        tangent[..., 1] = np.where(on_spiral, -(s + th * c) / root, sign * c)
-        ds_dq = np.where(on_spiral, b * root, r_arc)
-        return xy, tangent, ds_dq
+        xy[:, 0] = r_spiral * c
+        xy[:, 1] = r_spiral * s
+        tangent[:, 0] = (th * s - c) / root
+        tangent[:, 1] = -(s + th * c) / root
+        ds_dq = b * root
+        on_arcs = np.flatnonzero((q > 0) & (q < 2 * phi))
+        if on_arcs.size:
+            qa = q[on_arcs]
+            arc1 = qa <= phi
+            angle = np.where(arc1, start1 - qa, start2 + (qa - phi))
+            c, s = np.cos(angle), np.sin(angle)
+            r_arc = np.where(arc1, r1, r2)
+            sign = np.where(arc1, -1.0, 1.0)
+            xy[on_arcs, 0] = np.where(arc1, pts["C1"][0], pts["C2"][0]) + r_arc * c
+            xy[on_arcs, 1] = np.where(arc1, pts["C1"][1], pts["C2"][1]) + r_arc * s
+            tangent[on_arcs, 0] = -sign * s
+            tangent[on_arcs, 1] = sign * c
+            ds_dq[on_arcs] = r_arc
+        return xy.reshape(shape + (2,)), tangent.reshape(shape + (2,)), ds_dq.reshape(shape)
 
     def position(self, q: np.ndarray) -> np.ndarray:
         """Points at path parameters ``q``, shape ``q.shape + (2,)``, m."""
