@@ -505,8 +505,8 @@ def test_every_page_fits_a_phone(browser, page):
     tab.evaluate(WIDGET_JS)
     expected = tab.evaluate(INSPECT, timeout=90)["viewScripts"]
     tab.evaluate(f"__dragon.ready({expected})", timeout=90)
-    _settled(tab, "!window.MathJax || !MathJax.startup || MathJax.startup.document !== undefined")
-    time.sleep(1.5)  # the typesetting and the equations' fitting
+    # the typesetting and the equations' fitting (book/_static/dragon-pages.js says when)
+    assert _settled(tab, "'equationsFitted' in document.documentElement.dataset", timeout=60)
     seen = tab.evaluate(
         """(() => {
       const right = e => Math.ceil(e.getBoundingClientRect().right);

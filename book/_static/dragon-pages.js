@@ -83,8 +83,16 @@
   }
   function whenTypeset(tries) {
     var mj = window.MathJax;
-    if (mj && mj.startup && mj.startup.promise) mj.startup.promise.then(fitEquations);
-    else if ((tries || 0) < 50) setTimeout(function () { whenTypeset((tries || 0) + 1); }, 200);
+    if (mj && mj.startup && mj.startup.promise) {
+      mj.startup.promise.then(function () {
+        fitEquations();
+        document.documentElement.dataset.equationsFitted = "";  // for the tests to wait on
+      });
+    } else if ((tries || 0) < 50 && document.querySelector('script[src*="mathjax"]')) {
+      setTimeout(function () { whenTypeset((tries || 0) + 1); }, 200);
+    } else {
+      document.documentElement.dataset.equationsFitted = "";  // no MathJax (to come)
+    }
   }
   window.addEventListener("load", function () { whenTypeset(0); });
   window.addEventListener("resize", fitEquations);
