@@ -51,8 +51,11 @@ arithmetic; for more moments the loop is faster, and is used.
 Every result is checked, whichever solver gave it: each spacing is recomputed from the
 positions, and every angle step must lie in :math:`(0, \pi]`, where the root is unique and
 so the nearest. Moments that fail (a bench near the centre spanning more than half a
-turn, or a whole-chain Newton that did not settle) are solved again handle by handle, the
-loop over the handles solving all those moments at once with numpy.
+turn, or a whole-chain Newton that did not settle) are solved again: handle by handle
+with the safeguarded solver while a bench still to come may span more than half a turn
+(:math:`b(2\theta_i + \pi) < d` for some spacing :math:`d` behind), the whole chain
+behind that; what fails even then, handle by handle all the way, the loop over the
+handles solving all those moments at once with numpy.
 
 :func:`chord_roots` lists *every* root of :math:`F` up to a given angle step (a grid scan
 and ``brentq``), independently of the solver: the chapter shows them, and the tests check
@@ -415,13 +418,27 @@ def spiral_chain(
     # The whole chain at once for up to _WHOLE_ROWS moments; for more, numpy's overhead
     # per handle no longer counts, and two Newton steps per handle, handle by handle,
     # do less arithmetic. Where the check fails (tight turns near the centre), the
-    # safeguarded solver, handle by handle.
+    # safeguarded solver, handle by handle, for the handles where a bench may span more
+    # than half a turn, and the whole chain behind them; where that fails too, the
+    # safeguarded solver for every handle.
     fast = "whole" if theta_head.size < _WHOLE_ROWS else _FAST_NEWTON_STEPS
+    # the longest spacing from each bench on: behind a handle with b (2 theta + pi) at
+    # least that, every nearest root is the one in (0, pi] (F(pi) >= 0, module notes)
+    longest = np.maximum.accumulate(spacings_m[::-1])[::-1]
     redo = np.ones(theta_head.size, dtype=bool)
-    for steps in (fast, None):
+    for steps in (fast, "near", None):
         th = theta[redo]
+        lead = 0  # handles placed by the safeguarded solver (right by construction)
         if steps == "whole":
             th = _whole_chain(th[:, 0], b, spacings_m)
+        elif steps == "near":
+            while lead < spacings_m.size and np.any(
+                b * (2 * th[:, lead] + math.pi) < longest[lead]
+            ):
+                th[:, lead + 1] = th[:, lead] + _safeguarded_root(th[:, lead], b, spacings_m[lead])
+                lead += 1
+            if lead < spacings_m.size:
+                th[:, lead:] = _whole_chain(th[:, lead], b, spacings_m[lead:])
         else:
             for i, d in enumerate(spacings_m):
                 if steps is None:
@@ -436,9 +453,9 @@ def spiral_chain(
                 raise RuntimeError(f"chain: a handle spacing is off by {error.max():.3g} m")
             xy[redo] = xy_redo
             break
-        delta = np.diff(th, axis=1)
+        delta = np.diff(th[:, lead:], axis=1)
         on_branch = (delta > 0) & (delta <= math.pi)  # the unique root in (0, pi]
-        good = np.all(on_branch & (error <= 0), axis=1)
+        good = np.all(on_branch, axis=1) & np.all(error <= 0, axis=1)
         rows = np.flatnonzero(redo)
         xy[rows[good]] = xy_redo[good]
         redo[rows[good]] = False

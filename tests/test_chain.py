@@ -312,3 +312,23 @@ def test_the_path_chain_solvers_keep_only_nearest_roots(turn_radius):
     assert ok.mean() > 0.9
     assert np.abs(q[ok] - nearest[ok]).max() < 1e-12
     assert np.abs(slow - nearest).max() < 1e-12
+
+
+def test_near_the_centre_only_the_benches_over_half_a_turn_go_handle_by_handle(monkeypatch):
+    """With the head bench longer than the turn it sits on (head 1.3 m from the centre,
+    after the contest's collision), the safeguarded solver places the handles only while
+    a bench still to come may span more than half a turn, and the whole chain the rest:
+    the same chain, to round-off, as the safeguarded solver handle by handle."""
+    spacings = CONTEST_DRAGON.spacings_m
+    theta_head = np.array([14.73461935, 9.0, 60.0])
+    calls = []
+    real = chain_module._safeguarded_root
+    monkeypatch.setattr(
+        chain_module, "_safeguarded_root", lambda t, b, d: calls.append(d) or real(t, b, d)
+    )
+    theta, _ = spiral_chain(theta_head, B, spacings)
+    assert 1 <= len(calls) <= 3  # the head bench's rear handle, and not the 222 behind
+    slow = np.repeat(theta_head[:, None], spacings.size + 1, axis=1)
+    for i, d in enumerate(spacings):
+        slow[:, i + 1] = slow[:, i] + real(slow[:, i], B, d)
+    assert np.abs(theta - slow).max() <= 16 * np.spacing(theta.max())
