@@ -423,7 +423,10 @@ def spiral_chain(
     # safeguarded solver for every handle.
     fast = "whole" if theta_head.size < _WHOLE_ROWS else _FAST_NEWTON_STEPS
     # the longest spacing from each bench on: behind a handle with b (2 theta + pi) at
-    # least that, every nearest root is the one in (0, pi] (F(pi) >= 0, module notes)
+    # least that, every nearest root is the one in (0, pi] (F(pi) >= 0, module notes).
+    # Correctness does not rest on this switch (F rises on [0, pi], so a step accepted
+    # in (0, pi] is the nearest root wherever it is): it decides where the whole chain
+    # can take over.
     longest = np.maximum.accumulate(spacings_m[::-1])[::-1]
     redo = np.ones(theta_head.size, dtype=bool)
     for steps in (fast, "near", None):
@@ -615,9 +618,14 @@ def _tangent_spread(path, q_lo: np.ndarray, q_hi: np.ndarray) -> np.ndarray:
     inflection.
 
     The tangent turns one way from the coil-in spiral to the end of arc 1 (``q = phi``)
-    and back the other way along arc 2 and the coil-out spiral (tested), so over a
-    stretch its angle is least at ``m = clip(phi, q_lo, q_hi)`` and the spread is the
-    larger of the turnings on ``[q_lo, m]`` and ``[m, q_hi]``.
+    and back the other way along arc 2 and the coil-out spiral: on the coil-in spiral
+    its angle is ``theta + atan(theta)`` plus a constant with ``theta = theta_A - q``,
+    falling as ``q`` grows; arc 1 turns clockwise, arc 2 anticlockwise, each at rate 1 in
+    ``q``; on the coil-out spiral ``theta = theta_A + q - 2 phi`` and the angle rises; the
+    junctions are tangent (tested on a grid too). So the unwrapped angle has one minimum,
+    at ``phi``: over a stretch it is least at ``m = clip(phi, q_lo, q_hi)`` and the spread
+    is the larger of the turnings on ``[q_lo, m]`` and ``[m, q_hi]``. (An unwrapped
+    spread can only overstate the angle between two tangents.)
     """
     inflection = np.clip(path.turn_angle, q_lo, q_hi)
     return np.maximum(_turning(path, q_lo, inflection), _turning(path, inflection, q_hi))
@@ -632,12 +640,17 @@ def _chord_grows(path, q_rear: np.ndarray, q_front: np.ndarray, front_xy: np.nda
     the unit tangent at ``P(q)``). On an arc of centre ``C`` this is ``(F - C) . T(q)``,
     because ``P - C`` is normal to the arc: with ``F`` on the arc itself it holds less
     than half a turn back, which an arc's part never exceeds here (checked); with ``F``
-    beyond the arc, the tangent turns by less than pi along the arc's part (checked), so
-    ``(F - C) . T > 0`` at both ends of it means all along. On a spiral's part,
-    ``F - P(q)`` is the integral of the tangent from ``q`` to the front, so it holds when
-    no tangent there is a quarter turn from ``T(q)`` (:func:`_tangent_spread`, largest
-    from the part's rear end: the coil-in part is the bench's rear, the coil-out part
-    its front).
+    beyond the arc, the tangent turns by less than pi along the arc's part (checked), and
+    the directions with ``(F - C) . T > 0`` are an open half-circle: a tangent starting
+    and ending in it while sweeping less than pi cannot leave it (it would have to cross
+    the other, closed half-circle, pi long), so ``(F - C) . T > 0`` at both ends of the
+    part means all along. On a spiral's part, ``F - P(q)`` is the integral of the
+    tangent from ``q`` to the front (the path is tangent-continuous, arcs included), so
+    it holds when no tangent there is a quarter turn from ``T(q)``: the spread of
+    :func:`_tangent_spread` over the largest such stretch covers every ``q`` of the part
+    (the coil-in part is the bench's rear, so ``[q_rear, q_front]``; the coil-out part is
+    its front, where the tangent turns one way, so the plain turning from the part's
+    start).
     """
     phi = path.turn_angle
     pts = path._geometry[1]
@@ -837,6 +850,16 @@ def _first_crossing(path, ahead, q_ahead, d):
     above ``c / 2``, so if ``d - h`` is at most a quarter of ``c`` times that, the
     crossing is there and is the only one, and Newton's method kept inside that bracket
     finds it.
+
+    In more detail: ``|h'| <= 1`` (a unit-speed path), so a step of ``d - h`` is safe too,
+    and the step taken is the larger of the two safe ones, at most ``h / 2`` (so that
+    ``h`` stays above ``h / 2``: hence ``2 / h`` in ``L``). Every point visited has
+    ``h <= d`` up to round-off, so "at the spacing to the tolerance" (``d - h`` at most
+    ``tol``) is one-sided and the point is one the chain accepts; "nearest" means no
+    nearer point reaches ``d``, so a distance that only touches ``d`` within the
+    tolerance is taken there (a fold, where the chain leaps). ``span = c / (2 L)`` is at
+    most ``h / 4``, so ``L`` holds over the bracket, where ``h' >= c / 2`` and ``h`` rises
+    by at least ``c span / 2``, twice the largest gap accepted.
     """
     s_ahead = path.arc_length(q_ahead)
     tol = 0.1 * _SPACING_TOL_M * (1.0 + np.abs(ahead).sum(axis=-1))

@@ -230,16 +230,26 @@ def test_the_tangent_spread_is_the_tangents_widest_angle(lo, hi):
     assert got == pytest.approx(angle.max() - angle.min(), rel=1e-9)
 
 
-@pytest.mark.parametrize("turn_radius", [4.5, 4.2, 3.0])
-def test_chord_grows_only_where_the_distance_grows(turn_radius):
+PATHS = {  # (pitch, turn radius, ratio): the contest's, a leap's, and two others
+    "contest": (1.7, 4.5, 2.0),
+    "leaps": (1.7, 4.2, 2.0),
+    "equal arcs": (1.7, 3.0, 1.0),
+    "tight": (1.0, 2.5, 3.0),
+}
+
+
+@pytest.mark.parametrize("name", PATHS)
+def test_chord_grows_only_where_the_distance_grows(name):
     """chain._chord_grows against the distance sampled on a fine grid, for random front
-    points and spans over every piece of the path: where it says the distance from the
-    front grows all the way back, it does; it says so for most spans shorter than a
-    bench across a junction, and never for one where the distance turns back."""
-    path = UTurnPath(turn_radius_m=turn_radius)
+    points and spans over every piece of the path, the coil-out spiral far enough for
+    its own clause to matter: where it says the distance from the front grows all the
+    way back, it does; it says so for most spans where it does, and never for one
+    where the distance turns back."""
+    pitch, radius, ratio = PATHS[name]
+    path = UTurnPath(pitch, radius, ratio)
     phi = path.turn_angle
     rng = np.random.default_rng(7)
-    q_front = rng.uniform(-2.0, 2 * phi + 2.0, 400)
+    q_front = rng.uniform(-2.0, 2 * phi + 8.0, 400)
     q_rear = q_front - rng.uniform(0.05, 6.0, 400)
     front_xy = path.position(q_front)
     grows = chain_module._chord_grows(path, q_rear, q_front, front_xy)
@@ -295,6 +305,24 @@ def _nearest_chain_by_scanning(path, q_head, spacings, step_m=0.002):
     return q
 
 
+@pytest.mark.parametrize("name", PATHS)
+def test_the_first_crossing_is_the_nearest_point_at_the_spacing(name):
+    """chain._first_crossing (the handle-by-handle solver's search when no other test
+    proves a root the nearest) against the distance scanned along the path, for random
+    front points and spacings up to longer than the arcs' diameters: the same point,
+    at the spacing."""
+    pitch, radius, ratio = PATHS[name]
+    path = UTurnPath(pitch, radius, ratio)
+    rng = np.random.default_rng(3)
+    q_front = rng.uniform(-1.0, 2 * path.turn_angle + 4.0, 300)
+    ahead = path.position(q_front)
+    for d in (1.65, 2.86, 4.0, 6.0):
+        q, (xy, _, _) = chain_module._first_crossing(path, ahead, q_front, d)
+        nearest = _nearest_chain_by_scanning(path, q_front, np.array([d]))[:, 1]
+        assert np.abs(np.linalg.norm(xy - ahead, axis=-1) - d).max() < 1e-12
+        assert np.abs(q - nearest).max() < 1e-9  # the same crossing (others are mm away)
+
+
 @pytest.mark.parametrize("turn_radius", [4.5, 4.2])
 def test_the_path_chain_solvers_keep_only_nearest_roots(turn_radius):
     """Wherever the whole-chain pass accepts a moment, and at every moment of the
@@ -330,5 +358,17 @@ def test_near_the_centre_only_the_benches_over_half_a_turn_go_handle_by_handle(m
     assert 1 <= len(calls) <= 3  # the head bench's rear handle, and not the 222 behind
     slow = np.repeat(theta_head[:, None], spacings.size + 1, axis=1)
     for i, d in enumerate(spacings):
+        slow[:, i + 1] = slow[:, i] + real(slow[:, i], B, d)
+    assert np.abs(theta - slow).max() <= 16 * np.spacing(theta.max())
+    # a longer bench further back (the tenth, 4 m) keeps the safeguarded solver on until
+    # no handle left could carry it over half a turn (b (2 theta + pi) >= 4 m), past
+    # where the head bench no longer can
+    longer = spacings[:40].copy()
+    longer[9] = 4.0
+    calls.clear()
+    theta, _ = spiral_chain(theta_head[:1], B, longer)
+    assert len(calls) == np.argmax(B * (2 * theta[0] + math.pi) >= 4.0) == 5
+    slow = np.repeat(theta_head[:1, None], longer.size + 1, axis=1)
+    for i, d in enumerate(longer):
         slow[:, i + 1] = slow[:, i] + real(slow[:, i], B, d)
     assert np.abs(theta - slow).max() <= 16 * np.spacing(theta.max())
