@@ -1229,11 +1229,20 @@ def _bench_namer(c: PathClearance):
 
 
 def _bracket(
-    f, lo: float, step: float, hi_max: float, what: str, feasible_at_lo: ValueError | None = None
+    f,
+    lo: float,
+    step: float,
+    hi_max: float,
+    what: str,
+    feasible_at_lo: ValueError | None = None,
+    probe=None,
 ):
     """First pair of grid pitches ``lo, lo + step, ...`` with ``f`` <= 0 then > 0.
 
     ``feasible_at_lo``: the error raised if ``f(lo) > 0`` (default: about ``pitch_range``).
+    ``probe(p, q)``, if given, is asked before each ``f(q)``: when it returns True (it has
+    found the change between ``p`` and ``q`` itself), the walk stops there, and ``f(q)``
+    is not evaluated (returned as None).
     """
     scanned = []
     p = lo
@@ -1249,6 +1258,8 @@ def _bracket(
         )
     while True:
         q = min(p + step, hi_max)
+        if probe is not None and probe(p, q):
+            return p, q, v, None, scanned
         w = f(q)
         scanned.append((q, w))
         if w > 0:
@@ -1298,7 +1309,10 @@ def min_pitch(
         starts the head outside the disc) to four times that.
     scan_step_m : float
         The range is walked up in steps of this until the first feasible pitch; the root
-        is then found between the last infeasible and the first feasible one.
+        is then found between the last infeasible and the first feasible one. (Before the
+        whole path is checked at the next step, the pair overlapping at the last one is
+        followed alone; where it clears within the step and the whole path is clear at
+        its root, that root is the answer, and the full check at the step is spared.)
 
     Returns
     -------
@@ -1339,21 +1353,44 @@ def min_pitch(
             "benches collide on the way in, so no collision limits the pitch)",
             "m",
         )
-    a, b, _, _, scanned = _bracket(sign_value, lo, scan_step_m, hi, "the path", no_collision)
-    # Root: on the critical valley at b alone (cheap), then the whole path is checked at
-    # the root; if another valley turns out lower there, the root is sought again.
-    clear = walked[b]
-    while True:
-        local = _Tracked.of(clear, turn_radius, dragon)
-        f = local if local(a) < 0 < local(b) else (lambda p: full(p).value_m)
+
+    def root(f, a: float, b: float) -> float:
+        """The root of ``f`` in ``(a, b)``, on its feasible side."""
         p_star = brentq(f, a, b, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=200)
         step = 1e-13
         while f(p_star) <= 0 and p_star < b:  # the feasible side of the root
             p_star, step = min(p_star + step, b), 2 * step
+        return p_star
+
+    found = []
+
+    def probe(p: float, q: float) -> bool:
+        """Before a full scan at ``q``: the overlap seen at ``p``, followed alone to its
+        root below ``q``; if the whole path is clear there, that is the change (below it
+        that pair still overlaps). Spares the full scan at the first feasible grid pitch."""
+        local = _Tracked.of(walked[p], turn_radius, dragon)
+        if not local(p) < 0 < local(q):
+            return False
+        p_star = root(local, p, q)
         critical = full(p_star)
-        if critical.feasible:
-            break
-        a, clear = p_star, full(b)  # another valley is lower at p_star: bracket again
+        found.append((p_star, critical))
+        return critical.feasible
+
+    a, b, _, w, scanned = _bracket(sign_value, lo, scan_step_m, hi, "the path", no_collision, probe)
+    if w is None:  # the probe found it: the root, and the whole path clear there
+        p_star, critical = found[-1]
+    else:
+        # Root: on the critical valley at b alone (cheap), then the whole path is checked
+        # at the root; if another valley turns out lower there, the root is sought again.
+        clear = walked[b]
+        while True:
+            local = _Tracked.of(clear, turn_radius, dragon)
+            f = local if local(a) < 0 < local(b) else (lambda p: full(p).value_m)
+            p_star = root(f, a, b)
+            critical = full(p_star)
+            if critical.feasible:
+                break
+            a, clear = p_star, full(b)  # another valley is lower at p_star: bracket again
     # The proof, a little above the root (at the root itself the clearance is 0).
     proof = full(math.ceil((p_star + 5e-7) * 1e6) / 1e6, prove=True)
     return MinPitch(float(p_star), turn_radius, critical, tuple(scanned), proof)
