@@ -1,4 +1,5 @@
-"""A check shared by the figure tests: a figure drawn whole, nothing outside its canvas."""
+"""Checks shared by the figure tests: a figure drawn whole, nothing outside its canvas;
+a widget state shown whole and legible at the widget's size."""
 
 from __future__ import annotations
 
@@ -11,3 +12,24 @@ def assert_drawn_whole(fig, *context) -> None:
     width, height = fig.get_size_inches()
     assert 0 <= drawn.x0 and drawn.x1 <= width, (*context, "cut off", drawn.bounds)
     assert 0 <= drawn.y0 and drawn.y1 <= height, (*context, "cut off", drawn.bounds)
+
+
+def widget_state_panels(fig, *context) -> tuple:
+    """A widget's state as the widget shows it: rendered to its PNG, drawn whole
+    (:func:`assert_drawn_whole`) and legible at the widget's size, then closed. Returns
+    its panels' places (``get_position(original=True)``: an equal-aspect window shrinks
+    to its data inside its place), for the caller to hold equal across states.
+    ``context`` goes into the messages."""
+    import matplotlib.pyplot as plt
+
+    from dragon_lib.viz import style
+    from dragon_lib.viz.legibility import WIDGET_PX, legibility
+    from dragon_lib.viz.widgets import render_png
+
+    png = render_png(fig)
+    places = tuple(a.get_position(original=True).bounds for a in fig.axes)
+    assert_drawn_whole(fig, *context)
+    shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
+    assert shown.ok, (*context, shown.describe())
+    plt.close(fig)
+    return places

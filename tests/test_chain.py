@@ -189,20 +189,18 @@ def test_the_handle_by_handle_solver_agrees_where_the_whole_chain_is_not_used(mo
     assert np.abs(fast - slow).max() <= 8 * np.spacing(fast.max())
 
 
+def _tangent_angle(path, q):
+    tangent = path.tangent(q)
+    return np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+
+
 @pytest.mark.parametrize(("lo", "hi"), [(-3.0, -1.0), (-0.5, 0.5), (0.2, 1.5), (1.0, 3.0)])
 def test_the_path_s_turning_is_the_tangent_s_turning(lo, hi):
     """chain._turning against the unwrapped angle of the tangent on a fine grid."""
     path = UTurnPath()
-    q = np.linspace(lo, hi, 200_001)
-    tangent = path.tangent(q)
-    angle = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+    angle = _tangent_angle(path, np.linspace(lo, hi, 200_001))
     got = chain_module._turning(path, np.array([lo]), np.array([hi]))[0]
     assert got == pytest.approx(np.abs(np.diff(angle)).sum(), rel=1e-9)
-
-
-def _tangent_angle(path, q):
-    tangent = path.tangent(q)
-    return np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
 
 
 @pytest.mark.parametrize(("radius", "ratio"), [(4.5, 2.0), (4.2, 2.0), (3.0, 1.0), (6.0, 3.5)])

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from drawn import assert_drawn_whole  # noqa: E402
+from drawn import widget_state_panels  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.container import BarContainer  # noqa: E402
 
@@ -290,7 +290,6 @@ def test_the_widgets_states_share_one_layout_with_room_for_every_label(answer):
     every text of every state inside the figure, none overlapping, at the extremes of
     the widget's grids (the first and last places, the peak; 1 m/s and 2 m/s)."""
     from dragon_lib.head_speed import at_head_speed
-    from dragon_lib.viz.widgets import render_png
 
     motion = u_turn([-5.0, 0.0, answer.head_arc_m, 25.0], head_speed=1.0)
     places = set()
@@ -298,10 +297,5 @@ def test_the_widgets_states_share_one_layout_with_room_for_every_label(answer):
         moment = at_head_speed(motion, v)
         for k in range(moment.t.size):
             fig = spp.plot_speed_state(moment, k, limit_m_s=2.0, stacked=True)
-            png = render_png(fig)  # as the widget shows it
-            places.add(tuple(a.get_position(original=True).bounds for a in fig.axes))
-            assert_drawn_whole(fig, v, k)
-            shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
-            assert shown.ok, (v, k, shown.describe())
-            plt.close(fig)
+            places.add(widget_state_panels(fig, v, k))
     assert len(places) == 1

@@ -11,7 +11,7 @@ import re  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from drawn import assert_drawn_whole  # noqa: E402
+from drawn import widget_state_panels  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
@@ -304,18 +304,10 @@ def test_the_widgets_states_share_one_layout_with_room_for_every_label(answer):
     """The stacked figure (the widget's) has fixed panels: the same in every state, and
     every text of every state inside the figure, none overlapping, at the extremes of the
     widget's grids (its first and last pitch, p*; the disc's edge, the contact, 6 m)."""
-    from dragon_lib.viz.legibility import WIDGET_PX, legibility
-    from dragon_lib.viz.widgets import render_png
-
     places = set()
     for p in (0.40, answer.pitch_m, 0.55):
         curve = pp.clearance_curve(p, 4.5, 6.0, n=150)
         for r in (4.5, answer.critical.head_radius_m, 6.0):
             fig = pp.plot_pitch_state(p, r, curve=curve, stacked=True)
-            png = render_png(fig)  # as the widget shows it
-            places.add(tuple(a.get_position(original=True).bounds for a in fig.axes))
-            assert_drawn_whole(fig, p, r)
-            shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
-            assert shown.ok, (p, r, shown.describe())
-            plt.close(fig)
+            places.add(widget_state_panels(fig, p, r))
     assert len(places) == 1

@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from drawn import assert_drawn_whole  # noqa: E402
+from drawn import widget_state_panels  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
 from dragon_lib import CONTEST_DRAGON  # noqa: E402
@@ -402,18 +402,11 @@ def test_the_widgets_states_share_one_panel_with_every_text_inside():
     panel, and every text inside the figure: the title's three lines and, where the
     state is unreachable, the warning's last line (a constrained layout cut both off);
     no two labels overlap, the head's name on A included (t = 0)."""
-    from dragon_lib.viz.widgets import render_png
-
     places = set()
     for ratio, radius, t in [(2.0, 4.5, 10.0), (2.0, 3.5, 0.0), (1.0, 4.0, 0.0)]:
         fig = up.plot_u_turn_moment(ratio, radius, t)
-        png = render_png(fig)
         broken = model.chain_breaks(radius, ratio=ratio)
         assert broken == (radius == 3.5)  # one unreachable state, with its warning
         assert any(x.get_gid() == "broken" for x in fig.axes[0].texts) == broken
-        places.add(fig.axes[0].get_position(original=True).bounds)
-        assert_drawn_whole(fig, ratio, radius, t)
-        shown = legibility(fig, png, dpi=style.WIDGET_DPI, column_px=WIDGET_PX)
-        assert shown.ok, (ratio, radius, t, shown.describe())
-        plt.close(fig)
+        places.add(widget_state_panels(fig, ratio, radius, t))
     assert len(places) == 1
