@@ -102,6 +102,7 @@ class Browser:
         os.close(to_browser_r)
         os.close(from_browser_w)
         self._next_id = 0
+        self._pages: list[Page] = []  # the tabs opened and not yet closed
         self._lock = threading.Lock()
         self._replies: dict[int, dict] = {}
         self._events: dict[str, list[dict]] = {}  # sessionId -> events
@@ -187,7 +188,15 @@ class Browser:
         session = self.call("Target.attachToTarget", {"targetId": target, "flatten": True})[
             "sessionId"
         ]
-        return Page(self, target, session)
+        page = Page(self, target, session)
+        self._pages.append(page)
+        return page
+
+    def close_pages(self) -> None:
+        """Close every tab still open. A tab left open keeps its page's timers and
+        compositor running: 8 idle book pages took 13 % of a core here."""
+        while self._pages:
+            self._pages[-1].close()
 
     def close(self) -> None:
         try:
@@ -232,6 +241,18 @@ class Page:
 
     def call(self, method: str, params: dict | None = None, timeout: float = 60.0) -> dict:
         return self.browser.call(method, params, session=self.session, timeout=timeout)
+
+    def close(self) -> None:
+        """Close the tab and forget its events (closing it twice is harmless)."""
+        browser = self.browser
+        if self in browser._pages:
+            browser._pages.remove(self)
+            try:
+                browser.call("Target.closeTarget", {"targetId": self.target}, timeout=10)
+            except (ProtocolError, OSError):
+                pass  # the browser has gone: nothing is left open
+        with browser._arrived:
+            browser._events.pop(self.session, None)
 
     def goto(self, url: str, timeout: float = 60.0) -> None:
         """Navigate and wait for the load event."""

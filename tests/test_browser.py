@@ -100,7 +100,7 @@ BOX = """(() => { const e = document.querySelector('%s'); if (!e) return null;
 
 
 @pytest.fixture(scope="module")
-def browser():
+def chromium():
     executable = find_chromium()
     if executable is None:
         absent(
@@ -112,8 +112,15 @@ def browser():
             f"no built book in {HTML}: 'bash scripts/run book' builds it "
             "('bash scripts/run test' does so first)"
         )
-    with Browser(executable, width=1280, height=1600) as chromium:
-        yield chromium
+    with Browser(executable, width=1280, height=1600) as browser:
+        yield browser
+
+
+@pytest.fixture
+def browser(chromium):
+    """The module's Chromium; the tabs a test opened are closed after it."""
+    yield chromium
+    chromium.close_pages()
 
 
 PAGE_BUDGET_BYTES = 15_000_000  # a page with everything it loads

@@ -47,12 +47,19 @@ def index() -> dict:
 
 
 @pytest.fixture(scope="module")
-def browser(index):
+def chromium(index):
     executable = find_chromium()
     if executable is None:
         absent("no Chromium installed (apt install chromium, or set DRAGON_CHROMIUM)")
-    with Browser(executable, width=1280, height=1200) as chromium:
-        yield chromium
+    with Browser(executable, width=1280, height=1200) as browser:
+        yield browser
+
+
+@pytest.fixture
+def browser(chromium):
+    """The module's Chromium; the tabs a test opened are closed after it."""
+    yield chromium
+    chromium.close_pages()
 
 
 # --- the text of a section ------------------------------------------------------------

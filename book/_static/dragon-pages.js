@@ -73,13 +73,20 @@
   // 4. A displayed equation wider than the column is set smaller until it fits (MathJax 3
   //    does not break lines), down to 75 % (70 % on a wide screen); what still does not
   //    fit, on a phone, scrolls sideways in its own box (dragon.css).
+  //    All are reset, then all measured, then all set: one layout for the page, not one
+  //    an equation (a page of formulas has a hundred).
   function fitEquations() {
     var least = window.innerWidth <= 600 ? 75 : 70;
-    document.querySelectorAll('mjx-container[display="true"]').forEach(function (m) {
-      m.style.fontSize = "";
-      var room = m.clientWidth, need = m.scrollWidth;
-      if (need > room + 1) m.style.fontSize = Math.max(least, Math.floor(100 * room / need)) + "%";
-    });
+    var shown = Array.prototype.slice.call(
+      document.querySelectorAll('mjx-container[display="true"]'));
+    shown.forEach(function (m) { m.style.fontSize = ""; });
+    shown.map(function (m) { return [m.clientWidth, m.scrollWidth]; })
+      .forEach(function (size, k) {
+        var room = size[0], need = size[1];
+        if (need > room + 1) {
+          shown[k].style.fontSize = Math.max(least, Math.floor(100 * room / need)) + "%";
+        }
+      });
   }
   function whenTypeset(tries) {
     var mj = window.MathJax;
