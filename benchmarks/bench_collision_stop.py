@@ -6,6 +6,10 @@ vectorised over the pairs and over blocks of moments), and stop at the first ste
 overlaps. Its answer is only as good as its step; ``dragon_lib.collision_stop`` roots a
 continuous clearance to 1e-9 s or better.
 
+Then the same call at every pitch from 0.45 to 0.75 m (every 0.025 m), each the best of
+three, as a ratio to the 0.55 m time of the same run: above about 0.64 m the chain leaps
+before any benches touch, and ``collision_stop`` returns that leap instead.
+
 Run: ``.venv/bin/python benchmarks/bench_collision_stop.py``
 """
 
@@ -54,6 +58,17 @@ def main() -> None:
     print(
         f"  ratio                      {naive_s / ours:9.0f} x faster, and exact instead of to {STEP_S} s"
     )
+    print("collision_stop at every pitch from 0.45 to 0.75 m (best of 3 each)")
+    worst = (0.0, 0.0)
+    for pitch in np.round(np.arange(0.45, 0.7501, 0.025), 3):
+        found = collision_stop(float(pitch))
+        took = min(timeit.repeat(lambda p=float(pitch): collision_stop(p), number=1, repeat=3))
+        worst = max(worst, (took, float(pitch)))
+        print(
+            f"  {pitch:.3f} m  {took * 1e3:7.1f} ms  ({took / ours:4.2f} x the 0.55 m time)  "
+            f"{found.outcome} at {found.t:.3f} s"
+        )
+    print(f"  slowest: {worst[0] * 1e3:.1f} ms at {worst[1]:.3f} m")
 
 
 if __name__ == "__main__":
