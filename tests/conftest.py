@@ -45,3 +45,65 @@ def contest_dir() -> Path:
             pytest.fail(message)  # CI always has them: their absence is an error there
         pytest.skip(message)
     return path
+
+
+# --- the contest's answers, computed once per test process --------------------------------
+# Many modules read the same answer (Q2's stop, Q3's smallest pitch, Q5's peak, the
+# sensitivities): one computation per process instead of one per module. Their arrays are
+# made read-only, so a test that writes into a shared answer fails instead of changing it
+# for the tests after it.
+
+
+def _read_only(value, seen=None):
+    import dataclasses
+
+    import numpy as np
+
+    seen = set() if seen is None else seen
+    if id(value) in seen:
+        return value
+    seen.add(id(value))
+    if isinstance(value, np.ndarray):
+        value.setflags(write=False)
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        for field in dataclasses.fields(value):
+            _read_only(getattr(value, field.name), seen)
+    elif isinstance(value, (tuple, list)):
+        for item in value:
+            _read_only(item, seen)
+    elif isinstance(value, dict):
+        for item in value.values():
+            _read_only(item, seen)
+    return value
+
+
+@pytest.fixture(scope="session")
+def contest_stop():
+    """``dragon_lib.collision_stop()``: Q2 at the contest's values."""
+    import dragon_lib
+
+    return _read_only(dragon_lib.collision_stop())
+
+
+@pytest.fixture(scope="session")
+def contest_min_pitch():
+    """``dragon_lib.min_pitch()``: Q3 at the contest's values."""
+    import dragon_lib
+
+    return _read_only(dragon_lib.min_pitch())
+
+
+@pytest.fixture(scope="session")
+def contest_head_speed():
+    """``dragon_lib.max_head_speed()``: Q5 at the contest's values."""
+    import dragon_lib
+
+    return _read_only(dragon_lib.max_head_speed())
+
+
+@pytest.fixture(scope="session")
+def contest_sensitivity():
+    """``dragon_lib.sensitivity.sensitivity()``, by question."""
+    from dragon_lib.sensitivity import sensitivity
+
+    return _read_only({a.question: a for a in sensitivity()})

@@ -35,8 +35,8 @@ PATH = UTurnPath()
 
 
 @pytest.fixture(scope="module")
-def answer():
-    return max_head_speed()
+def answer(contest_head_speed):
+    return contest_head_speed
 
 
 @pytest.fixture(scope="module")

@@ -31,8 +31,8 @@ from reference import next_theta, point
 
 
 @pytest.fixture(scope="module")
-def answer():
-    return min_pitch()
+def answer(contest_min_pitch):
+    return contest_min_pitch
 
 
 def _reference_corners(pitch, head_radius, spacings, offset=0.275, width=0.30):

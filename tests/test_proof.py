@@ -249,15 +249,17 @@ def test_an_infeasible_path_is_never_proved():
     assert not clear.proved and clear.lower_bound_m < 0 and clear.value_m < 0
 
 
-def test_min_pitch_proves_the_answer_rounded_up_to_the_micrometre():
-    answer = dragon_lib.min_pitch()
+def test_min_pitch_proves_the_answer_rounded_up_to_the_micrometre(contest_min_pitch):
+    answer = contest_min_pitch
     assert answer.proved_pitch_m == math.ceil((answer.pitch_m + 5e-7) * 1e6) / 1e6
     assert answer.proof.proved and answer.proof.lower_bound_m > 0
     assert not path_clearance(answer.pitch_m - 1e-9).feasible  # an overlap just below
 
 
-def test_step_proof_pieces_lie_below_the_exact_clearance_and_rise_as_steps_halve():
-    answer = dragon_lib.min_pitch()
+def test_step_proof_pieces_lie_below_the_exact_clearance_and_rise_as_steps_halve(
+    contest_min_pitch,
+):
+    answer = contest_min_pitch
     proof = dragon_lib.pitch.step_proof(
         answer.proved_pitch_m, answer.critical.head_radius_m + 0.4, 19, step_m=1.0, halvings=4
     )

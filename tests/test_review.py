@@ -14,7 +14,6 @@ from dragon_lib.review import (
     paper_table3,
     paper_table3_rows,
 )
-from dragon_lib.stopping import collision_stop
 
 
 def test_table1_pairs_printed_with_computed_speeds():
@@ -74,8 +73,8 @@ def test_paper_points_only_at_the_printed_moments():
 
 
 @pytest.fixture(scope="module")
-def stop():
-    return collision_stop()
+def stop(contest_stop):
+    return contest_stop
 
 
 def test_paper_table3_layout_and_values(stop):

@@ -12,8 +12,8 @@ from dragon_lib.sensitivity import AnswerSensitivity, Effect, NearMiss, Settings
 
 
 @pytest.fixture(scope="module")
-def found():
-    return {a.question: a for a in sensitivity()}
+def found(contest_sensitivity):
+    return contest_sensitivity
 
 
 def _effect(a, name):
@@ -21,9 +21,9 @@ def _effect(a, name):
     return e
 
 
-def test_q2_derivatives_match_the_solver(found):
+def test_q2_derivatives_match_the_solver(found, contest_stop):
     a = found[2]
-    assert a.value == dragon_lib.collision_stop().t
+    assert a.value == contest_stop.t
     # the head's speed: the contact is at a fixed place, so t* v is constant
     assert _effect(a, "head_speed_m_s").derivative == pytest.approx(-a.value, rel=1e-7)
     h = 1e-5
@@ -86,7 +86,7 @@ def test_q3_has_no_jump_within_ten_tolerances_of_the_width(found):
         assert answer.pitch_m == pytest.approx(a.value + d * (w - 0.3), abs=2e-4)
 
 
-def test_q4_and_q5_derivatives_match_the_solvers(found):
+def test_q4_and_q5_derivatives_match_the_solvers(found, contest_head_speed):
     q4, q5 = found[4], found[5]
     assert _effect(q4, "ratio").derivative == 0.0  # the length does not depend on the ratio
     h = 1e-6
@@ -97,7 +97,7 @@ def test_q4_and_q5_derivatives_match_the_solvers(found):
     h = 1e-5
     v = [dragon_lib.max_head_speed(ratio=2.0 + s).speed_m_s for s in (h, -h)]
     assert _effect(q5, "ratio").derivative == pytest.approx((v[0] - v[1]) / (2 * h), rel=1e-3)
-    assert q5.value == dragon_lib.max_head_speed().speed_m_s
+    assert q5.value == contest_head_speed.speed_m_s
 
 
 def test_q1_derivative_is_the_largest_change_of_a_table_entry(found):

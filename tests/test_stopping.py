@@ -25,8 +25,8 @@ from dragon_lib.stopping import (
 
 
 @pytest.fixture(scope="module")
-def stop():
-    return collision_stop()
+def stop(contest_stop):
+    return contest_stop
 
 
 def _all_pairs_clearance(t, pitch=0.55, dragon=dragon_lib.CONTEST_DRAGON):

@@ -39,8 +39,8 @@ def _assert_legible(fig):
 
 
 @pytest.fixture(scope="module")
-def answer():
-    return max_head_speed()
+def answer(contest_head_speed):
+    return contest_head_speed
 
 
 @pytest.fixture(scope="module")
@@ -245,9 +245,8 @@ def test_bad_panel_arguments(peak):
     plt.close(fig)
 
 
-def test_speed_explorer_starts_at_the_answer():
+def test_speed_explorer_starts_at_the_answer(answer):
     pytest.importorskip("ipywidgets")
-    answer = max_head_speed()
     explorer = spp.speed_explorer(answer, arc_grid=(10.0, 16.0, 2.0), speed_grid=(1.0, 2.0, 1.0))
     arcs, speeds = explorer.grids.values()
     assert arcs.values == (10.0, 12.0, 14.0, answer.head_arc_m, 16.0)
@@ -262,12 +261,11 @@ def test_speed_explorer_starts_at_the_answer():
     plt.close("all")
 
 
-def test_speed_explorer_head_speed_rescales_exactly():
+def test_speed_explorer_head_speed_rescales_exactly(answer):
     """At head speed v every handle's speed is v times its speed at 1 m/s, at the same place."""
     pytest.importorskip("ipywidgets")
     from dragon_lib.viz.widgets import render_png
 
-    answer = max_head_speed()
     explorer = spp.speed_explorer(answer, arc_grid=(12.0, 14.0, 2.0), speed_grid=(1.0, 1.5, 0.5))
     head_s, head_speed = explorer.kwargs_widgets
     head_s.index, head_speed.index = 1, 2  # the head 14 m along, at 1.5 m/s (1, v*, 1.5)

@@ -21,7 +21,6 @@ from dragon_lib.pitch import (  # noqa: E402
     clearance_along_path,
     clearance_curves,
     critical_passage,
-    min_pitch,
     path_clearance,
 )
 from dragon_lib.viz import pitch as pp  # noqa: E402
@@ -32,8 +31,8 @@ pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without re
 
 
 @pytest.fixture(scope="module")
-def answer():
-    return min_pitch()
+def answer(contest_min_pitch):
+    return contest_min_pitch
 
 
 def _by_label(ax):
@@ -260,12 +259,10 @@ def test_critical_passage_stars_one_frame(answer):
     assert title.count("\n") == 2 and title.startswith("t = ")
 
 
-def test_pitch_explorer_has_the_answer_among_its_states():
+def test_pitch_explorer_has_the_answer_among_its_states(answer):
     pytest.importorskip("ipywidgets")
-    from dragon_lib.pitch import min_pitch
     from dragon_lib.viz.widgets import render_png
 
-    answer = min_pitch()
     explorer = pp.pitch_explorer(
         pitch=0.44, pitch_range=(0.44, 0.46), pitch_step=0.02, radius_span_m=0.5, critical=answer
     )

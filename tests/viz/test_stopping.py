@@ -28,8 +28,8 @@ pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without re
 
 
 @pytest.fixture(scope="module")
-def stop():
-    return collision_stop()
+def stop(contest_stop):
+    return contest_stop
 
 
 # --- the figures ----------------------------------------------------------------------------
