@@ -106,6 +106,7 @@ class Browser:
         self._lock = threading.Lock()
         self._replies: dict[int, dict] = {}
         self._events: dict[str, list[dict]] = {}  # sessionId -> events
+        self._gone: set[str] = set()  # the sessions of closed tabs: their events dropped
         self._arrived = threading.Condition()
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
@@ -131,6 +132,8 @@ class Browser:
                     message = json.loads(raw)
                     if "id" in message:
                         self._replies[message["id"]] = message
+                    elif message.get("sessionId") in self._gone:
+                        continue  # a late event of a closed tab ("detached")
                     else:
                         self._events.setdefault(message.get("sessionId", ""), []).append(message)
                 self._arrived.notify_all()
@@ -194,7 +197,7 @@ class Browser:
 
     def close_pages(self) -> None:
         """Close every tab still open. A tab left open keeps its page's timers and
-        compositor running: 8 idle book pages took 13 % of a core here."""
+        compositor running: about 1 % of a core an idle book page, here."""
         while self._pages:
             self._pages[-1].close()
 
@@ -252,6 +255,7 @@ class Page:
             except (ProtocolError, OSError):
                 pass  # the browser has gone: nothing is left open
         with browser._arrived:
+            browser._gone.add(self.session)
             browser._events.pop(self.session, None)
 
     def goto(self, url: str, timeout: float = 60.0) -> None:

@@ -123,6 +123,24 @@ def browser(chromium):
     chromium.close_pages()
 
 
+def test_the_tabs_a_test_opens_are_closed(chromium):
+    """What the ``browser`` fixture does after each test: no tab it opened stays open."""
+    first, second = chromium.page(), chromium.page()
+    first.close()
+    first.close()  # twice is harmless
+    chromium.close_pages()
+
+    def still_open():  # a tab closes soon after the command returns, not at once
+        targets = chromium.call("Target.getTargets")["targetInfos"]
+        return {first.target, second.target} & {t["targetId"] for t in targets}
+
+    deadline = time.monotonic() + 10
+    while still_open() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not still_open()
+    assert chromium.events(second.session) == []  # its events are forgotten too
+
+
 PAGE_BUDGET_BYTES = 15_000_000  # a page with everything it loads
 BOOK_BUDGET_BYTES = 150_000_000  # the whole built book
 
