@@ -134,7 +134,12 @@ def _ruff(codes: list[str]) -> list[str]:
             path = Path(folder) / f"cell_{n:04d}.py"
             path.write_text(MAGIC.sub(r"\1#__magic__\2", code))
             paths.append(path)
-        ruff = Path(sys.executable).with_name("ruff")
+        ruff = Path(sys.executable).with_name("ruff")  # the lock's ruff: the tests' format
+        if not ruff.exists():
+            raise SystemExit(
+                f"format_chapters.py: no ruff beside {sys.executable}: run it with "
+                ".venv/bin/python (which 'bash scripts/run test' sets up)"
+            )
         subprocess.run(
             [ruff, "format", "--quiet", "--line-length", str(LINE_LENGTH), "--no-cache", folder],
             check=True,

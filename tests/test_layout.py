@@ -304,3 +304,29 @@ def test_every_chapter_becomes_a_notebook_for_nbmake(tmp_path):
             (c["cell_type"], c["source"]) for c in source
         ]
     assert "code" in {c["cell_type"] for c in jupytext.read(written[0])["cells"]}
+
+
+@pytest.mark.parametrize("args", [[], ["bogus"]])
+def test_the_run_script_says_its_usage_before_any_set_up(args, tmp_path):
+    """`bash scripts/run` with no command or a wrong one prints its usage and exits 2 at
+    once: it does not first create `.venv` (a minute and more). Run from a copy with no
+    `.venv` and an interpreter that does not exist, set-up would fail instead."""
+    root = Path(__file__).parents[1]
+    (tmp_path / "scripts").mkdir()
+    (tmp_path / "scripts" / "run").write_text((root / "scripts" / "run").read_text())
+    for name in ("requirements.lock", "pyproject.toml"):
+        (tmp_path / name).write_text((root / name).read_text())
+    env = {"PATH": "/usr/bin:/bin", "PYTHON": str(tmp_path / "no-python")}
+    done = subprocess.run(
+        ["bash", str(tmp_path / "scripts" / "run"), *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=30,
+    )
+    assert done.returncode == 2, done.stderr
+    assert done.stderr == (
+        "usage: bash scripts/run {book|test} [extra arguments for jupyter-book or pytest]\n"
+    )
+    assert done.stdout == ""
+    assert not (tmp_path / ".venv").exists()
