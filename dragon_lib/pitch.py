@@ -680,16 +680,19 @@ def path_clearance(
     return _path_clearance(pitch, turn_radius, dragon, start_turn, cap_m)
 
 
-def _check_no_leap(pitch, head_radius_m, dragon, start_turn=START_TURN, name="turn_radius"):
+def _check_no_leap(
+    pitch, head_radius_m, dragon, start_turn=START_TURN, name="turn_radius", which="pitch"
+):
     """A ValueError if a handle would leap before the head comes in to ``head_radius_m``
-    (the smallest of them): from there on the model no longer describes a dance."""
+    (the smallest of them): from there on the model no longer describes a dance.
+    ``which`` names the pitch in the message (the caller's, or the one it tried)."""
     leap = first_leap(pitch, dragon=dragon, start_turn=start_turn)
     smallest = float(np.min(head_radius_m))
     if leap is not None and smallest <= leap.head_radius_m:
         raise invalid(
             name,
             smallest,
-            f"{name} > {leap.head_radius_m:.6g} m at pitch {pitch!r} m: nearer the centre "
+            f"{name} > {leap.head_radius_m:.6g} m at {which} {pitch!r} m: nearer the centre "
             f"{leap.name} would leap across a turn of the spiral (dragon_lib.first_leap), "
             "and the model no longer describes a dance",
             "m",
@@ -1331,6 +1334,10 @@ def min_pitch(
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     lo, hi = _pitch_range(pitch_range, dragon, turn_radius, start_turn)
     _check_path(lo, turn_radius, start_turn)
+    lowest = "the smallest pitch searched (pitch_range[0]" + (
+        ", by default the bench width)," if pitch_range is None else "),"
+    )
+    _check_no_leap(lo, turn_radius, dragon, start_turn, which=lowest)
 
     def full(p: float, quick: bool = False, prove: bool = False) -> PathClearance:
         return _path_clearance(p, turn_radius, dragon, start_turn, _CAP_M, quick, prove)
