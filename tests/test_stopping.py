@@ -359,3 +359,13 @@ def test_where_the_lead_search_finds_nothing_every_pair_is_scanned(monkeypatch):
     monkeypatch.setattr(stopping, "_lead_separation", blind)
     again = collision_stop()
     assert (again.t, again.benches) == (expected.t, expected.benches) and again.proof.proved
+
+
+def test_the_shared_answer_cannot_be_written_into(contest_stop):
+    """The session's Q2 answer (``tests/conftest.py``) is read by many modules: its arrays
+    are read-only, so a test writing into it fails here instead of changing it for
+    the tests after it."""
+    with pytest.raises(ValueError, match="read-only"):
+        contest_stop.motion.xy[0, 0, 0] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        contest_stop.motion.speed[...] = 0.0
