@@ -47,6 +47,15 @@ def contest_dir() -> Path:
     return path
 
 
+@pytest.fixture
+def browser(chromium):
+    """The module's Chromium (its own ``chromium`` fixture: ``tests/test_browser.py``,
+    ``tests/test_search.py``); the tabs a test opened are closed after it. An open tab
+    keeps its page's timers and compositor running."""
+    yield chromium
+    chromium.close_pages()
+
+
 # --- the contest's answers, computed once per test process --------------------------------
 # Many modules read the same answer (Q2's stop, Q3's smallest pitch, Q5's peak, the
 # sensitivities): one computation per process instead of one per module. Their arrays are

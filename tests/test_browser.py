@@ -116,13 +116,6 @@ def chromium():
         yield browser
 
 
-@pytest.fixture
-def browser(chromium):
-    """The module's Chromium; the tabs a test opened are closed after it."""
-    yield chromium
-    chromium.close_pages()
-
-
 def test_the_tabs_a_test_opens_are_closed(chromium):
     """What the ``browser`` fixture does after each test: no tab it opened stays open."""
     first, second = chromium.page(), chromium.page()

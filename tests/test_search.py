@@ -55,13 +55,6 @@ def chromium(index):
         yield browser
 
 
-@pytest.fixture
-def browser(chromium):
-    """The module's Chromium; the tabs a test opened are closed after it."""
-    yield chromium
-    chromium.close_pages()
-
-
 # --- the text of a section ------------------------------------------------------------
 
 DOCUMENT = r"""
