@@ -1334,10 +1334,8 @@ def min_pitch(
     scan_step_m = check_positive("scan_step_m", scan_step_m, "m")
     lo, hi = _pitch_range(pitch_range, dragon, turn_radius, start_turn)
     _check_path(lo, turn_radius, start_turn)
-    lowest = "the smallest pitch searched (pitch_range[0]" + (
-        ", by default the bench width)," if pitch_range is None else "),"
-    )
-    _check_no_leap(lo, turn_radius, dragon, start_turn, which=lowest)
+    # the walk's first scan would refuse this too, but as if the pitch were the caller's
+    _check_no_leap(lo, turn_radius, dragon, start_turn, which="the smallest pitch searched,")
 
     def full(p: float, quick: bool = False, prove: bool = False) -> PathClearance:
         return _path_clearance(p, turn_radius, dragon, start_turn, _CAP_M, quick, prove)

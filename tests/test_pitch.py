@@ -361,11 +361,9 @@ def test_a_disc_inside_the_leap_radius_is_refused():
         dragon_lib.path_clearance(0.55, turn_radius=1.0)
     with pytest.raises(ValueError, match="would leap across a turn") as refused:
         dragon_lib.min_pitch(turn_radius=1.0)
-    # the pitch it names is the search's, said to be so (the caller gave none)
-    assert (
-        "at the smallest pitch searched (pitch_range[0], by default the bench width), 0.3 m"
-        in str(refused.value)
-    )
+    # the pitch it names is the search's (the bench width), said to be so (the caller
+    # gave none)
+    assert "at the smallest pitch searched, 0.3 m: nearer the centre" in str(refused.value)
     with pytest.raises(ValueError, match=r"^head_radius = 1\.2 m is invalid"):
         clearance_along_path(0.55, [2.0, 1.2])
     clearance_along_path(0.55, [leap_r + 1e-6])  # just outside: fine
