@@ -32,9 +32,6 @@ import sys
 import zipfile
 from pathlib import Path
 
-import jupyter_book.sphinx
-from jupyter_book.cli.main import main
-
 root = Path(__file__).resolve().parents[1]
 os.environ.setdefault("DRAGON_WIDGET_CACHE", str(root / "_build" / "widget-cache"))
 jobs = int(os.environ.get("DRAGON_BOOK_JOBS") or os.cpu_count() or 1)
@@ -90,7 +87,23 @@ def executed_sources(notebooks: Path, target: Path) -> Path:
     return target
 
 
-jupyter_book.sphinx.build_sphinx = functools.partial(jupyter_book.sphinx.build_sphinx, jobs=jobs)
+def build(args: list[str]) -> int:
+    """``jupyter-book build *args``, Sphinx reading with ``jobs`` processes; its status.
+    (Jupyter Book is imported here, not at the top: ``--figure-env`` needs none of its
+    2-3 s of imports.)"""
+    import jupyter_book.sphinx
+    from jupyter_book.cli.main import main
+
+    jupyter_book.sphinx.build_sphinx = functools.partial(
+        jupyter_book.sphinx.build_sphinx, jobs=jobs
+    )
+    try:
+        main(["build", *args])
+    except SystemExit as done:
+        return done.code or 0
+    return 0
+
+
 ZIP_NAME = "bench-dragon-book.zip"
 
 
@@ -123,11 +136,7 @@ if __name__ == "__main__":
         shutil.rmtree(root / "_build" / "html", ignore_errors=True)  # no page of another build
     elif "--builder" not in args:
         measure_figures(FIGURE_REPORT)
-    try:
-        main(["build", *args])
-        status = 0
-    except SystemExit as done:
-        status = done.code or 0
+    status = build(args)
     html = root / "_build" / "html"
     if status == 0 and "--builder" not in args and (html / "index.html").exists():
         zipped = write_zip(html, root / "_build" / ZIP_NAME)
