@@ -23,6 +23,7 @@ def solved_with_steps():
     return solve(progress=progress), steps
 
 
+@pytest.mark.slow
 def test_answers_are_full_precision(solved_with_steps):
     data = json.loads(json.dumps(solved_with_steps[0].to_json()))  # what --json prints
     motion = dragon_lib.coil_in(SUMMARY_TIMES_S)

@@ -138,7 +138,6 @@ PAGE_BUDGET_BYTES = 15_000_000  # a page with everything it loads
 BOOK_BUDGET_BYTES = 150_000_000  # the whole built book
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("page", PAGES)
 def test_page_renders_offline(browser, page):
     """The checks of the module's docstring, and the page's weight: with every file it
@@ -257,7 +256,6 @@ PLAY = r"""
 """
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("page", ["book/04_coiling_in", "book/10_lesson_1"])
 def test_play_buttons_play(browser, page):
     """A widget's Play steps its slider in the static page, with no exception, and its
@@ -557,6 +555,7 @@ def test_every_page_fits_a_phone(browser, page):
 # --- budgets and the zip -------------------------------------------------------------------
 
 
+@pytest.mark.slow  # it needs every file of the book, the PDFs too
 def test_built_book_within_budget():
     if not (HTML / "index.html").exists():
         pytest.skip(f"no built book in {HTML}")

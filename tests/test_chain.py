@@ -103,6 +103,7 @@ def test_the_chord_never_shortens_as_the_handle_ahead_moves_out():
     assert sp.simplify(sp.diff(e.F, e.theta1) - claimed) == 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("pitch", "d"), [(0.55, 2.86), (0.70, 2.86), (0.55, 1.65), (1.7, 2.86)])
 def test_leap_angle_is_where_the_nearest_root_jumps_a_turn(pitch, d):
     """Just outside the leap angle the nearest root (every root listed by a grid scan) is on
@@ -236,6 +237,7 @@ PATHS = {  # (pitch, turn radius, ratio): the contest's, a leap's, and two other
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", PATHS)
 def test_chord_grows_only_where_the_distance_grows(name):
     """chain._chord_grows against the distance sampled on a fine grid, for random front
@@ -303,6 +305,7 @@ def _nearest_chain_by_scanning(path, q_head, spacings, step_m=0.002):
     return q
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", PATHS)
 def test_the_first_crossing_is_the_nearest_point_at_the_spacing(name):
     """chain._first_crossing (the handle-by-handle solver's search when no other test
@@ -321,6 +324,7 @@ def test_the_first_crossing_is_the_nearest_point_at_the_spacing(name):
         assert np.abs(q - nearest).max() < 1e-9  # the same crossing (others are mm away)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("turn_radius", [4.5, 4.2])
 def test_the_path_chain_solvers_keep_only_nearest_roots(turn_radius):
     """Wherever the whole-chain pass accepts a moment, and at every moment of the

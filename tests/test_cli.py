@@ -12,6 +12,7 @@ from dragon_lib.cli import main
 from dragon_lib.stopping import collision_stop
 
 
+@pytest.mark.slow
 def test_answers_json_is_the_answers_module_printed(capsys):
     assert main(["answers", "--json"]) == 0
     printed = json.loads(capsys.readouterr().out)
@@ -66,6 +67,7 @@ def test_a_late_error_ends_the_progress(capsys, flags):
         assert len(lines) == 1
 
 
+@pytest.mark.slow
 def test_answers_text(capsys):
     # with --progress: the text on standard output is the same, the steps go to stderr
     assert main(["answers", "--progress"]) == 0
@@ -137,6 +139,7 @@ def _in_process(argv, capsys):
     return status, captured.out, captured.err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "argv, message",
     [

@@ -28,6 +28,7 @@ def test_shapes_and_defaults(q1):
     np.testing.assert_allclose(q1.speed[:, 0], 1.0, rtol=0, atol=1e-15)
 
 
+@pytest.mark.slow
 def test_every_second_matches_the_slow_solver(q1):
     """Positions and speeds to 1e-9 m and 1e-9 m/s at every second 0-300 s."""
     worst_xy = worst_v = 0.0

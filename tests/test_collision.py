@@ -75,6 +75,7 @@ def test_clearance_matches_shapely_on_random_pairs():
     np.testing.assert_allclose(s[~apart], c[~apart], rtol=0, atol=0)
 
 
+@pytest.mark.slow
 def test_clearance_matches_shapely_near_contact():
     """Slide one rectangle along the line of centres to the moment it just touches the
     other (the overlapping set of shifts is an interval: one root on the way out), then

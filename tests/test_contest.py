@@ -28,6 +28,7 @@ def result1(tmp_path_factory):
     return out / "result1.xlsx"
 
 
+@pytest.mark.slow
 def test_result1_has_the_templates_layout(result1, contest_dir):
     ours, template = _layout(result1), _layout(contest_dir / "result1-template.xlsx")
     assert list(ours) == list(template) == ["位置", "速度"]
@@ -37,6 +38,7 @@ def test_result1_has_the_templates_layout(result1, contest_dir):
     assert len(template["位置"][1]) == 448 and len(template["速度"][1]) == 224
 
 
+@pytest.mark.slow
 def test_result1_values_are_the_rounded_motion(result1):
     motion = dragon_lib.coil_in(np.arange(301.0))
     book = openpyxl.load_workbook(result1, read_only=True)
@@ -51,6 +53,7 @@ def test_result1_values_are_the_rounded_motion(result1):
     assert cell.number_format == "0.000000" and cell.value == 8.8
 
 
+@pytest.mark.slow
 def test_result2_has_the_templates_layout_and_the_stop_state(result1, contest_dir):
     result2 = result1.parent / "result2.xlsx"
     ours, template = _layout(result2), _layout(contest_dir / "result2-template.xlsx")
@@ -64,6 +67,7 @@ def test_result2_has_the_templates_layout_and_the_stop_state(result1, contest_di
     np.testing.assert_array_equal(values, rounded(np.column_stack([stop.xy, stop.speed]), 6))
 
 
+@pytest.mark.slow
 def test_result4_has_the_templates_layout_and_the_u_turn(result1, contest_dir):
     result4 = result1.parent / "result4.xlsx"
     ours, template = _layout(result4), _layout(contest_dir / "result4-template.xlsx")
@@ -79,6 +83,7 @@ def test_result4_has_the_templates_layout_and_the_u_turn(result1, contest_dir):
     np.testing.assert_array_equal(speed, rounded(motion.speed, 6).T)
 
 
+@pytest.mark.slow
 def test_digits_option(tmp_path):
     write_answer_files(tmp_path, digits=9, duration_s=3)
     sheet = openpyxl.load_workbook(tmp_path / "result1.xlsx")["速度"]

@@ -44,6 +44,7 @@ def peak(answer):
     return u_turn([answer.t_s], head_speed=answer.speed_m_s)
 
 
+@pytest.mark.slow
 def test_peak_head_speed_against_a_ten_times_denser_scan():
     result = max_head_speed()
     dense = max_head_speed(scan_step_m=0.01)
@@ -57,6 +58,7 @@ def test_peak_head_speed_against_a_ten_times_denser_scan():
     assert result.window_m[1] >= tail_exit_arc_m(UTurnPath())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("pitch", "ratio", "radius"), [(1.7, 2.0, 4.5), (2.0, 2.0, 5.0)])
 def test_the_prefix_scan_is_the_full_scan(pitch, ratio, radius):
     """The scan that solves each chain only as far as its first coil-in handle gives the

@@ -180,6 +180,7 @@ def test_the_core_install_answers_and_exports(tmp_path):
     assert written == ["result1.xlsx", "result2.xlsx", "result4.xlsx"]
 
 
+@pytest.mark.slow
 def test_the_core_install_says_what_figures_need(tmp_path):
     proc = _core_only("figures", str(tmp_path / "slides"))
     assert proc.returncode == 2 and proc.stdout == ""
@@ -276,6 +277,7 @@ def test_the_formatter_splits_long_strings_but_never_a_docstring():
     assert not found, f"docstrings cut into adjacent literals in {found}"
 
 
+@pytest.mark.slow
 def test_every_chapter_becomes_a_notebook_for_nbmake(tmp_path):
     """``scripts/chapters.py`` (the test command's first step) writes one notebook per
     chapter, in one process, with the chapter's cells as jupytext reads them; the cover,
@@ -326,7 +328,44 @@ def test_the_run_script_says_its_usage_before_any_set_up(args, tmp_path):
     )
     assert done.returncode == 2, done.stderr
     assert done.stderr == (
-        "usage: bash scripts/run {book|test} [extra arguments for jupyter-book or pytest]\n"
+        "usage: bash scripts/run {book|test|slow} [extra arguments for jupyter-book or pytest]\n"
     )
     assert done.stdout == ""
+    assert not (tmp_path / ".venv").exists()
+
+
+def test_ci_runs_the_test_command_then_the_slow_tests():
+    """CI runs the README's test command, then the tests it leaves out: none is left out
+    of both (`scripts/run slow` selects `-m slow`, the test command `-m "not slow"`)."""
+    root = Path(__file__).parents[1]
+    commands = [
+        line.strip()
+        for line in (root / ".ci" / "run").read_text().splitlines()
+        if line.strip().startswith("bash scripts/run")
+    ]
+    assert commands == ["bash scripts/run test", "bash scripts/run slow"]
+    run = (root / "scripts" / "run").read_text()
+    assert run.count('-m "not slow"') == 2 and run.count("-m slow") == 2
+    assert "bash scripts/run test" in (root / "README.md").read_text()
+
+
+def test_the_slow_tests_need_the_book_the_test_command_built(tmp_path):
+    """`bash scripts/run slow` where the test command has not built the book says so in
+    one line and exits 2, before any set-up (it checks that book, it does not build one)."""
+    root = Path(__file__).parents[1]
+    (tmp_path / "scripts").mkdir()
+    (tmp_path / "scripts" / "run").write_text((root / "scripts" / "run").read_text())
+    env = {"PATH": "/usr/bin:/bin", "PYTHON": str(tmp_path / "no-python")}
+    done = subprocess.run(
+        ["bash", str(tmp_path / "scripts" / "run"), "slow"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=30,
+    )
+    assert done.returncode == 2, done.stderr
+    assert done.stderr == (
+        "scripts/run: slow: no book built by the test command here: "
+        "run 'bash scripts/run test' first\n"
+    )
     assert not (tmp_path / ".venv").exists()

@@ -82,6 +82,7 @@ def test_stall_radius_is_a_fixed_point():
     assert r.min() > r_star - 1e-9  # the inward spiral never gets inside the stall radius
 
 
+@pytest.mark.slow
 def test_eq25_is_not_the_derivative_of_eq22():
     e = implicit_derivative()
     theta, b, lam, alpha, rc = sp.symbols("theta b lambda alpha r_c", real=True)

@@ -39,6 +39,7 @@ def _probe(malloc: str | None):
     return json.loads(out)
 
 
+@pytest.mark.slow
 def test_a_warm_call_faults_no_page_and_the_results_are_the_same():
     """The Q1 table (301 moments): with the tuning (the default) a warm call faults
     few pages; with ``DRAGON_MALLOC=system`` the allocator is left alone and the

@@ -168,6 +168,7 @@ def test_body_pairs_through_the_one_parameter_reduction():
     )
 
 
+@pytest.mark.slow
 @given(
     pitch=st.floats(0.32, 0.7),
     n=st.integers(4, 30),
@@ -227,6 +228,7 @@ def test_min_pitch_says_when_no_collision_limits_the_pitch():
     assert path_clearance(1.001 * 20.0 / 16, turn_radius=20.0).feasible
 
 
+@pytest.mark.slow
 def test_answer_does_not_depend_on_where_the_head_starts(answer):
     for start_turn in (12, 24):
         assert min_pitch(start_turn=start_turn).pitch_m == pytest.approx(answer.pitch_m, abs=1e-12)

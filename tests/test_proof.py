@@ -214,6 +214,7 @@ def _step_usage(scale=1.0, trials=30):
     return used
 
 
+@pytest.mark.slow
 def test_the_step_bound_holds_for_every_pair_between_samples():
     used = _step_usage()
     assert 0.05 < used <= 1  # valid; in practice it uses 10-30 % of the drift
@@ -307,6 +308,7 @@ def _arc_usage(scale=1.0):
     return float(np.max(moved[ok] / along[ok]))
 
 
+@pytest.mark.slow
 def test_a_handle_moves_at_most_its_arc_length_and_nearly_that():
     used = _arc_usage()
     assert 0.999 < used <= 1 + 1e-12  # on the spirals the chord is almost the arc
@@ -337,7 +339,10 @@ def test_the_box_function_is_lipschitz_as_the_proof_says():
 # --- the radial cutoff: benches about two turns behind are left out of the scan -------------
 
 
-@pytest.mark.parametrize("pitch", [0.45, 0.55, 0.8])
+@pytest.mark.parametrize(
+    "pitch",
+    [pytest.param(0.45, marks=pytest.mark.slow), 0.55, pytest.param(0.8, marks=pytest.mark.slow)],
+)
 def test_the_radial_gap_is_below_every_clearance_within_its_step(pitch):
     """radial_gap over a step (its inner node's bench m, its outer node's bench 0) against
     the exact clearance of every pair (0, m) at five moments inside each step of 0.5 m;

@@ -273,7 +273,6 @@ def _own_errors(tab) -> list[str]:
     return [e for e in tab.exceptions() if "section-search" in (e or "")]
 
 
-@pytest.mark.slow
 def test_a_word_of_one_section_leads_to_that_section(browser, index):
     """From file://, search.html?q=<a word only one section's text has> shows that section
     first, linked to its anchor, with the word marked in the snippet; on a 390 px phone
@@ -299,7 +298,6 @@ def test_a_word_of_one_section_leads_to_that_section(browser, index):
     assert width <= 390, f"the search page is {width} px wide on a 390 px phone"
 
 
-@pytest.mark.slow
 def test_chinese_words_and_every_word_of_a_query(browser, index):
     """A word in Chinese matches inside a run of Chinese characters; a query of several
     words finds the sections with all of them, those with a word in the title first."""

@@ -21,6 +21,7 @@ def _effect(a, name):
     return e
 
 
+@pytest.mark.slow
 def test_q2_derivatives_match_the_solver(found, contest_stop):
     a = found[2]
     assert a.value == contest_stop.t
@@ -36,6 +37,7 @@ def test_q2_derivatives_match_the_solver(found, contest_stop):
         assert _effect(a, name).derivative == pytest.approx(fd, rel=1e-4)
 
 
+@pytest.mark.slow
 def test_q2_width_jump_is_where_the_solver_changes_pair(found):
     a = found[2]
     ((x, miss),) = _effect(a, "width_m").jumps
@@ -62,6 +64,7 @@ def test_q3_derivative_and_the_flat_disc_match_the_solver(found):
     assert dragon_lib.min_pitch(above[0] + 1e-2).pitch_m < a.value - 1e-5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["hole_offset_m", "pitch_m"])
 def test_q2_other_jumps_are_where_the_solver_changes_pair(found, name):
     """Just short of the jump the head bench still meets body bench 8; just past it, the
@@ -86,6 +89,7 @@ def test_q3_has_no_jump_within_ten_tolerances_of_the_width(found):
         assert answer.pitch_m == pytest.approx(a.value + d * (w - 0.3), abs=2e-4)
 
 
+@pytest.mark.slow
 def test_q4_and_q5_derivatives_match_the_solvers(found, contest_head_speed):
     q4, q5 = found[4], found[5]
     assert _effect(q4, "ratio").derivative == 0.0  # the length does not depend on the ratio
@@ -100,6 +104,7 @@ def test_q4_and_q5_derivatives_match_the_solvers(found, contest_head_speed):
     assert q5.value == contest_head_speed.speed_m_s
 
 
+@pytest.mark.slow
 def test_q1_derivative_is_the_largest_change_of_a_table_entry(found):
     e = _effect(found[1], "head_speed_m_s")
     h = 1e-4
@@ -124,10 +129,14 @@ def test_trusted_decimals_and_spread_follow_the_tolerances():
     assert b.spread() == 0 and b.trusted_decimals() == 6
 
 
-def test_json_and_errors(found):
+@pytest.mark.slow
+def test_json(found):
     data = json.loads(json.dumps(found[2].to_json()))
     assert data["value"] == found[2].value and data["effects"][0]["parameter"] == "width_m"
     assert data["effects"][0]["jumps"][0]["near_miss"]["what"] == [0, 11]
+
+
+def test_errors():
     with pytest.raises(
         ValueError, match=r"questions = 6 is invalid; valid range: integers from 1 to 5"
     ):

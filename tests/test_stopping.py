@@ -35,6 +35,7 @@ def _all_pairs_clearance(t, pitch=0.55, dragon=dragon_lib.CONTEST_DRAGON):
     return clearance(corners[i], corners[j]), corners, i, j
 
 
+@pytest.mark.slow
 def test_contest_stop_time_is_the_first_contact(stop):
     assert stop.collides and stop.t == pytest.approx(412.473838, abs=5e-7)
     before, corners_b, i, j = _all_pairs_clearance(stop.t - 1e-8)
@@ -125,6 +126,7 @@ def test_a_brief_grazing_contact_is_found():
     assert _all_pairs_clearance(result.t + 0.6, 0.425)[0].min() > 0  # clear again
 
 
+@pytest.mark.slow
 def test_a_wide_pitch_never_collides_by_brute_force():
     """Pitch 0.7 m: every pair of benches is apart until a handle would leap."""
     result = collision_stop(0.7)
@@ -167,6 +169,7 @@ def test_stops_by_pitch_three_kinds():
     )
 
 
+@pytest.mark.slow
 def test_stops_by_pitch_finds_a_brief_first_contact():
     # at 0.425 m the first contact lasts ~0.4 s, between two samples of a 1 s grid: a plain
     # sign-change scan steps over it; collision_stop looks into the shallow valley
@@ -295,6 +298,7 @@ def test_only_a_contact_can_be_proved():
         prove_first_contact(collision_stop(0.7))
 
 
+@pytest.mark.slow
 def test_the_proof_corrects_a_contact_too_brief_for_the_samples():
     """A micrometre wider than the width at which the first contact changes pair, the head
     bench dips into body bench 11 for a few milliseconds: the samples and the valley
@@ -338,6 +342,7 @@ def test_a_pair_behind_is_the_pair_led_by_bench_1_earlier(i, m, t):
     assert abs(pair_now - pair_then) <= 1e-9
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("pitch", [0.41, 0.425, 0.5, 0.55, 0.6125, 0.63])
 def test_the_lead_search_finds_what_scanning_every_pair_finds(pitch):
     from dragon_lib import stopping

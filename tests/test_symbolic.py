@@ -235,6 +235,7 @@ def test_an_unwritable_cache_is_skipped(cache_dir):
     )
 
 
+@pytest.mark.slow
 def test_a_warm_cache_spares_sympy(tmp_path):
     """With the source kept, importing dragon_lib and a first coil-in never import sympy."""
     env = {**os.environ, "DRAGON_CACHE_DIR": str(tmp_path)}

@@ -341,6 +341,7 @@ def test_chain_breaks_at_the_known_limits():
     assert chain_break_radius(2.5, 4.5, ratio=1.0) == pytest.approx(2.834249, abs=2e-6)
 
 
+@pytest.mark.slow
 def test_head_peak_ratios_are_the_front_of_the_dragon():
     (ratio,) = head_peak_ratios([4.5])
     # the first three handles of the whole dragon, sampled densely, never exceed it

@@ -104,6 +104,7 @@ def test_animation_frames_move_benches_trail_and_labels(motion):
     assert ax.texts[0].xy == tuple(motion.xy[4, 0]) and ax.get_title() == "Coiling in: t = 240 s"
 
 
+@pytest.mark.slow
 def test_widget_shows_the_dragon_and_the_key_handles_at_every_grid_moment():
     pytest.importorskip("ipywidgets")
     from dragon_lib.coiling import key_handle_table

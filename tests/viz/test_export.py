@@ -117,6 +117,7 @@ def test_names_are_unique_and_complete():
     assert {"q1_coil_in", "q4_u_turn"} <= set(ANIMATION_NAMES)
 
 
+@pytest.mark.slow
 def test_bad_directory_is_one_line_exit_2_and_writes_nothing(tmp_path):
     (tmp_path / "file.txt").write_text("not a directory")
     for target, reason in (("file.txt/out/deeper", "Not a directory"), ("file.txt", "File exists")):
@@ -153,6 +154,7 @@ def test_bad_options_are_one_line_and_write_nothing(tmp_path, capsys, argv, mess
     assert not out.exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "flags, tty, shown",
     [([], True, True), ([], False, False), (["-q"], True, False), (["--quiet"], True, False)],

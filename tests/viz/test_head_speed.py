@@ -55,6 +55,7 @@ def _by_label(ax):
 # --- figures --------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_ratio_map_shows_the_ratios(answer):
     s = np.arange(-20.0, 60.0, 0.5)
     m = u_turn(s / 2.0, head_speed=2.0)  # any head speed: the ratios are drawn
@@ -245,6 +246,7 @@ def test_bad_panel_arguments(peak):
     plt.close(fig)
 
 
+@pytest.mark.slow
 def test_speed_explorer_starts_at_the_answer(answer):
     pytest.importorskip("ipywidgets")
     explorer = spp.speed_explorer(answer, arc_grid=(10.0, 16.0, 2.0), speed_grid=(1.0, 2.0, 1.0))
@@ -261,6 +263,7 @@ def test_speed_explorer_starts_at_the_answer(answer):
     plt.close("all")
 
 
+@pytest.mark.slow
 def test_speed_explorer_head_speed_rescales_exactly(answer):
     """At head speed v every handle's speed is v times its speed at 1 m/s, at the same place."""
     pytest.importorskip("ipywidgets")
@@ -283,6 +286,7 @@ def test_speed_explorer_head_speed_rescales_exactly(answer):
     plt.close("all")
 
 
+@pytest.mark.slow
 def test_the_widgets_states_share_one_layout_with_room_for_every_label(answer):
     """The stacked figure (the widget's) has fixed panels: the same in every state, and
     every text of every state inside the figure, none overlapping, at the extremes of

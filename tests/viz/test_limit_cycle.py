@@ -65,6 +65,7 @@ def test_trajectories_are_drawn_at_the_computed_spirals():
     assert [t.get_text() for t in legend.get_texts()][:2] == ["b = 0.03 m/rad", "b = 0.08 m/rad"]
 
 
+@pytest.mark.slow
 def test_trajectories_as_the_chapter_draws_them_are_legible():
     fig = lcp.plot_trajectories([MODEL, INWARD], [0.03, 0.045, 0.06, 0.08])
     assert fig.get_figwidth() <= lcp.style.COLUMN_IN
@@ -72,6 +73,7 @@ def test_trajectories_as_the_chapter_draws_them_are_legible():
     _assert_legible(lcp.plot_trajectories(INWARD, [corrected_pitch(MODEL).b]))
 
 
+@pytest.mark.slow
 def test_bisection_figure_shows_each_step():
     printed = bisect_b(MODEL, rule="published")
     corrected = bisect_b(INWARD, rule="corrected")
@@ -92,6 +94,7 @@ def test_bisection_figure_shows_each_step():
     _assert_legible(fig)  # the chapter's arguments
 
 
+@pytest.mark.slow
 def test_final_radius_figure_marks_the_bisection_results():
     alphas = [1.0, 2.0]
     results = [corrected_pitch(MODEL, alpha=a) for a in alphas]
@@ -114,6 +117,7 @@ def test_final_radius_figure_marks_the_bisection_results():
     _assert_legible(fig)
 
 
+@pytest.mark.slow
 def test_final_radius_as_the_chapter_draws_it_is_legible():
     alphas = [0.5, 1.0, 2.0, 3.0]
     results = [corrected_pitch(MODEL, alpha=a) for a in alphas]
@@ -158,6 +162,7 @@ def test_trajectory_text_reports_end_and_stall():
     assert "on the boundary of the disc" in lcp.trajectory_text(INWARD, b_star)
 
 
+@pytest.mark.slow
 def test_explorer_has_the_controls_on_their_grids():
     pytest.importorskip("ipywidgets")
     import ipywidgets as widgets
@@ -202,6 +207,7 @@ def test_panels_draw_on_the_given_axes():
     plt.close(fig)
 
 
+@pytest.mark.slow
 def test_explorer_shows_the_static_figure_and_the_text():
     pytest.importorskip("ipywidgets")
     import matplotlib.pyplot as plt

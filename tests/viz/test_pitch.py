@@ -227,6 +227,7 @@ def test_colours_come_from_style():
 # --- the animation and the widget -----------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_critical_passage_animation(answer):
     anim = pp.animate_critical_passage(answer, frames=5, from_radius_m=4.7)
     assert isinstance(anim, CoilInAnimation)
@@ -259,6 +260,7 @@ def test_critical_passage_stars_one_frame(answer):
     assert title.count("\n") == 2 and title.startswith("t = ")
 
 
+@pytest.mark.slow
 def test_pitch_explorer_has_the_answer_among_its_states(answer):
     pytest.importorskip("ipywidgets")
     from dragon_lib.viz.widgets import render_png
@@ -297,6 +299,7 @@ def test_step_proof_figure_draws_the_computed_bounds_and_benches(answer):
     plt.close(fig)
 
 
+@pytest.mark.slow
 def test_the_widgets_states_share_one_layout_with_room_for_every_label(answer):
     """The stacked figure (the widget's) has fixed panels: the same in every state, and
     every text of every state inside the figure, none overlapping, at the extremes of the

@@ -19,6 +19,7 @@ def found():
     return sensitivity([2, 4])
 
 
+@pytest.mark.slow
 def test_bars_are_the_effects_within_the_tolerances(found):
     fig = vs.plot_effects(found)
     assert len(fig.axes) == 2

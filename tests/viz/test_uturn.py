@@ -52,6 +52,7 @@ def _assert_legible_state(fig):
 # --- the construction ---------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("ratio", "radius"), [(2.0, 4.5), (0.7, 3.8)])
 def test_construction_draws_the_arcs_about_their_centres(ratio, radius):
     path = UTurnPath(1.7, radius, ratio)
@@ -105,6 +106,7 @@ def test_construction_with_the_dragon_draws_its_benches():
     )
 
 
+@pytest.mark.slow
 def test_ratio_family_lengths_are_flat():
     fig = up.plot_ratio_family((0.5, 2.0), k_range=(0.3, 5.0))
     ax, ax_len = fig.axes
@@ -159,6 +161,7 @@ def test_deeper_entry_figure_plots_what_it_is_given():
     _assert_legible(fig)
 
 
+@pytest.mark.slow
 def test_chain_break_figure():
     fig = up.plot_chain_break(4.2, compare=(4.5,))
     ax, view = fig.axes
@@ -193,6 +196,7 @@ def test_u_turn_moment_title_reports_the_state():
     _assert_legible(up.plot_u_turn_moment(2.0, 4.5, 20.0, keep_place=False))  # the chapter's
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("ratio", "radius", "t_s"),
     [

@@ -211,6 +211,7 @@ def _render_slowly(folder, log) -> None:
     explorer(figure, {"a": grid("a", 0.0, 1.0, 0.2)}, key="shared")
 
 
+@pytest.mark.slow
 def test_two_processes_share_the_states_of_one_key(tmp_path):
     """A chapter and its lesson (or a test) building the same widget at once: each state
     is rendered once, by one of them, and both render (a lock a state, not one for all:
@@ -259,6 +260,7 @@ def _widget_figures():
     yield "limit-cycle", viz.limit_cycle.plot_trajectories(model, [0.05], width_in=style.WIDGET_IN)
 
 
+@pytest.mark.slow
 def test_every_explorer_figure_fits_the_column_with_readable_text():
     """The figures the six explorers render (the same functions they call): at most
     ``style.WIDGET_IN`` wide, so shown at their own size in a 1280 px window, no text
