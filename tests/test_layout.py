@@ -3,6 +3,7 @@ model, each rule and each contest value has one home, and the core install works
 
 import ast
 import json
+import os
 import re
 import subprocess
 import sys
@@ -367,5 +368,28 @@ def test_the_slow_tests_need_the_book_the_test_command_built(tmp_path):
     assert done.stderr == (
         "scripts/run: slow: no book built by the test command here: "
         "run 'bash scripts/run test' first\n"
+    )
+    assert not (tmp_path / ".venv").exists()
+    # a book built, then a chapter changed: that book is not the chapters' any more
+    (tmp_path / "_build" / "html").mkdir(parents=True)
+    (tmp_path / ".nbmake" / "book").mkdir(parents=True)
+    (tmp_path / "book").mkdir()
+    built = tmp_path / "_build" / "html" / "index.html"
+    built.write_text("")
+    chapter = tmp_path / "book" / "04_coiling_in.md"
+    chapter.write_text("")
+    os.utime(built, (1e9, 1e9))
+    done = subprocess.run(
+        ["bash", str(tmp_path / "scripts" / "run"), "slow"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=30,
+        cwd=tmp_path,
+    )
+    assert done.returncode == 2, done.stderr
+    assert done.stderr == (
+        "scripts/run: slow: book/04_coiling_in.md changed after the test command built the "
+        "book: run 'bash scripts/run test' again\n"
     )
     assert not (tmp_path / ".venv").exists()
