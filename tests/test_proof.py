@@ -214,6 +214,32 @@ def _step_usage(scale=1.0, trials=30):
     return used
 
 
+def test_the_step_bound_is_the_worst_case_of_its_premises():
+    """``step_lower_bound`` itself, apart from the drift that feeds it: a separation that
+    moves at most ``D`` in all over a step (its premise: the benches move at most ``D``
+    relative to each other, and a separation changes no more than they move) can fall at
+    full speed from one end and rise at full speed to the other. Its lowest point is then
+    exactly the bound, for any ends within ``D`` of each other: so the bound holds (every
+    such path stays above it) and is sharp (a larger bound, e.g. one with 0.95 D, is
+    broken by one of these paths; the real benches use only 10-30 % of D, too little to
+    tell, see the test below)."""
+    rng = np.random.default_rng(11)
+    tau = np.linspace(0.0, 1.0, 20_001)
+    for _ in range(200):
+        drift = rng.uniform(1e-4, 0.2)
+        s0 = rng.uniform(-0.1, 0.3)
+        s1 = s0 + rng.uniform(-drift, drift)
+        down = 0.5 * (s0 - s1 + drift)  # the move from s0 to the lowest point; D - down up
+        turn = down / drift
+        path = np.where(tau <= turn, s0 - drift * tau, s1 - drift * (1.0 - tau))
+        assert abs(path[0] - s0) < 1e-15 and abs(path[-1] - s1) < 1e-15
+        moved = np.abs(np.diff(path)).sum()
+        assert moved <= drift * (1 + 1e-12)  # the path keeps the premise
+        bound = step_lower_bound(s0, s1, drift)
+        assert bound <= path.min() + 1e-12  # holds
+        assert bound >= s0 - down - 1e-12  # and is the path's lowest point: sharp
+
+
 @pytest.mark.slow
 def test_the_step_bound_holds_for_every_pair_between_samples():
     used = _step_usage()
