@@ -376,8 +376,8 @@ def test_the_slow_tests_need_the_book_the_test_command_built(tmp_path):
     (tmp_path / "book").mkdir()
     built = tmp_path / "_build" / "html" / "index.html"
     built.write_text("")
-    chapter = tmp_path / "book" / "04_coiling_in.md"
-    chapter.write_text("")
+    for name in ("04_coiling_in.md", "05_collision.md"):  # (more than one: find stops at one)
+        (tmp_path / "book" / name).write_text("")
     os.utime(built, (1e9, 1e9))
     done = subprocess.run(
         ["bash", str(tmp_path / "scripts" / "run"), "slow"],
@@ -388,8 +388,10 @@ def test_the_slow_tests_need_the_book_the_test_command_built(tmp_path):
         cwd=tmp_path,
     )
     assert done.returncode == 2, done.stderr
-    assert done.stderr == (
+    assert done.stderr in (
         "scripts/run: slow: book/04_coiling_in.md changed after the test command built the "
-        "book: run 'bash scripts/run test' again\n"
+        "book: run 'bash scripts/run test' again\n",
+        "scripts/run: slow: book/05_collision.md changed after the test command built the "
+        "book: run 'bash scripts/run test' again\n",
     )
     assert not (tmp_path / ".venv").exists()
