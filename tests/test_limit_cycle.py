@@ -247,9 +247,23 @@ def test_bisection_table_rows_must_be_a_positive_count():
 
 @pytest.mark.parametrize("reading", ["published", "inward"])
 def test_the_integrator_s_rate_is_rate(reading):
-    """odeint's one-number right-hand side (math) against the vectorised rate (numpy)."""
+    """odeint's one-number right-hand side (math) against the vectorised rate (numpy).
+
+    The same operations in the same order; only ``exp`` differs: glibc's ``math.exp`` and
+    numpy's (SIMD on some CPUs) may round apart by an ulp. That relative ``eps`` in ``e``
+    gives at most ``eps`` in sech (its relative derivative in ``e`` is below 1 in size),
+    ``2 eps`` in sech**2, and with the two computations' own roundings (a few half-ulps
+    each) at most ``6 eps`` of ``lam sech**2`` plus ``eps`` of the result, here bounded by
+    ``8 eps (lam sech**2 + |b|)``. (Seen: 1.3 eps of ``lam sech**2`` on an AMD EPYC, where
+    ``b - lam sech**2`` cancels; an equal-to-``rtol`` test failed there.) A wrong formula is
+    off by a term, many orders above the bound.
+    """
     model = LimitCycle(reading=reading)
     r = np.linspace(model.rc - 3.0, model.rc + 3.0, 601)
-    scalar = model._scalar_rate(0.07)
+    b = 0.07
+    scalar = model._scalar_rate(b)
     got = np.array([scalar(np.array([x]), 0.0) for x in r])
-    np.testing.assert_allclose(got, model.rate(r, 0.07), rtol=4e-16, atol=1e-18)
+    sech2 = np.cosh(model.alpha * (r - model.rc)) ** -2.0
+    bound = 8 * np.finfo(float).eps * (model.lam * sech2 + abs(b))
+    assert np.all(np.abs(got - model.rate(r, b)) <= bound)
+    assert np.all(np.abs(got) > 1e3 * bound)  # the bound is far below the values
