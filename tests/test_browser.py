@@ -182,6 +182,11 @@ def test_page_renders_offline(browser, page):
     assert seen["texErrors"] == 0, f"{page}: {seen['texErrors']} TeX errors"
     if "$" in text:
         assert seen["maths"] > 0, f"{page}: the source has maths but the page none"
+    # a displayed equation as large as the text's formulas, unless it is too wide for that
+    assert _settled(tab, "'equationsFitted' in document.documentElement.dataset", timeout=60)
+    sizes = tab.evaluate(EQUATION_SIZES)
+    if sizes is not None:
+        assert sizes["wrong"] == [], f"{page}: displayed equations set smaller: {sizes}"
 
     # the widgets: every one saved in the page rendered, with controls and a figure/text
     if EXPLORER_CALL.search(text):
@@ -252,6 +257,36 @@ PLAY = r"""
     out.push({before, after, iconBefore, iconPlaying, iconStopped: icon()});
   }
   return out;
+})()
+"""
+
+
+# Each shown displayed equation's size, against MathJax's own (which scales every formula
+# to the text's x-height; an inline one shows it): the same, or, where the equation is too
+# wide for the column at that size, smaller but at least 70 % of it (dragon-pages.js).
+EQUATION_SIZES = r"""
+(() => {
+  const shown = m => m.getBoundingClientRect().width > 0;
+  const shown_ = [...document.querySelectorAll('mjx-container[display="true"]')].filter(shown);
+  const inline = [...document.querySelectorAll('article p mjx-container:not([display="true"])')]
+    .filter(shown);
+  if (!shown_.length || !inline.length) return null;
+  const scale = m => parseFloat(getComputedStyle(m).fontSize)
+    / parseFloat(getComputedStyle(m.parentElement).fontSize);
+  const own = scale(inline[0]);
+  const wrong = [];
+  for (const m of shown_) {
+    const now = scale(m);
+    if (Math.abs(now - own) < 2e-3) continue;
+    const set = m.style.fontSize;
+    m.style.fontSize = m.dataset.mathjaxSize === undefined ? '' : m.dataset.mathjaxSize;
+    const atOwn = scale(m), tooWide = m.scrollWidth > m.clientWidth + 1;
+    m.style.fontSize = set;
+    if (!(Math.abs(atOwn - own) < 2e-3 && tooWide && now < own && now >= 0.7 * own - 2e-3)) {
+      wrong.push({tex: m.textContent.slice(0, 40), now, atOwn, own, tooWide});
+    }
+  }
+  return {own, shown: shown_.length, wrong};
 })()
 """
 
@@ -533,6 +568,11 @@ def test_every_page_fits_a_phone(browser, page):
           .map(right),
         equations: eqs.filter(m => right(m) > 390 ||
           (m.scrollWidth > m.clientWidth + 1 && getComputedStyle(m).overflowX !== 'auto')).length,
+        // an inline formula wider than its line is cut off (it cannot break or scroll)
+        inline: [...document.querySelectorAll('article mjx-container:not([display="true"])')]
+          .filter(m => m.getBoundingClientRect().width > 0 &&
+            right(m) > Math.ceil(m.closest('p, li, td, th, dd, div').getBoundingClientRect().right) + 1)
+          .map(m => m.textContent.slice(0, 40)),
         widgets: [...document.querySelectorAll('.dragon-explorer')].map(right),
       };
     })()"""
@@ -547,6 +587,7 @@ def test_every_page_fits_a_phone(browser, page):
     assert seen["page"] <= 390, f"{page}: the page is {seen['page']} px wide on a 390 px phone"
     assert all(r <= 390 for r in seen["players"]), f"{page}: {seen}"
     assert seen["equations"] == 0, f"{page}: {seen}"
+    assert seen["inline"] == [], f"{page}: inline formulas cut off at 390 px: {seen['inline']}"
     assert all(r <= 390 for r in seen["widgets"]), f"{page}: {seen}"
     if page in WIDGET_PAGES:
         assert seen["widgets"], f"{page}: the chapter builds a widget but none rendered"

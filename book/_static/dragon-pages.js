@@ -74,17 +74,25 @@
   //    does not break lines), down to 75 % (70 % on a wide screen); what still does not
   //    fit, on a phone, scrolls sideways in its own box (dragon.css).
   //    All are reset, then all measured, then all set: one layout for the page, not one
-  //    an equation (a page of formulas has a hundred).
+  //    an equation (a page of formulas has a hundred). "Reset" is to MathJax's own size,
+  //    kept at the first fitting: MathJax scales every formula to the text's x-height
+  //    (127 % with this theme's font), so a displayed equation matches the inline ones;
+  //    clearing it would set every displayed equation a fifth smaller than the text's.
   function fitEquations() {
     var least = window.innerWidth <= 600 ? 75 : 70;
     var shown = Array.prototype.slice.call(
       document.querySelectorAll('mjx-container[display="true"]'));
-    shown.forEach(function (m) { m.style.fontSize = ""; });
+    shown.forEach(function (m) {
+      if (!("mathjaxSize" in m.dataset)) { m.dataset.mathjaxSize = m.style.fontSize; }
+      m.style.fontSize = m.dataset.mathjaxSize;
+    });
     shown.map(function (m) { return [m.clientWidth, m.scrollWidth]; })
       .forEach(function (size, k) {
         var room = size[0], need = size[1];
         if (need > room + 1) {
-          shown[k].style.fontSize = Math.max(least, Math.floor(100 * room / need)) + "%";
+          var own = parseFloat(shown[k].dataset.mathjaxSize) || 100;
+          var part = Math.max(least, Math.floor(100 * room / need));
+          shown[k].style.fontSize = (own * part / 100).toFixed(1) + "%";
         }
       });
   }
