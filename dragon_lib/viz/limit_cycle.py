@@ -637,6 +637,8 @@ def trajectory_text(model: LimitCycle, b: float) -> str:
         f"r(θ_max) = {end.final_radius_m:.4f} m, "
         f"{WHERE_WORDS[end.where]} the disc r ≤ {end.rc_m:g} m"
     )
+    if end.final_radius_m < 0:  # the integrated r went through zero
+        text += " (below zero: the curve has run through the centre)"
     if math.isfinite(end.stall_radius_m):
         text += f"; λ ≥ b, so it stalls at {end.stall_radius_m:.4f} m"
     return text

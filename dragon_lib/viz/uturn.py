@@ -784,8 +784,9 @@ def draw_u_turn_moment(
     keep_place: bool = True,
 ) -> Axes:
     """:func:`draw_construction` with the dragon at ``t_s``; the title adds the closest
-    pair and the fastest handle, and a red warning (text gid ``"broken"``) under the
-    legend says so if the state is unreachable (:func:`dragon_lib.uturn.chain_breaks`).
+    pair and the fastest handle, or, if the state is unreachable
+    (:func:`dragon_lib.uturn.chain_breaks`), that none is measured, and a red warning
+    (text gid ``"broken"``) under the legend says why.
     Over the window it would hide A, B or a bench's name. With ``keep_place``, a
     reachable state has as many blank lines there, so that the window stays where it is
     as the widget's sliders go from reachable states to unreachable ones. Parameters as
@@ -802,18 +803,21 @@ def draw_u_turn_moment(
         extent_m=extent_m,
         clear_names=False,  # cleared below, once the title and the note are there
     )
-    g, i, j = min_separation(bench_boxes(motion.xy, dragon), 0.5)
-    fastest = int(np.argmax(motion.speed[0]))
-    if i[0] < 0:
-        closest = "no two non-adjacent benches within 50 cm"
-    else:
-        closest = f"closest: benches {i[0]} and {j[0]}, {100 * g[0]:.1f} cm apart"
-    ax.set_title(
-        f"{ax.get_title()}\nt = {t_s:g} s: {closest}\nfastest handle: "
-        f"{dragon.handle_names()[fastest]}, {motion.speed[0, fastest]:.3f} m/s",
-        fontsize=style.LABEL_PT,
-    )
     broken = chain_breaks(turn_radius, pitch=pitch, ratio=ratio, dragon=dragon)
+    if broken:  # no dance to measure: a handle leaps somewhere on this S-curve
+        measured = "no clearance or speed measured:\nthe model does not describe this dance"
+    else:
+        g, i, j = min_separation(bench_boxes(motion.xy, dragon), 0.5)
+        fastest = int(np.argmax(motion.speed[0]))
+        if i[0] < 0:
+            closest = "no two non-adjacent benches within 50 cm"
+        else:
+            closest = f"closest: benches {i[0]} and {j[0]}, {100 * g[0]:.1f} cm apart"
+        measured = (
+            f"{closest}\nfastest handle: "
+            f"{dragon.handle_names()[fastest]}, {motion.speed[0, fastest]:.3f} m/s"
+        )
+    ax.set_title(f"{ax.get_title()}\nt = {t_s:g} s: {measured}", fontsize=style.LABEL_PT)
     if not (broken or keep_place):
         _clear_point_names(ax)  # now that the title has moved the window
         return ax

@@ -160,6 +160,10 @@ def test_trajectory_text_reports_end_and_stall():
     assert "stalls" not in lcp.trajectory_text(MODEL, 0.03)  # as printed it never stalls
     b_star = corrected_pitch(MODEL).b
     assert "on the boundary of the disc" in lcp.trajectory_text(INWARD, b_star)
+    # a large b runs the integrated radius through zero: the line says so
+    assert INWARD.final_radius(0.15) < 0 < INWARD.final_radius(0.08)
+    assert "run through the centre" in lcp.trajectory_text(INWARD, 0.15)
+    assert "run through the centre" not in lcp.trajectory_text(INWARD, 0.08)
 
 
 @pytest.mark.slow

@@ -232,6 +232,13 @@ def test_u_turn_moment_flags_a_broken_chain(ratio, radius):
     fig = up.plot_u_turn_moment(ratio, radius, 20.0)
     (warning,) = [t for t in fig.axes[0].texts if t.get_gid() == "broken"]
     assert "Not reachable" in warning.get_text()
+    # no clearance or speed of a motion the model does not describe
+    title = fig.axes[0].get_title()
+    assert "does not describe this dance" in title
+    assert "fastest handle" not in title and "closest" not in title
+    assert title.count("\n") == up.plot_u_turn_moment(2.0, 4.5, 20.0).axes[0].get_title().count(
+        "\n"
+    )  # as many lines as a reachable state's: the window stays put
     _assert_legible_state(fig)
 
 
