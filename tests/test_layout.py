@@ -309,24 +309,32 @@ def test_every_chapter_becomes_a_notebook_for_nbmake(tmp_path):
     assert "code" in {c["cell_type"] for c in jupytext.read(written[0])["cells"]}
 
 
+def _run_copy(folder: Path, *args: str, cwd: Path | None = None):
+    """``bash scripts/run ARGS`` from a copy of the script in ``folder``, with no `.venv`
+    and an interpreter that does not exist: anything past the script's early checks would
+    fail at set-up."""
+    root = Path(__file__).parents[1]
+    (folder / "scripts").mkdir(exist_ok=True)
+    (folder / "scripts" / "run").write_text((root / "scripts" / "run").read_text())
+    return subprocess.run(
+        ["bash", str(folder / "scripts" / "run"), *args],
+        capture_output=True,
+        text=True,
+        env={"PATH": "/usr/bin:/bin", "PYTHON": str(folder / "no-python")},
+        timeout=30,
+        cwd=cwd,
+    )
+
+
 @pytest.mark.parametrize("args", [[], ["bogus"]])
 def test_the_run_script_says_its_usage_before_any_set_up(args, tmp_path):
     """`bash scripts/run` with no command or a wrong one prints its usage and exits 2 at
     once: it does not first create `.venv` (a minute and more). Run from a copy with no
     `.venv` and an interpreter that does not exist, set-up would fail instead."""
     root = Path(__file__).parents[1]
-    (tmp_path / "scripts").mkdir()
-    (tmp_path / "scripts" / "run").write_text((root / "scripts" / "run").read_text())
     for name in ("requirements.lock", "pyproject.toml"):
         (tmp_path / name).write_text((root / name).read_text())
-    env = {"PATH": "/usr/bin:/bin", "PYTHON": str(tmp_path / "no-python")}
-    done = subprocess.run(
-        ["bash", str(tmp_path / "scripts" / "run"), *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=30,
-    )
+    done = _run_copy(tmp_path, *args)
     assert done.returncode == 2, done.stderr
     assert done.stderr == (
         "usage: bash scripts/run {book|test|slow} [extra arguments for jupyter-book or pytest]\n"
@@ -353,17 +361,7 @@ def test_ci_runs_the_test_command_then_the_slow_tests():
 def test_the_slow_tests_need_the_book_the_test_command_built(tmp_path):
     """`bash scripts/run slow` where the test command has not built the book says so in
     one line and exits 2, before any set-up (it checks that book, it does not build one)."""
-    root = Path(__file__).parents[1]
-    (tmp_path / "scripts").mkdir()
-    (tmp_path / "scripts" / "run").write_text((root / "scripts" / "run").read_text())
-    env = {"PATH": "/usr/bin:/bin", "PYTHON": str(tmp_path / "no-python")}
-    done = subprocess.run(
-        ["bash", str(tmp_path / "scripts" / "run"), "slow"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=30,
-    )
+    done = _run_copy(tmp_path, "slow")
     assert done.returncode == 2, done.stderr
     assert done.stderr == (
         "scripts/run: slow: no book built by the test command here: "
@@ -379,14 +377,7 @@ def test_the_slow_tests_need_the_book_the_test_command_built(tmp_path):
     for name in ("04_coiling_in.md", "05_collision.md"):  # (more than one: find stops at one)
         (tmp_path / "book" / name).write_text("")
     os.utime(built, (1e9, 1e9))
-    done = subprocess.run(
-        ["bash", str(tmp_path / "scripts" / "run"), "slow"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=30,
-        cwd=tmp_path,
-    )
+    done = _run_copy(tmp_path, "slow", cwd=tmp_path)
     assert done.returncode == 2, done.stderr
     assert done.stderr in (
         "scripts/run: slow: book/04_coiling_in.md changed after the test command built the "
