@@ -286,7 +286,9 @@ def _in_blocks(solve, heads: np.ndarray, *args) -> tuple[np.ndarray, ...]:
     """``solve(heads, *args)`` (a tuple of arrays, one row per head) on ``_ROW_BLOCK``
     heads at a time, joined: blocks whose arrays stay in the cache."""
     parts = [solve(heads[k : k + _ROW_BLOCK], *args) for k in range(0, heads.size, _ROW_BLOCK)]
-    return tuple(np.concatenate(field) for field in zip(*parts, strict=True))
+    return tuple(
+        None if field[0] is None else np.concatenate(field) for field in zip(*parts, strict=True)
+    )
 
 
 def _theta_guess(target: np.ndarray) -> np.ndarray:
@@ -309,10 +311,13 @@ def _newton_step(g: np.ndarray, dg_rear: np.ndarray, minus_dg_front: np.ndarray)
     return gearing * np.cumsum(-g / (dg_rear * gearing), axis=1)
 
 
-def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray) -> np.ndarray:
+def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray, turn: bool = False):
     """Polar angles of all handles by Newton's method on the whole chain at once (see the
     module's notes), shape ``(n, n_benches + 1)``; NaN or off-branch where it did not
-    settle (the caller checks every row)."""
+    settle (the caller checks every row). Then the sine and cosine of half of every
+    angle step, shape ``(n, n_benches)``, if ``turn`` (else None, None): those of the
+    last Newton iterate turned by its step (:func:`_turn_half_angles`, arithmetic only),
+    which pays on large arrays only."""
     d = spacings_m
     reach = np.concatenate([[0.0], np.cumsum(d)])
     with np.errstate(all="ignore"):
@@ -333,27 +338,75 @@ def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray) -> np
         rear += (2.0 / b) * extra * rear / (2.0 * rear * rear + 1.0)
         d2 = (d / b) ** 2
         n = theta.shape[0]
+        # the angle steps at the last iterate, and the sine and cosine of their halves
+        step_at = sine = cosine = None
         active = np.arange(n)  # rows (moments) not yet settled
         for _ in range(_WHOLE_MAX_STEPS):
             if active.size == 0:
                 break
-            rows = theta if active.size == n else theta[active]  # all: update in place
+            everything = active.size == n  # all rows: update in place
+            rows = theta if everything else theta[active]
             front, rear = rows[:, :-1], rows[:, 1:]
             step = rear - front
-            sine = np.sin(0.5 * step)
-            half4 = 4.0 * sine * sine  # 4 sin^2(step / 2)
+            s = np.sin(0.5 * step)
+            c = np.sqrt(1.0 - s * s)
+            half4 = 4.0 * s * s  # 4 sin^2(step / 2)
             both = front * rear
             # 2 step + 2 theta_i theta_{i+1} sin(step), with sin(step) = 2 sin cos(step / 2)
-            common = 2.0 * step + 4.0 * both * sine * np.sqrt(1.0 - 0.25 * half4)
+            common = 2.0 * step + 4.0 * both * s * c
             g = step * step + both * half4 - d2  # G / b^2
             dg_rear = common + front * half4  # dG/dtheta_{i+1} / b^2
             delta = _newton_step(g, dg_rear, common - rear * half4)  # -dG/dtheta_i / b^2
-            if active.size == n:
+            if everything:
                 rear += delta
             else:
                 theta[active, 1:] = rear + delta
+            if turn and everything:
+                step_at, sine, cosine = step, s, c
+            elif turn:
+                step_at[active], sine[active], cosine[active] = step, s, c
             active = active[_unsettled(delta)]
-    return theta
+        if not turn:
+            return theta, None, None
+        # the half angles of the final steps (the last Newton step moved every handle)
+        step = theta[:, 1:] - theta[:, :-1]
+        if step_at is None:  # no Newton step at all
+            return theta, np.sin(0.5 * step), np.cos(0.5 * step)
+        sine, cosine = _turn_half_angles(sine, cosine, step_at, step)
+    return theta, sine, cosine
+
+
+# |change| of an angle step up to which _turn_half_angles' series are exact to round-off
+_HALF_TURN_MAX = 4e-3  # rad
+# |h| up to which sin h = h and cos h - 1 = -h^2 / 2 are exact to round-off: the terms
+# left out (h^3 / 6, h^4 / 24) are below 2e-22, under a unit in the last place of any
+# half-angle sine above 1e-6 (a bench spanning 2e-6 rad: none does)
+_HALF_TURN_SHORT = 1e-7  # rad
+
+
+def _turn_half_angles(sine: np.ndarray, cosine: np.ndarray, last: np.ndarray, step: np.ndarray):
+    """``sin`` and ``cos`` of ``step / 2`` from those of ``last / 2``, an angle step close
+    to it: by the addition formulas, with ``sin h`` and ``cos h - 1`` of
+    ``h = (step - last) / 2`` from their Taylor series (for ``|h| <= 2e-3`` the first term
+    left out is below 1e-20 of the last kept, so the result is exact to round-off; two
+    terms when every ``|h| <= _HALF_TURN_SHORT``);
+    numpy's ``sin`` and ``cos`` where a step changed by more than ``_HALF_TURN_MAX``."""
+    h = 0.5 * (step - last)
+    size = np.abs(h)
+    big = size > 0.5 * _HALF_TURN_MAX
+    if big.any():
+        h = np.where(big, 0.0, h)
+    h2 = h * h
+    if size.max(initial=0.0) <= _HALF_TURN_SHORT:  # the usual case: Newton has settled
+        sin_h, cos_h_1 = h, -0.5 * h2
+    else:
+        sin_h = h * (1.0 - (h2 / 6.0) * (1.0 - h2 / 20.0))
+        cos_h_1 = -(h2 / 2.0) * (1.0 - h2 / 12.0)  # cos h - 1
+    turned_sine = sine + (sine * cos_h_1 + cosine * sin_h)
+    turned_cosine = cosine + (cosine * cos_h_1 - sine * sin_h)
+    if big.any():
+        turned_sine[big], turned_cosine[big] = np.sin(0.5 * step[big]), np.cos(0.5 * step[big])
+    return turned_sine, turned_cosine
 
 
 def _unsettled(delta: np.ndarray) -> np.ndarray:
@@ -363,9 +416,39 @@ def _unsettled(delta: np.ndarray) -> np.ndarray:
     return np.isfinite(biggest) & (biggest > _WHOLE_STEP_TOL)
 
 
-def _positions(theta: np.ndarray, b: float) -> np.ndarray:
+# handles per group of _positions: the first by its own cosine and sine, the rest turned
+_PHASOR_GROUP = 16
+# elements (moments x handles) from which _spiral_chain turns the half angles of the last
+# Newton iterate for the speeds and positions: numpy's sine of a float64 costs about
+# 10 ns an element, the dozen arithmetic passes that replace it 1 to 2 microseconds a
+# call each, plus 0.2 ns an element (measured on the Q1 table's blocks, 128 x 224)
+_TURN_MIN_SIZE = 4096
+
+
+def _positions(theta: np.ndarray, b: float, sine=None, cosine=None) -> np.ndarray:
+    """Positions ``b theta (cos theta, sin theta)`` of handles at polar angles ``theta``
+    (shape ``(n, m)``), shape ``(n, m, 2)``.
+
+    Given ``sine`` and ``cosine`` of half of every angle step (``(n, m - 1)``), only one
+    handle in ``_PHASOR_GROUP`` has its cosine and sine evaluated; each handle after it
+    in its group is the one ahead turned by its step, ``e^{i theta_{j+1}} = e^{i theta_j}
+    (1 - 2 sine^2 + 2 i sine cosine)``: a running complex product, each factor of it
+    and each product within a few units of round-off, so a handle's unit phasor is off
+    by at most about ``4 * _PHASOR_GROUP`` units of round-off (tested)."""
     r = b * theta
-    return np.stack([r * np.cos(theta), r * np.sin(theta)], axis=-1)
+    if sine is None:
+        return np.stack([r * np.cos(theta), r * np.sin(theta)], axis=-1)
+    n, m = theta.shape
+    groups = -(-m // _PHASOR_GROUP)
+    turn = np.empty((n, groups * _PHASOR_GROUP), dtype=complex)
+    turn.real[:, 1:m] = 1.0 - 2.0 * sine * sine  # cos(step)
+    turn.imag[:, 1:m] = 2.0 * sine * cosine  # sin(step)
+    turn[:, m:] = 1.0
+    turn = turn.reshape(n, groups, _PHASOR_GROUP)
+    first = theta[:, ::_PHASOR_GROUP]
+    turn.real[:, :, 0], turn.imag[:, :, 0] = np.cos(first), np.sin(first)
+    phasor = np.cumprod(turn, axis=2).view(float).reshape(n, -1, 2)[:, :m]
+    return r[..., None] * phasor
 
 
 def _spacing_error(xy: np.ndarray, spacings_m: np.ndarray) -> np.ndarray:
@@ -408,13 +491,29 @@ def spiral_chain(
         If even the safeguarded solver leaves a spacing off by more than about
         1e-12 m (never expected).
     """
+    theta, xy, _, _ = _spiral_chain(theta_head, b, spacings_m)
+    return theta, xy
+
+
+def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False, turn=None):
+    """:func:`spiral_chain`'s ``theta`` and ``xy``, then, if ``half_angles``, the sine
+    and cosine of half of every angle step, shape ``(n, n_benches)`` each (the speeds
+    need them), else None, None. Those come from the whole-chain Newton's last iterate
+    and give the positions too (:func:`_positions`), which pays from ``_TURN_MIN_SIZE``
+    elements on only: on smaller arrays they are None as well (``turn``, decided here
+    for the whole array, not block by block)."""
     theta_head = np.asarray(theta_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
+    if turn is None:
+        turn = half_angles and theta_head.size * (spacings_m.size + 1) >= _TURN_MIN_SIZE
     if _ROW_BLOCK < theta_head.size < _WHOLE_ROWS:
-        return _in_blocks(spiral_chain, theta_head, b, spacings_m)
+        return _in_blocks(_spiral_chain, theta_head, b, spacings_m, half_angles, turn)
     theta = np.empty((theta_head.size, spacings_m.size + 1))
     theta[:, 0] = theta_head
     xy = np.empty(theta.shape + (2,))
+    half_sine, half_cosine = (
+        np.empty((2, theta_head.size, spacings_m.size)) if turn else (None,) * 2
+    )
     # The whole chain at once for up to _WHOLE_ROWS moments; for more, numpy's overhead
     # per handle no longer counts, and two Newton steps per handle, handle by handle,
     # do less arithmetic. Where the check fails (tight turns near the centre), the
@@ -432,39 +531,52 @@ def spiral_chain(
     for steps in (fast, "near", None):
         th = theta[redo]
         lead = 0  # handles placed by the safeguarded solver (right by construction)
+        sine = cosine = None  # the half angles of the steps, if turn
         if steps == "whole":
-            th = _whole_chain(th[:, 0], b, spacings_m)
+            th, sine, cosine = _whole_chain(th[:, 0], b, spacings_m, turn)
         elif steps == "near":
+            rest = []  # the half angles behind the handles placed one by one
             while lead < spacings_m.size and np.any(
                 b * (2 * th[:, lead] + math.pi) < longest[lead]
             ):
                 th[:, lead + 1] = th[:, lead] + _safeguarded_root(th[:, lead], b, spacings_m[lead])
                 lead += 1
             if lead < spacings_m.size:
-                th[:, lead:] = _whole_chain(th[:, lead], b, spacings_m[lead:])
+                th[:, lead:], *rest = _whole_chain(th[:, lead], b, spacings_m[lead:], turn)
+            if turn:
+                half = 0.5 * np.diff(th[:, : lead + 1], axis=1)
+                sine = np.concatenate([np.sin(half), rest[0]], axis=1) if rest else np.sin(half)
+                cosine = np.concatenate([np.cos(half), rest[1]], axis=1) if rest else np.cos(half)
         else:
             for i, d in enumerate(spacings_m):
                 if steps is None:
                     th[:, i + 1] = th[:, i] + _safeguarded_root(th[:, i], b, d)
                 else:
                     th[:, i + 1] = th[:, i] + _newton_steps(th[:, i], b, d, steps)
+            if turn:
+                half = 0.5 * np.diff(th, axis=1)
+                sine, cosine = np.sin(half), np.cos(half)  # a step may exceed half a turn
         theta[redo] = th
-        xy_redo = _positions(th, b)
+        xy_redo = _positions(th, b, sine, cosine)
         error = _spacing_error(xy_redo, spacings_m)
         if steps is None:
             if np.any(error > 0):
                 raise RuntimeError(f"chain: a handle spacing is off by {error.max():.3g} m")
             xy[redo] = xy_redo
+            if turn:
+                half_sine[redo], half_cosine[redo] = sine, cosine
             break
         delta = np.diff(th[:, lead:], axis=1)
         on_branch = (delta > 0) & (delta <= math.pi)  # the unique root in (0, pi]
         good = np.all(on_branch, axis=1) & np.all(error <= 0, axis=1)
         rows = np.flatnonzero(redo)
         xy[rows[good]] = xy_redo[good]
+        if turn:
+            half_sine[rows[good]], half_cosine[rows[good]] = sine[good], cosine[good]
         redo[rows[good]] = False
         if not redo.any():
             break
-    return theta, xy
+    return theta, xy, half_sine, half_cosine
 
 
 def _path_newton(path, ahead, x, d, lo=None, hi=None, steps=_NEWTON_MAX_ITER, tol=None):

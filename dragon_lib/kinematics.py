@@ -26,7 +26,9 @@ from .symbolic import spiral_functions
 __all__ = ["path_rates", "spiral_path_rates", "spiral_velocities"]
 
 
-def spiral_path_rates(theta: np.ndarray, head_rate_m_s: float | np.ndarray) -> np.ndarray:
+def spiral_path_rates(
+    theta: np.ndarray, head_rate_m_s: float | np.ndarray, half_angles=None
+) -> np.ndarray:
     """Signed path speed ``ds/dt`` of every handle, m/s.
 
     Parameters
@@ -35,6 +37,9 @@ def spiral_path_rates(theta: np.ndarray, head_rate_m_s: float | np.ndarray) -> n
         Polar angles of the handles, head first, rad.
     head_rate_m_s : float or numpy.ndarray of shape (n,)
         The head's ``ds/dt``, m/s; negative when coiling in (``theta`` decreasing).
+    half_angles : tuple of two numpy.ndarray of shape (n, n_handles - 1), optional
+        The sine and cosine of half of every angle step ``theta[:, 1:] - theta[:, :-1]``,
+        when the caller has them (``speed_ratio_half`` then needs no sine or cosine).
 
     Returns
     -------
@@ -42,7 +47,11 @@ def spiral_path_rates(theta: np.ndarray, head_rate_m_s: float | np.ndarray) -> n
         ``ds/dt`` of every handle; its absolute value is the handle's speed.
     """
     theta = np.asarray(theta, dtype=float)
-    ratio = spiral_functions().speed_ratio(theta[:, :-1], theta[:, 1:])
+    f = spiral_functions()
+    if half_angles is None:
+        ratio = f.speed_ratio(theta[:, :-1], theta[:, 1:])
+    else:
+        ratio = f.speed_ratio_half(theta[:, :-1], theta[:, 1:], *half_angles)
     rates = np.empty_like(theta)
     rates[:, 0] = head_rate_m_s
     np.cumprod(ratio, axis=1, out=rates[:, 1:])

@@ -78,7 +78,9 @@ def spiral_expressions() -> SimpleNamespace:
         ``dF_ddelta``, ``F_inward`` (the constraint with the other handle at
         ``theta1 - delta``, inside) and ``dF_inward_ddelta``, ``dtheta2_dtheta1``
         (angular-rate ratio across a bench) and
-        ``speed_ratio`` (speed of the rear handle over the front one).
+        ``speed_ratio`` (speed of the rear handle over the front one), and
+        ``speed_ratio_half``, the same in ``theta1, theta2`` and the symbols ``sigma,
+        gamma``, the sine and cosine of half the angle step ``theta2 - theta1``.
     """
     import sympy as sp
 
@@ -118,6 +120,18 @@ def spiral_expressions() -> SimpleNamespace:
     speed_ratio = sp.simplify(
         dtheta2_dtheta1 * ds_dtheta.subs(theta, theta2) / ds_dtheta.subs(theta, theta1)
     )
+    # The same ratio in the sine and cosine of half the angle step, sigma and gamma (the
+    # chain solver has them at hand, so the speeds need no sine or cosine of their own):
+    # cos(theta1 - theta2) = 1 - 2 sigma^2, sin(theta1 - theta2) = -2 sigma gamma.
+    sigma, gamma = sp.symbols("sigma gamma", real=True)
+    speed_ratio_half = speed_ratio.subs(
+        {sp.cos(theta1 - theta2): 1 - 2 * sigma**2, sp.sin(theta1 - theta2): -2 * sigma * gamma}
+    )
+    half_angles = {sigma: sp.sin((theta2 - theta1) / 2), gamma: sp.cos((theta2 - theta1) / 2)}
+    if speed_ratio_half.has(sp.sin, sp.cos) or (
+        sp.simplify(speed_ratio_half.subs(half_angles) - speed_ratio) != 0
+    ):  # pragma: no cover - a derivation error
+        raise AssertionError("the half-angle form of the speed ratio differs")
     return SimpleNamespace(
         theta=theta,
         theta1=theta1,
@@ -136,6 +150,9 @@ def spiral_expressions() -> SimpleNamespace:
         dF_inward_ddelta=dF_inward_ddelta,
         dtheta2_dtheta1=dtheta2_dtheta1,
         speed_ratio=speed_ratio,
+        sigma=sigma,
+        gamma=gamma,
+        speed_ratio_half=speed_ratio_half,
     )
 
 
@@ -150,7 +167,9 @@ def spiral_functions() -> SimpleNamespace:
         ``F(theta1, delta, b, d)`` and ``dF_ddelta(theta1, delta, b, d)`` (m^2), and
         ``F_and_dF`` returning both at once (sharing the sine and cosine);
         ``F_inward_and_dF`` the same with the other handle inside, at ``theta1 - delta``;
-        ``speed_ratio(theta1, theta2)`` (dimensionless, > 0 on a monotone branch).
+        ``speed_ratio(theta1, theta2)`` (dimensionless, > 0 on a monotone branch) and
+        ``speed_ratio_half(theta1, theta2, sigma, gamma)``, the same given the sine and
+        cosine of half of ``theta2 - theta1`` (no trigonometric call of its own).
         Compiled from the source kept on disk when it is there (see the module's notes).
     """
     return _functions("spiral")
@@ -167,6 +186,7 @@ def _spiral_lambdas() -> dict[str, tuple[tuple, object]]:
         "F_and_dF": (chord, (e.F, e.dF_ddelta)),
         "F_inward_and_dF": (chord, (e.F_inward, e.dF_inward_ddelta)),
         "speed_ratio": ((e.theta1, e.theta2), e.speed_ratio),
+        "speed_ratio_half": ((e.theta1, e.theta2, e.sigma, e.gamma), e.speed_ratio_half),
     }
 
 
@@ -263,7 +283,16 @@ def _s_curve_lambdas() -> dict[str, tuple[tuple, object]]:
 
 _LAMBDAS = {"spiral": _spiral_lambdas, "s_curve": _s_curve_lambdas}
 _FUNCTION_NAMES = {
-    "spiral": ("s", "ds_dtheta", "F", "dF_ddelta", "F_and_dF", "F_inward_and_dF", "speed_ratio"),
+    "spiral": (
+        "s",
+        "ds_dtheta",
+        "F",
+        "dF_ddelta",
+        "F_and_dF",
+        "F_inward_and_dF",
+        "speed_ratio",
+        "speed_ratio_half",
+    ),
     "s_curve": ("r1", "r2", "phi", "length"),
 }
 

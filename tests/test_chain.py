@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+import dragon_lib
 from dragon_lib import CONTEST_DRAGON, Spiral, UTurnPath
 from dragon_lib import chain as chain_module
 from dragon_lib.chain import chord_roots, leap_angle, spiral_chain, spiral_chord
@@ -161,7 +162,7 @@ def test_the_whole_chain_solver_is_right_to_round_off(t):
     spiral = Spiral(0.55)
     theta_head = float(spiral.theta_at(spiral.arc_length(THETA0) - t))
     spacings = CONTEST_DRAGON.spacings_m
-    got = chain_module._whole_chain(np.array([theta_head]), B, spacings)[0]
+    got = chain_module._whole_chain(np.array([theta_head]), B, spacings)[0][0]
     chain = spiral_chain(np.array([theta_head]), B, spacings)[0][0]
     exact = _exact_chain(theta_head, B, spacings, np.diff(chain))
     assert np.abs(chain - exact).max() <= 4 * np.spacing(exact.max())
@@ -182,12 +183,77 @@ def test_the_handle_by_handle_solver_agrees_where_the_whole_chain_is_not_used(mo
     theta_head = spiral.theta_at(spiral.arc_length(THETA0) - t)
     spacings = CONTEST_DRAGON.spacings_m
     fast = spiral_chain(theta_head, B, spacings)[0]
-    whole = chain_module._whole_chain(theta_head, B, spacings)
+    whole = chain_module._whole_chain(theta_head, B, spacings)[0]
     assert np.all(np.diff(whole[:4], axis=1) <= math.pi)
     assert np.diff(fast[4]).max() > math.pi  # at 440 s the tail spans over half a turn
     monkeypatch.setattr(chain_module, "_WHOLE_MAX_STEPS", 0)
     slow = spiral_chain(theta_head, B, spacings)[0]
     assert np.abs(fast - slow).max() <= 8 * np.spacing(fast.max())
+
+
+EPS = np.finfo(float).eps
+
+
+@pytest.mark.parametrize("largest_change", [1e-7, 2e-3, 0.5])
+def test_turned_half_angles_are_the_sine_and_cosine_to_round_off(largest_change):
+    """chain._turn_half_angles (the sine and cosine of half an angle step, from those of
+    a step close to it) against numpy's sin and cos of the new half step: within 2
+    units in the last place, for changes in each of its three regimes (two terms of the
+    series, the longer series, numpy's own functions where a step changed by more than
+    chain._HALF_TURN_MAX). A series one term short, or a wrong sign, fails by orders of
+    magnitude (a term of h^2 / 2 at h = 1e-3 is 5e-7)."""
+    rng = np.random.default_rng(7)
+    last = rng.uniform(0.01, 3.0, 20000)
+    step = last + rng.uniform(-largest_change, largest_change, last.size)
+    sine, cosine = chain_module._turn_half_angles(
+        np.sin(0.5 * last), np.cos(0.5 * last), last, step
+    )
+    for got, want in ((sine, np.sin(0.5 * step)), (cosine, np.cos(0.5 * step))):
+        assert np.all(np.abs(got - want) <= 2 * np.spacing(np.abs(want)))
+    if largest_change > chain_module._HALF_TURN_MAX:  # the regime is the one named
+        assert np.any(np.abs(step - last) > chain_module._HALF_TURN_MAX)
+
+
+def test_positions_turned_from_the_half_angles_are_the_plain_ones():
+    """chain._positions from the half angles of the steps (one handle in _PHASOR_GROUP
+    by its own cosine and sine, the rest by turning: a running complex product) against
+    b theta (cos theta, sin theta): within 4 units of round-off of the radius per turn,
+    _PHASOR_GROUP turns at most (every factor and product of the running product is
+    within about 4 units of round-off); then the whole Q1 chain's speeds from
+    speed_ratio_half, against those from speed_ratio."""
+    t = np.arange(-100.0, 430.0)
+    spiral = Spiral(0.55)
+    theta_head = spiral.theta_at(spiral.arc_length(THETA0) - t)
+    spacings = CONTEST_DRAGON.spacings_m
+    theta, xy, sine, cosine = chain_module._spiral_chain(theta_head, B, spacings, True)
+    assert sine is not None and np.array_equal(theta, spiral_chain(theta_head, B, spacings)[0])
+    plain = chain_module._positions(theta, B)
+    bound = 4 * chain_module._PHASOR_GROUP * EPS * B * theta
+    assert np.all(np.abs(xy - plain).max(axis=-1) <= bound)
+    half = 0.5 * np.diff(theta, axis=1)
+    for got, want in ((sine, np.sin(half)), (cosine, np.cos(half))):
+        assert np.all(np.abs(got - want) <= 2 * np.spacing(np.abs(want)))
+
+
+def test_coil_in_carries_the_half_angles_only_on_large_arrays(monkeypatch):
+    """coil_in turns the half angles of the chain solver (_TURN_MIN_SIZE elements on),
+    and on a smaller array evaluates its cosines and sines: the same motion to
+    round-off either way; and with the whole-chain Newton switched off (every moment by
+    the safeguarded solver, handle by handle), the half angles from numpy give the
+    positions and speeds of that solver's angles."""
+    t = np.linspace(380.0, 432.9, 40)  # 40 x 224 elements: carried
+    big = dragon_lib.coil_in(t)
+    assert t.size * big.xy.shape[1] >= chain_module._TURN_MIN_SIZE
+    for k in (0, 20, 39):  # one moment alone: not carried
+        one = dragon_lib.coil_in(t[k : k + 1])
+        assert np.all(np.abs(one.xy[0] - big.xy[k]) <= 64 * EPS * (1 + np.abs(big.xy[k])))
+        assert np.allclose(one.speed[0], big.speed[k], rtol=32 * EPS, atol=0)
+    monkeypatch.setattr(chain_module, "_WHOLE_MAX_STEPS", 0)
+    slow = dragon_lib.coil_in(t)  # its own angles (the solvers agree to 8 ulp: above)
+    plain = chain_module._positions(slow.theta, B)
+    assert np.all(np.abs(slow.xy - plain).max(axis=-1) <= 64 * EPS * B * slow.theta)
+    rates = dragon_lib.kinematics.spiral_path_rates(slow.theta, -1.0)
+    assert np.allclose(slow.ds_dt, rates, rtol=32 * EPS, atol=0)
 
 
 def _tangent_angle(path, q):

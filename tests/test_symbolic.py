@@ -98,6 +98,21 @@ def test_speed_ratio_matches_rigid_bench_vectors(theta1, delta):
     assert F.speed_ratio(theta1, theta2) == pytest.approx(ratio, rel=1e-10)
 
 
+@given(st.floats(1.0, 200.0), st.floats(1e-3, 3.0))
+def test_the_half_angle_speed_ratio_is_the_speed_ratio(theta1, delta):
+    """``speed_ratio_half``, given the sine and cosine of half the step, against
+    ``speed_ratio`` (cosine and sine of the step): the same function (sympy checks it in
+    the derivation) evaluated two ways, so within a few units of round-off of each
+    other (each is a quotient of sums of a few rounded terms, within 1e-15 relative
+    whenever the sums do not cancel, as they do not on a bench: the ratio is near 1)."""
+    theta2 = theta1 + delta
+    half = 0.5 * (theta2 - theta1)
+    plain = F.speed_ratio(theta1, theta2)
+    assert F.speed_ratio_half(theta1, theta2, math.sin(half), math.cos(half)) == pytest.approx(
+        plain, rel=16 * np.finfo(float).eps
+    )
+
+
 def test_lambdified_functions_evaluate_the_expressions():
     rng = np.random.default_rng(1)
     for _ in range(20):
@@ -114,6 +129,11 @@ def test_lambdified_functions_evaluate_the_expressions():
         )
         assert F.speed_ratio(th1, th1 + delta) == pytest.approx(
             float(E.speed_ratio.evalf(30, subs=subs)), rel=1e-11
+        )
+        sine, cosine = math.sin(delta / 2), math.cos(delta / 2)
+        subs.update({E.sigma: sine, E.gamma: cosine})
+        assert F.speed_ratio_half(th1, th1 + delta, sine, cosine) == pytest.approx(
+            float(E.speed_ratio_half.evalf(30, subs=subs)), rel=1e-11
         )
 
 
