@@ -1,7 +1,7 @@
 """Benchmark: the widgets' pre-rendered states, and a slider step in the built page.
 
 1. Rendering. The dragon every 5 s (61 states) drawn once each, then written as
-   ``dragon_lib.viz.widgets.palette_png`` writes it (64 colours) and as the baseline, a
+   ``dragon_lib.viz.widgets.palette_png`` writes it (48 colours) and as the baseline, a
    full-colour PNG of the same pixels: time to write and bytes, as ratios, and how far the
    palette's colours are from the drawn ones (99.9th percentile and the share of pixels
    more than 48 of 255 off), so a small wrong image shows.

@@ -180,7 +180,7 @@ def choice(
     return Grid(description, values, labels, values.index(first), "", kind="dropdown")
 
 
-def render_png(fig: Figure, *, dpi: float = style.WIDGET_DPI, colours: int = 64) -> bytes:
+def render_png(fig: Figure, *, dpi: float = style.WIDGET_DPI, colours: int = 48) -> bytes:
     """``fig`` as a PNG of at most ``colours`` colours (a palette image: about a fifth of
     a full-colour PNG of a line figure), rendered at ``dpi``.
 
@@ -198,12 +198,35 @@ def render_rgb(fig: Figure, *, dpi: float = style.WIDGET_DPI):
     return Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).convert("RGB")
 
 
-def palette_png(image, *, colours: int = 64) -> bytes:
-    """The PIL ``image`` as a PNG of at most ``colours`` colours (fast octree)."""
+# Pillow's fast octree first splits every channel into four equal ranges, so all colours
+# lighter than 192 in every channel share one cell with white, and a faint fill (the
+# U-turn disc's 8 % lilac, 244 241 248) came out white. The octree is therefore run on
+# the image with each channel stretched at a knee: 0..KNEE onto 0..191, the light rest
+# onto 192..255, so tints get cells of their own; each cell's colour is then the mean
+# of its pixels in the image as drawn. At 48 colours the PNGs weigh what the plain
+# octree's did at 64 (within 3 %), and their pixels are 2.5 to 6 times closer to the
+# drawn ones on average (measured on U-turn and coil-in states; session 17's notes).
+_KNEE = 229
+_STRETCH = [
+    round(191 * v / _KNEE) if v <= _KNEE else round(191 + 64 * (v - _KNEE) / (255 - _KNEE))
+    for v in range(256)
+]
+
+
+def palette_png(image, *, colours: int = 48) -> bytes:
+    """The PIL RGB ``image`` as a PNG of at most ``colours`` colours: Pillow's fast octree
+    on the image stretched at a knee (so that faint tints keep their own colours; see
+    ``_KNEE``), each colour the mean of its pixels as drawn."""
     from PIL import Image
 
+    cells = image.point(_STRETCH * 3).quantize(colours, method=Image.Quantize.FASTOCTREE)
+    index = np.asarray(cells).reshape(-1)
+    drawn = np.asarray(image).reshape(-1, 3)
+    count = np.maximum(np.bincount(index, minlength=colours), 1)
+    mean = [np.bincount(index, drawn[:, c], minlength=colours) / count for c in range(3)]
+    cells.putpalette(np.rint(np.stack(mean, axis=1)).astype(np.uint8).reshape(-1).tolist())
     out = io.BytesIO()
-    image.quantize(colours, method=Image.Quantize.FASTOCTREE).save(out, "PNG")
+    cells.save(out, "PNG")
     return out.getvalue()
 
 

@@ -9,6 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 import ipywidgets as widgets  # noqa: E402
+import matplotlib.colors as mcolors  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -85,6 +86,42 @@ def test_render_png_is_a_deterministic_palette_image_at_the_widget_dpi():
     assert style.WIDGET_DPI == 104 and style.SMALL_PT * style.WIDGET_DPI / 72 >= 12
     assert style.WIDGET_IN * style.WIDGET_DPI <= 684  # a widget's width at 1280 px
     plt.close(fig)
+
+
+def _faint_disc_figure():
+    """A figure like the U-turn's: a disc filled at 7 % of the disc colour, its rim,
+    the palette's curves and some text on white."""
+    from matplotlib.patches import Circle
+
+    fig, ax = plt.subplots(figsize=(3.0, 3.0))
+    ax.add_patch(Circle((0, 0), 1.0, fc=style.DISC, alpha=0.07, ec="none"))
+    ax.add_patch(Circle((0, 0), 1.0, fill=False, ec=style.DISC, ls="--", lw=1.0))
+    x = np.linspace(-1.2, 1.2, 200)
+    for k, colour in enumerate([style.HEAD, style.BODY, style.CURVE]):
+        ax.plot(x, 0.3 * np.sin(3 * x + k), color=colour, lw=1.2)
+    ax.set(xlim=(-1.3, 1.3), ylim=(-1.3, 1.3), aspect="equal", title="a faint disc")
+    return fig
+
+
+def test_the_palette_keeps_faint_fills_and_the_drawn_colours():
+    """The palette image against the figure as drawn: the disc's faint fill (7 % of the
+    disc colour over white, each channel above 229) within 3 levels nearly everywhere
+    it is drawn (a few pixels where a curve crosses it share a colour with the curve's
+    rim: within 8), not turned white; every pixel within 1 level on average. Pillow's
+    plain fast octree fails both (the fill comes out white, 13 levels off; mean error
+    about 3 levels), which is why palette_png stretches the light range first."""
+    fig = _faint_disc_figure()
+    drawn = vw.render_rgb(fig)
+    plt.close(fig)
+    a = np.asarray(drawn).astype(int)
+    fill = np.asarray(mcolors.to_rgb(style.DISC)) * 255 * 0.07 + 255 * 0.93
+    inside = np.all(np.abs(a - fill) <= 1.0, axis=-1)
+    assert inside.sum() > 10_000  # the fill is there, and faint: above the knee
+    assert np.all(fill > vw._KNEE)
+    shown = np.asarray(Image.open(io.BytesIO(vw.palette_png(drawn))).convert("RGB")).astype(int)
+    off = np.abs(shown[inside] - a[inside]).max(axis=-1)
+    assert np.mean(off <= 3) >= 0.995 and off.max() <= 8  # turned white: 13 levels off
+    assert np.abs(shown - a).mean() <= 1.0
 
 
 # --- the explorer ---------------------------------------------------------------------------
