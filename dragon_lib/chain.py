@@ -803,6 +803,33 @@ def _q_guess(path, s: np.ndarray) -> np.ndarray:
     )
 
 
+def _arc_across(path, piece, a, d, arc):
+    """The path's length between two handles ``d`` apart across a junction, its front
+    handle ``a`` into ``piece`` (1: arc 1, after A; 2: arc 2, after T; 3: the coil-out
+    spiral, after B): a first guess. The path is taken as the two circles that meet
+    there (a spiral as its osculating circle at the junction), the rear part of length
+    ``c`` found by Newton's method on ``|C(c)|^2 = d^2`` from ``arc - a``, with ``C``
+    the chord of the two circles (signed curvatures, > 0 turning left). Where that does
+    not settle (to 1e-9 of ``d``), ``arc`` is kept: the caller's Newton corrects any guess.
+    """
+    r1, r2 = path.radii
+    spiral = 1.0 / float(_spiral_curvature_radius(np.array(path.theta_a), path))
+    # both spirals' curvature at the junction; the coil-in path and arc 1 turn right
+    kappa = np.array([-spiral, -1.0 / r1, 1.0 / r2, spiral])
+    front, rear = kappa[piece], kappa[piece - 1]
+    bend_front = np.exp(1j * front * a)
+    front_chord = (bend_front - 1.0) / (1j * front)  # the front part, from its start
+    c = np.maximum(arc - a, 1e-3 * d)
+    for _ in range(6):
+        bend = np.exp(1j * rear * c)
+        chord = (bend - 1.0) / (1j * rear) + bend * front_chord
+        slope = 2.0 * np.real(np.conj(chord) * bend * (1.0 + 1j * rear * front_chord))
+        c = c - (np.abs(chord) ** 2 - d * d) / slope
+    bend = np.exp(1j * rear * c)
+    miss = np.abs(np.abs((bend - 1.0) / (1j * rear) + bend * front_chord) - d)
+    return np.where(np.isfinite(c) & (c > 0) & (miss <= 1e-9 * d), a + c, arc)
+
+
 def _spiral_curvature_radius(theta: np.ndarray, path) -> np.ndarray:
     """Radius of curvature of the path's spirals at polar angle ``theta``, m."""
     q = 1.0 + theta * theta
@@ -812,7 +839,9 @@ def _spiral_curvature_radius(theta: np.ndarray, path) -> np.ndarray:
 def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
     """Every handle on the U-turn's path by Newton's method on the whole chain at once
     (the spiral's method, see the module's notes, with the path's frame for the
-    derivatives), from a guess one spacing of arc behind the handle ahead.
+    derivatives), from a guess one spacing of arc behind the handle ahead, lengthened
+    to the arc of that chord on the osculating circle at the bench's middle, or across a
+    junction on the two circles that meet there (:func:`_arc_across`).
 
     Returns ``(q, xy, tangent, ok)``: ``ok`` (n,) marks the rows where every bench has the
     spacing right and is the nearest root behind the handle ahead, by one of two
@@ -841,6 +870,14 @@ def _whole_path_chain(q_head: np.ndarray, path, spacings_m: np.ndarray):
         on_arc = (mid > 0) & (mid < 2 * phi)
         rho = np.where(on_arc, np.where(mid <= phi, r1, r2), _spiral_curvature_radius(th, path))
         arc = 2.0 * rho * np.arcsin(np.minimum(d / (2.0 * rho), 1.0))
+        # a bench across a junction (A, T or B): on the two circles that meet there
+        joints = np.array([0.0, r1 * phi, (r1 + r2) * phi])  # where pieces 1, 2, 3 begin
+        s_front = s_head - np.cumsum(arc, axis=1) + arc
+        after = np.searchsorted(joints, s_front, side="right")  # the front handle's piece
+        a = s_front - joints[np.maximum(after - 1, 0)]  # the bench's part on that piece
+        across = np.nonzero((after > 0) & (a < arc))
+        if across[0].size:
+            arc[across] = _arc_across(path, after[across], a[across], d[across[1]], arc[across])
         q[:, 1:] = _q_guess(path, s_head - np.cumsum(arc, axis=1))
         q[:, 0] = q_head
         active = np.arange(q.shape[0])  # rows (moments) not yet settled

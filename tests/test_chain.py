@@ -328,6 +328,31 @@ def test_chord_grows_only_where_the_distance_grows(name):
     assert grows.sum() > 0.5 * truly.sum() and (~truly).sum() > 50
 
 
+@pytest.mark.parametrize(("piece", "tol_m"), [(2, 1e-12), (1, 2e-3), (3, 2e-3)])
+def test_a_bench_across_a_junction_is_guessed_on_its_two_circles(piece, tol_m):
+    """chain._arc_across (the whole path chain's first guess for a bench across A, T or
+    B) against the path itself: the handle that far back along the path is the spacing
+    away from the front one. Exactly (to round-off) across T, where both pieces are
+    circles; within 2 mm across A and B, where a spiral is taken as its osculating
+    circle at the junction (the old guess, one circle at the bench's middle, was up to
+    0.87 m off across T). A wrong sign of a curvature misses by centimetres."""
+    path = UTurnPath(1.7, 4.5, 2.0)  # question 5's: arcs of 3.0 and 1.5 m radius
+    r1, r2 = path.radii
+    phi = path.turn_angle
+    joint = [0.0, r1 * phi, (r1 + r2) * phi][piece - 1]
+    spiral = float(chain_module._spiral_curvature_radius(np.array(path.theta_a), path))
+    radius = [spiral, r1, r2, spiral][piece]  # the front piece's
+    for d in (CONTEST_DRAGON.spacings_m[0], CONTEST_DRAGON.spacings_m[1]):
+        a = np.linspace(0.05, 0.95, 7) * d
+        circle = 2 * radius * np.arcsin(min(d / (2 * radius), 1.0))  # the caller's guess
+        start = np.full(a.size, max(circle, d + 0.01))
+        arc = chain_module._arc_across(path, np.full(a.size, piece), a, np.full(a.size, d), start)
+        assert np.all(arc != start)  # Newton settled: not the fallback
+        front = path.position(path.q_at(joint + a))
+        rear = path.position(path.q_at(joint + a - arc))
+        assert np.all(np.abs(np.linalg.norm(front - rear, axis=1) - d) <= tol_m)
+
+
 def test_every_moment_of_the_u_turn_table_is_certified_whole():
     """The Q4 table's moments, the head bench across arc 2 included (t = 12 and 14 s),
     pass the whole-chain pass's check: no moment is solved again handle by handle."""
