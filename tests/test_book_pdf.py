@@ -160,6 +160,14 @@ def test_no_unresolved_reference_and_no_controls(pages):
         assert control not in text, f"a control on paper: {control!r}"
 
 
+def test_every_widget_on_paper_says_where_it_works(record, pages):
+    """Each widget printed (its starting state; its controls hidden) carries the print
+    stylesheet's note that its controls work on the web page: once a widget."""
+    text = re.sub(r"\s+", " ", " ".join(pages)).replace("\u2019", "'")
+    note = "On paper, the widget's starting state: its controls work on the book's web page."
+    assert record["widgets"] > 0 and text.count(note) == record["widgets"]
+
+
 @pytest.mark.slow
 def test_every_link_lands_on_a_page(record):
     """pdftohtml writes each link of the PDF: in the document (to a page) or to the web."""
