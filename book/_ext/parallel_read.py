@@ -17,19 +17,26 @@ they show the chapters' widgets, which the chapters have by then rendered into t
 cache (``DRAGON_WIDGET_CACHE``, set by ``scripts/build_book.py``).
 """
 
+from pathlib import Path
+
 import sphinx.builders
 
 SAFE = ("sphinx_multitoc_numbering", "sphinx_jupyterbook_latex")
 
-FIRST = (  # the chapters that take longest to execute (measured), in that order
-    "book/05_collision",
-    "book/06_min_pitch",
-    "book/09_head_speed",
-    "book/08_u_turn",
-    "book/07_limit_cycle",
-    "book/04_coiling_in",
-)
-LAST = ("book/10_lesson_1", "book/10_lesson_2")  # they show the chapters' widgets
+
+def _execution_order() -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The chapters to execute first and last (``execution_order.txt``, beside this file,
+    which ``scripts/run`` reads too), as docnames."""
+    names = [
+        line.strip()
+        for line in (Path(__file__).with_name("execution_order.txt")).read_text().splitlines()
+        if line.strip() and not line.startswith("#")
+    ]
+    rest = names.index("...")
+    return tuple(f"book/{n}" for n in names[:rest]), tuple(f"book/{n}" for n in names[rest + 1 :])
+
+
+FIRST, LAST = _execution_order()
 
 
 def one_at_a_time(docnames, nproc, maxbatch=10):
