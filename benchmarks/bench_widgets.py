@@ -1,8 +1,9 @@
 """Benchmark: the widgets' pre-rendered states, and a slider step in the built page.
 
 1. Rendering. The dragon every 5 s (61 states) drawn once each, then written as
-   ``dragon_lib.viz.widgets.palette_png`` writes it (48 colours) and as the baseline, a
-   full-colour PNG of the same pixels: time to write and bytes, as ratios, and how far the
+   ``dragon_lib.viz.widgets.render_png`` writes it (40 colours and the palette's own) and
+   as the baseline, a full-colour PNG of the same pixels: time to write and bytes, as
+   ratios, and how far the
    palette's colours are from the drawn ones (99.9th percentile and the share of pixels
    more than 48 of 255 off), so a small wrong image shows.
 2. A step in the page. In the built book (``_build/html``, ``bash scripts/run book``), in
@@ -55,7 +56,7 @@ def rendering() -> None:
         drawing += time.perf_counter() - start
         plt.close(fig)
         start = time.perf_counter()
-        png = palette_png(image)
+        png = palette_png(image, keep=style.named_colours())
         ours += time.perf_counter() - start
         start = time.perf_counter()
         full = full_colour_png(image)

@@ -8,6 +8,7 @@ style``) and write ``style.HEAD``: a reader sees at the call which role a colour
 
 from __future__ import annotations
 
+import functools
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -15,6 +16,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "axes",
+    "named_colours",
     "ARC_1",
     "ARC_2",
     "ARCS",
@@ -167,3 +169,29 @@ def axes(ax: Axes | None, figsize: tuple[float, float]) -> Axes:
 def figsize(height_in: float, width_in: float = COLUMN_IN) -> tuple[float, float]:
     """A figure size, inches: the column's width (or ``width_in``) by ``height_in``."""
     return (float(width_in), float(height_in))
+
+
+@functools.cache
+def named_colours() -> tuple[tuple[int, int, int], ...]:
+    """Every colour this module names (the colour maps aside), with white and black, as
+    8-bit RGB triples: the colours a widget's palette image keeps exactly
+    (``widgets.palette_png``)."""
+    from matplotlib import colormaps
+    from matplotlib.colors import is_color_like, to_rgb
+
+    found = {(255, 255, 255), (0, 0, 0)}
+
+    def add(value) -> None:
+        if isinstance(value, str) and value not in colormaps and is_color_like(value):
+            found.add(tuple(round(255 * c) for c in to_rgb(value)))
+        elif isinstance(value, tuple | list):
+            for item in value:
+                add(item)
+        elif isinstance(value, dict):
+            for item in value.values():
+                add(item)
+
+    for name, value in globals().items():
+        if name.isupper() and isinstance(value, str | tuple | list | dict):
+            add(value)
+    return tuple(sorted(found))

@@ -180,13 +180,14 @@ def choice(
     return Grid(description, values, labels, values.index(first), "", kind="dropdown")
 
 
-def render_png(fig: Figure, *, dpi: float = style.WIDGET_DPI, colours: int = 48) -> bytes:
-    """``fig`` as a PNG of at most ``colours`` colours (a palette image: about a fifth of
-    a full-colour PNG of a line figure), rendered at ``dpi``.
+def render_png(fig: Figure, *, dpi: float = style.WIDGET_DPI, colours: int = 40) -> bytes:
+    """``fig`` as a palette PNG (about a fifth of a full-colour PNG of a line figure),
+    rendered at ``dpi``: the palette's own colours (:func:`style.named_colours`) kept
+    exactly, the rest in ``colours`` colours (:func:`palette_png`).
 
     The same for the same new figure; a figure drawn before may come out a few pixels
     apart, since constrained layout moves the axes a little at every draw."""
-    return palette_png(render_rgb(fig, dpi=dpi), colours=colours)
+    return palette_png(render_rgb(fig, dpi=dpi), colours=colours, keep=style.named_colours())
 
 
 def render_rgb(fig: Figure, *, dpi: float = style.WIDGET_DPI):
@@ -199,35 +200,45 @@ def render_rgb(fig: Figure, *, dpi: float = style.WIDGET_DPI):
 
 
 # Pillow's fast octree first splits every channel into four equal ranges, so all colours
-# lighter than 192 in every channel share one cell with white, and a faint fill (the
-# U-turn disc's 8 % lilac, 244 241 248) came out white. The octree is therefore run on
-# the image with each channel stretched at a knee: 0..KNEE onto 0..191, the light rest
-# onto 192..255, so tints get cells of their own; each cell's colour is then the mean
-# of its pixels in the image as drawn. At 48 colours the PNGs weigh what the plain
-# octree's did at 64 (within 3 %), and their pixels are 2.5 to 6 times closer to the
-# drawn ones on average (measured on U-turn and coil-in states; session 17's notes).
-_KNEE = 229
-_STRETCH = [
-    round(191 * v / _KNEE) if v <= _KNEE else round(191 + 64 * (v - _KNEE) / (255 - _KNEE))
-    for v in range(256)
-]
+# lighter than 192 in every channel share one cell with white, and with the octree's own
+# palette a faint fill (the U-turn disc's 7 % lilac, 245 242 249) came out white. So
+# every pixel drawn exactly in one of the palette's own colours (style.named_colours,
+# white among them) keeps that colour as an entry of its own, and each octree cell's
+# colour is the mean of its other pixels as drawn: white no longer outweighs the tint in
+# its cell, and a thin line of a rare colour (arc 1's orange) keeps its colour too. At
+# 40 cells the PNGs weigh what the octree's did at 64 (-8 to +1 %), with the pixels 2 to
+# 5 times closer to the drawn ones on average (U-turn and coil-in states; session 17's
+# notes).
 
 
-def palette_png(image, *, colours: int = 48) -> bytes:
-    """The PIL RGB ``image`` as a PNG of at most ``colours`` colours: Pillow's fast octree
-    on the image stretched at a knee (so that faint tints keep their own colours; see
-    ``_KNEE``), each colour the mean of its pixels as drawn."""
+def palette_png(image, *, colours: int = 40, keep: Sequence[tuple[int, int, int]] = ()) -> bytes:
+    """The PIL RGB ``image`` as a palette PNG: each pixel drawn exactly in a colour of
+    ``keep`` (8-bit RGB triples) keeps it; the others take ``colours`` colours, the cells
+    of Pillow's fast octree, each the mean of its pixels as drawn (see the notes above)."""
     from PIL import Image
 
-    cells = image.point(_STRETCH * 3).quantize(colours, method=Image.Quantize.FASTOCTREE)
-    index = np.asarray(cells).reshape(-1)
-    drawn = np.asarray(image).reshape(-1, 3)
-    count = np.maximum(np.bincount(index, minlength=colours), 1)
-    mean = [np.bincount(index, drawn[:, c], minlength=colours) / count for c in range(3)]
-    cells.putpalette(np.rint(np.stack(mean, axis=1)).astype(np.uint8).reshape(-1).tolist())
-    out = io.BytesIO()
-    cells.save(out, "PNG")
-    return out.getvalue()
+    drawn = np.asarray(image)
+    flat = drawn.reshape(-1, 3)
+    code = (flat[:, 0].astype(np.int32) << 16) | (flat[:, 1].astype(np.int32) << 8) | flat[:, 2]
+    kept = np.unique(np.array([(r << 16) | (g << 8) | b for r, g, b in keep] or [-1]))
+    at = np.minimum(np.searchsorted(kept, code), kept.size - 1)
+    exact = kept[at] == code
+    used = np.flatnonzero(np.bincount(at[exact], minlength=kept.size))  # kept colours drawn
+    if colours + used.size > 256:
+        raise ValueError(f"colours = {colours} with {used.size} kept: more than 256 in all")
+    cells = image.quantize(colours, method=Image.Quantize.FASTOCTREE)
+    rank = np.zeros(kept.size, dtype=np.intp)
+    rank[used] = colours + np.arange(used.size)
+    index = np.where(exact, rank[at], np.asarray(cells).reshape(-1))
+    # each entry the mean of its pixels (a kept colour's: that colour, exactly)
+    count = np.maximum(np.bincount(index, minlength=colours + used.size), 1)
+    mean = [np.bincount(index, flat[:, c], minlength=count.size) / count for c in range(3)]
+    palette = np.rint(np.stack(mean, axis=1)).astype(np.uint8)
+    out = Image.fromarray(index.reshape(drawn.shape[:2]).astype(np.uint8), "P")
+    out.putpalette(palette.reshape(-1).tolist())
+    png = io.BytesIO()
+    out.save(png, "PNG")
+    return png.getvalue()
 
 
 class Explorer:

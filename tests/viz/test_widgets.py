@@ -99,6 +99,8 @@ def _faint_disc_figure():
     x = np.linspace(-1.2, 1.2, 200)
     for k, colour in enumerate([style.HEAD, style.BODY, style.CURVE]):
         ax.plot(x, 0.3 * np.sin(3 * x + k), color=colour, lw=1.2)
+    for k, colour in enumerate(style.ARCS):  # thin lines of rare colours
+        ax.plot(x[:40], 0.9 - 0.1 * k + 0.05 * x[:40], color=colour, lw=1.6)
     ax.set(xlim=(-1.3, 1.3), ylim=(-1.3, 1.3), aspect="equal", title="a faint disc")
     return fig
 
@@ -107,18 +109,24 @@ def test_the_palette_keeps_faint_fills_and_the_drawn_colours():
     """The palette image against the figure as drawn: the disc's faint fill (7 % of the
     disc colour over white, each channel above 229) within 3 levels nearly everywhere
     it is drawn (a few pixels where a curve crosses it share a colour with the curve's
-    rim: within 8), not turned white; every pixel within 1 level on average. Pillow's
-    plain fast octree fails both (the fill comes out white, 13 levels off; mean error
-    about 3 levels), which is why palette_png stretches the light range first."""
+    rim: within 8), not turned white; every pixel drawn in one of the palette's own
+    colours exactly that colour (thin lines of arc 1's orange and arc 2's magenta too);
+    every pixel within 1 level on average. Pillow's fast octree with its own palette
+    fails the fill (13 levels off), the named colours (1 to 2 off) and the mean (about 3
+    levels); without the kept colours, the cells' means fail the named colours."""
     fig = _faint_disc_figure()
     drawn = vw.render_rgb(fig)
     plt.close(fig)
     a = np.asarray(drawn).astype(int)
     fill = np.asarray(mcolors.to_rgb(style.DISC)) * 255 * 0.07 + 255 * 0.93
     inside = np.all(np.abs(a - fill) <= 1.0, axis=-1)
-    assert inside.sum() > 10_000  # the fill is there, and faint: above the knee
-    assert np.all(fill > vw._KNEE)
-    shown = np.asarray(Image.open(io.BytesIO(vw.palette_png(drawn))).convert("RGB")).astype(int)
+    assert inside.sum() > 10_000 and np.all(fill > 192)  # there, and in white's octree cell
+    png = vw.palette_png(drawn, keep=style.named_colours())
+    shown = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
+    for colour in [style.HEAD, style.BODY, style.CURVE, style.DISC, *style.ARCS]:
+        rgb = np.rint(np.asarray(mcolors.to_rgb(colour)) * 255)
+        drawn_in = np.all(a == rgb, axis=-1)
+        assert drawn_in.sum() >= 20 and np.all(shown[drawn_in] == rgb), colour
     off = np.abs(shown[inside] - a[inside]).max(axis=-1)
     assert np.mean(off <= 3) >= 0.995 and off.max() <= 8  # turned white: 13 levels off
     assert np.abs(shown - a).mean() <= 1.0
