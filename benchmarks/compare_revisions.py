@@ -9,11 +9,14 @@ it prints the best of each and their ratio (below 1: the working tree is faster)
 answers are compared too, so a faster wrong answer shows.
 
 Run: ``.venv/bin/python benchmarks/compare_revisions.py [REV] [Q1 Q2 Q3 Q4 Q5]``
-(all five by default: about a minute).
+(all five by default: about a minute). Comparing ``HEAD`` with itself first shows how far
+apart two identical versions come out on the machine as it is (another process busy on a
+core moves them by 10 to 20 %).
 """
 
 from __future__ import annotations
 
+import argparse
 import importlib
 import io
 import subprocess
@@ -27,22 +30,26 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 TIMES = np.arange(301.0)
-QUESTIONS = {
-    "Q1": (lambda lib: lib.coil_in(TIMES), lambda m: m.speed, 30),
-    "Q2": (lambda lib: lib.collision_stop(), lambda r: r.t, 5),
-    "Q3": (lambda lib: lib.min_pitch(), lambda r: r.pitch_m, 5),
-    "Q4": (lambda lib: lib.u_turn(np.arange(-100.0, 101.0)), lambda m: m.speed, 30),
-    "Q5": (lambda lib: lib.max_head_speed(), lambda r: r.speed_m_s, 5),
+QUESTIONS = {  # name: (the call, the answer compared and what it is, repeats)
+    "Q1": (lambda lib: lib.coil_in(TIMES), lambda m: m.speed, "handle speeds, m/s", 30),
+    "Q2": (lambda lib: lib.collision_stop(), lambda r: r.t, "stop time, s", 5),
+    "Q3": (lambda lib: lib.min_pitch(), lambda r: r.pitch_m, "pitch, m", 5),
+    "Q4": (lambda lib: lib.u_turn(np.arange(-100.0, 101.0)), lambda m: m.speed, "speeds, m/s", 30),
+    "Q5": (lambda lib: lib.max_head_speed(), lambda r: r.speed_m_s, "head speed, m/s", 5),
 }
 
 
 def load_revision(rev: str, folder: Path):
     """``dragon_lib`` as it is at ``rev``, imported as the package ``dragon_rev``."""
-    archive = subprocess.run(
+    done = subprocess.run(
         ["git", "-C", str(ROOT), "archive", "--format=tar", rev, "dragon_lib"],
-        check=True,
         capture_output=True,
-    ).stdout
+    )
+    if done.returncode != 0:
+        raise SystemExit(
+            f"compare_revisions.py: no revision {rev!r}: {done.stderr.decode().strip()}"
+        )
+    archive = done.stdout
     with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
         tar.extractall(folder, filter="data")
     (folder / "dragon_lib").rename(folder / "dragon_rev")
@@ -51,15 +58,25 @@ def load_revision(rev: str, folder: Path):
 
 
 def main(argv: list[str]) -> None:
-    rev = argv[0] if argv and argv[0] not in QUESTIONS else "HEAD"
-    names = [a for a in argv if a in QUESTIONS] or list(QUESTIONS)
+    parser = argparse.ArgumentParser(
+        description="Time this tree's dragon_lib against revision REV's (default HEAD), "
+        "in one process; the questions named (default all five), in any order."
+    )
+    parser.add_argument("words", nargs="*", metavar="REV | Q1..Q5")
+    words = parser.parse_args(argv).words
+    names = [w for w in words if w in QUESTIONS] or list(QUESTIONS)
+    revs = [w for w in words if w not in QUESTIONS]
+    if len(revs) > 1:
+        parser.error(f"one revision at most, got {revs} (questions are Q1 to Q5)")
+    rev = revs[0] if revs else "HEAD"
     import dragon_lib as here
 
     with tempfile.TemporaryDirectory() as folder:
         there = load_revision(rev, Path(folder))
         print(f"dragon_lib: working tree ({here.__file__}) against {rev}, one process")
+        print("  (ratio = tree / rev: below 1, the tree is faster)")
         for name in names:
-            run, answer, repeat = QUESTIONS[name]
+            run, answer, what, repeat = QUESTIONS[name]
             best = {"tree": [], rev: []}
             results = {lab: run(lib) for lab, lib in (("tree", here), (rev, there))}
             for _ in range(4):  # alternating: both see the same machine
@@ -70,7 +87,7 @@ def main(argv: list[str]) -> None:
             diff = float(np.max(np.abs(np.asarray(answer(results["tree"])) - answer(results[rev]))))
             print(
                 f"  {name}: tree {ours * 1e3:9.2f} ms, {rev} {theirs * 1e3:9.2f} ms, "
-                f"ratio {ours / theirs:.3f}; answers differ by {diff:.1e}"
+                f"ratio {ours / theirs:.3f}; {what} differ by {diff:.1e}"
             )
 
 
