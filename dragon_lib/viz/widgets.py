@@ -214,31 +214,47 @@ def render_rgb(fig: Figure, *, dpi: float = style.WIDGET_DPI):
 def palette_png(image, *, colours: int = 40, keep: Sequence[tuple[int, int, int]] = ()) -> bytes:
     """The PIL RGB ``image`` as a palette PNG: each pixel drawn exactly in a colour of
     ``keep`` (8-bit RGB triples) keeps it; the others take ``colours`` colours, the cells
-    of Pillow's fast octree, each the mean of its pixels as drawn (see the notes above)."""
+    of Pillow's fast octree, each the mean of its pixels as drawn (see the notes above;
+    the mean is taken over every third pixel, the octree's own colour for a cell none of
+    them falls in)."""
     from PIL import Image
 
     drawn = np.asarray(image)
     flat = drawn.reshape(-1, 3)
     code = (flat[:, 0].astype(np.int32) << 16) | (flat[:, 1].astype(np.int32) << 8) | flat[:, 2]
-    kept = np.unique(np.array([(r << 16) | (g << 8) | b for r, g, b in keep] or [-1]))
-    at = np.minimum(np.searchsorted(kept, code), kept.size - 1)
-    exact = kept[at] == code
-    used = np.flatnonzero(np.bincount(at[exact], minlength=kept.size))  # kept colours drawn
+    slot = _kept_slots(tuple(keep))[code]  # 1 + the kept colour's place, 0: not kept
+    used = np.flatnonzero(np.bincount(slot, minlength=len(keep) + 1)[1:])  # kept, drawn
     if colours + used.size > 256:
         raise ValueError(f"colours = {colours} with {used.size} kept: more than 256 in all")
     cells = image.quantize(colours, method=Image.Quantize.FASTOCTREE)
-    rank = np.zeros(kept.size, dtype=np.intp)
-    rank[used] = colours + np.arange(used.size)
-    index = np.where(exact, rank[at], np.asarray(cells).reshape(-1))
-    # each entry the mean of its pixels (a kept colour's: that colour, exactly)
-    count = np.maximum(np.bincount(index, minlength=colours + used.size), 1)
-    mean = [np.bincount(index, flat[:, c], minlength=count.size) / count for c in range(3)]
-    palette = np.rint(np.stack(mean, axis=1)).astype(np.uint8)
+    rank = np.zeros(len(keep) + 1, dtype=np.intp)
+    rank[used + 1] = colours + np.arange(used.size)
+    index = np.where(slot > 0, rank[slot], np.asarray(cells).reshape(-1))
+    sample, seen = index[::3], flat[::3]
+    count = np.bincount(sample, minlength=colours)[:colours]
+    mean = np.stack(
+        [np.bincount(sample, seen[:, c], minlength=colours)[:colours] for c in range(3)], 1
+    )
+    own = np.array(cells.getpalette()[: 3 * colours], dtype=float).reshape(-1, 3)
+    own = np.vstack([own, np.zeros((colours - own.shape[0], 3))])  # fewer cells than asked
+    means = np.where(count[:, None] > 0, mean / np.maximum(count, 1)[:, None], own)
+    palette = np.vstack([np.rint(means), np.asarray(keep, dtype=float).reshape(-1, 3)[used]])
     out = Image.fromarray(index.reshape(drawn.shape[:2]).astype(np.uint8), "P")
-    out.putpalette(palette.reshape(-1).tolist())
+    out.putpalette(palette.astype(np.uint8).reshape(-1).tolist())
     png = io.BytesIO()
     out.save(png, "PNG")
     return png.getvalue()
+
+
+@functools.cache
+def _kept_slots(keep: tuple[tuple[int, int, int], ...]) -> np.ndarray:
+    """A table over every 24-bit colour code: 1 + the place of the colour in ``keep``, or 0
+    (16 MB, made once a set of colours)."""
+    table = np.zeros(1 << 24, dtype=np.uint8 if len(keep) < 255 else np.uint16)
+    for k, (r, g, b) in enumerate(keep):
+        if not table[(r << 16) | (g << 8) | b]:  # the first of repeated colours
+            table[(r << 16) | (g << 8) | b] = k + 1
+    return table
 
 
 class Explorer:

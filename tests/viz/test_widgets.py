@@ -130,6 +130,8 @@ def test_the_palette_keeps_faint_fills_and_the_drawn_colours():
     off = np.abs(shown[inside] - a[inside]).max(axis=-1)
     assert np.mean(off <= 3) >= 0.995 and off.max() <= 8  # turned white: 13 levels off
     assert np.abs(shown - a).mean() <= 1.0
+    with pytest.raises(ValueError, match=r"^colours = 250 with \d+ kept: more than 256"):
+        vw.palette_png(drawn, colours=250, keep=style.named_colours())
 
 
 # --- the explorer ---------------------------------------------------------------------------
