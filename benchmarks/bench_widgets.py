@@ -3,9 +3,8 @@
 1. Rendering. The dragon every 5 s (61 states) drawn once each, then written as
    ``dragon_lib.viz.widgets.render_png`` writes it (40 colours and the palette's own) and
    as the baseline, a full-colour PNG of the same pixels: time to write and bytes, as
-   ratios, and how far the
-   palette's colours are from the drawn ones (99.9th percentile and the share of pixels
-   more than 48 of 255 off), so a small wrong image shows.
+   ratios, and how far the palette's colours are from the drawn ones (99.9th percentile
+   and the share of pixels more than 48 of 255 off), so a small wrong image shows.
 2. A step in the page. In the built book (``_build/html``, ``bash scripts/run book``), in
    headless Chromium: the time from a key press on a slider's handle to the frame that
    shows the new state, for 20 steps of the chapter 4 widget. The baseline: the same

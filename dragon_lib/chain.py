@@ -311,13 +311,15 @@ def _newton_step(g: np.ndarray, dg_rear: np.ndarray, minus_dg_front: np.ndarray)
     return gearing * np.cumsum(-g / (dg_rear * gearing), axis=1)
 
 
-def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray, turn: bool = False):
+def _whole_chain(
+    theta_head: np.ndarray, b: float, spacings_m: np.ndarray, half_angles: bool = False
+):
     """Polar angles of all handles by Newton's method on the whole chain at once (see the
     module's notes), shape ``(n, n_benches + 1)``; NaN or off-branch where it did not
     settle (the caller checks every row). Then the sine and cosine of half of every
-    angle step, shape ``(n, n_benches)``, if ``turn`` (else None, None): those of the
-    last Newton iterate turned by its step (:func:`_turn_half_angles`, arithmetic only),
-    which pays on large arrays only."""
+    angle step, shape ``(n, n_benches)``, if ``half_angles`` (else None, None): those of
+    the last Newton iterate turned by its step (:func:`_turn_half_angles`, arithmetic
+    only), which pays on large arrays only."""
     d = spacings_m
     reach = np.concatenate([[0.0], np.cumsum(d)])
     with np.errstate(all="ignore"):
@@ -361,18 +363,17 @@ def _whole_chain(theta_head: np.ndarray, b: float, spacings_m: np.ndarray, turn:
                 rear += delta
             else:
                 theta[active, 1:] = rear + delta
-            if turn and everything:
+            if half_angles and everything:
                 step_at, sine, cosine = step, s, c
-            elif turn:
+            elif half_angles:
                 step_at[active], sine[active], cosine[active] = step, s, c
             active = active[_unsettled(delta)]
-        if not turn:
+        if not half_angles:
             return theta, None, None
-        # the half angles of the final steps (the last Newton step moved every handle)
-        step = theta[:, 1:] - theta[:, :-1]
         if step_at is None:  # no Newton step at all
-            return theta, np.sin(0.5 * step), np.cos(0.5 * step)
-        sine, cosine = _turn_half_angles(sine, cosine, step_at, step)
+            return theta, *_half_angles(theta)
+        # the half angles of the final steps (the last Newton step moved every handle)
+        sine, cosine = _turn_half_angles(sine, cosine, step_at, theta[:, 1:] - theta[:, :-1])
     return theta, sine, cosine
 
 
@@ -394,7 +395,8 @@ def _turn_half_angles(sine: np.ndarray, cosine: np.ndarray, last: np.ndarray, st
     h = 0.5 * (step - last)
     size = np.abs(h)
     big = size > 0.5 * _HALF_TURN_MAX
-    if big.any():
+    any_big = bool(big.any())
+    if any_big:
         h = np.where(big, 0.0, h)
     h2 = h * h
     if size.max(initial=0.0) <= _HALF_TURN_SHORT:  # the usual case: Newton has settled
@@ -404,9 +406,16 @@ def _turn_half_angles(sine: np.ndarray, cosine: np.ndarray, last: np.ndarray, st
         cos_h_1 = -(h2 / 2.0) * (1.0 - h2 / 12.0)  # cos h - 1
     turned_sine = sine + (sine * cos_h_1 + cosine * sin_h)
     turned_cosine = cosine + (cosine * cos_h_1 - sine * sin_h)
-    if big.any():
+    if any_big:
         turned_sine[big], turned_cosine[big] = np.sin(0.5 * step[big]), np.cos(0.5 * step[big])
     return turned_sine, turned_cosine
+
+
+def _half_angles(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``sin`` and ``cos`` of half of every angle step of ``theta`` (rows of handles), by
+    numpy (the cosine by its own function: a step may exceed half a turn)."""
+    half = 0.5 * np.diff(theta, axis=1)
+    return np.sin(half), np.cos(half)
 
 
 def _unsettled(delta: np.ndarray) -> np.ndarray:
@@ -418,10 +427,11 @@ def _unsettled(delta: np.ndarray) -> np.ndarray:
 
 # handles per group of _positions: the first by its own cosine and sine, the rest turned
 _PHASOR_GROUP = 16
-# elements (moments x handles) from which _spiral_chain turns the half angles of the last
-# Newton iterate for the speeds and positions: numpy's sine of a float64 costs about
-# 10 ns an element, the dozen arithmetic passes that replace it 1 to 2 microseconds a
-# call each, plus 0.2 ns an element (measured on the Q1 table's blocks, 128 x 224)
+# elements (moments x handles) from which coil_in asks _spiral_chain for the half angles
+# of the last Newton iterate, for the speeds and positions: numpy's sine of a float64
+# costs about 10 ns an element, the dozen arithmetic passes that replace it 1 to 2
+# microseconds a call each, plus 0.2 ns an element (measured on the Q1 table's blocks,
+# 128 x 224)
 _TURN_MIN_SIZE = 4096
 
 
@@ -495,24 +505,21 @@ def spiral_chain(
     return theta, xy
 
 
-def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False, turn=None):
+def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False):
     """:func:`spiral_chain`'s ``theta`` and ``xy``, then, if ``half_angles``, the sine
     and cosine of half of every angle step, shape ``(n, n_benches)`` each (the speeds
     need them), else None, None. Those come from the whole-chain Newton's last iterate
-    and give the positions too (:func:`_positions`), which pays from ``_TURN_MIN_SIZE``
-    elements on only: on smaller arrays they are None as well (``turn``, decided here
-    for the whole array, not block by block)."""
+    and give the positions too (:func:`_positions`); that pays from ``_TURN_MIN_SIZE``
+    elements on only, so ask for them only then."""
     theta_head = np.asarray(theta_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
-    if turn is None:
-        turn = half_angles and theta_head.size * (spacings_m.size + 1) >= _TURN_MIN_SIZE
     if _ROW_BLOCK < theta_head.size < _WHOLE_ROWS:
-        return _in_blocks(_spiral_chain, theta_head, b, spacings_m, half_angles, turn)
+        return _in_blocks(_spiral_chain, theta_head, b, spacings_m, half_angles)
     theta = np.empty((theta_head.size, spacings_m.size + 1))
     theta[:, 0] = theta_head
     xy = np.empty(theta.shape + (2,))
     half_sine, half_cosine = (
-        np.empty((2, theta_head.size, spacings_m.size)) if turn else (None,) * 2
+        np.empty((2, theta_head.size, spacings_m.size)) if half_angles else (None,) * 2
     )
     # The whole chain at once for up to _WHOLE_ROWS moments; for more, numpy's overhead
     # per handle no longer counts, and two Newton steps per handle, handle by handle,
@@ -531,9 +538,9 @@ def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False, t
     for steps in (fast, "near", None):
         th = theta[redo]
         lead = 0  # handles placed by the safeguarded solver (right by construction)
-        sine = cosine = None  # the half angles of the steps, if turn
+        sine = cosine = None  # the half angles of the steps, if half_angles
         if steps == "whole":
-            th, sine, cosine = _whole_chain(th[:, 0], b, spacings_m, turn)
+            th, sine, cosine = _whole_chain(th[:, 0], b, spacings_m, half_angles)
         elif steps == "near":
             rest = []  # the half angles behind the handles placed one by one
             while lead < spacings_m.size and np.any(
@@ -542,20 +549,21 @@ def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False, t
                 th[:, lead + 1] = th[:, lead] + _safeguarded_root(th[:, lead], b, spacings_m[lead])
                 lead += 1
             if lead < spacings_m.size:
-                th[:, lead:], *rest = _whole_chain(th[:, lead], b, spacings_m[lead:], turn)
-            if turn:
-                half = 0.5 * np.diff(th[:, : lead + 1], axis=1)
-                sine = np.concatenate([np.sin(half), rest[0]], axis=1) if rest else np.sin(half)
-                cosine = np.concatenate([np.cos(half), rest[1]], axis=1) if rest else np.cos(half)
+                th[:, lead:], *rest = _whole_chain(th[:, lead], b, spacings_m[lead:], half_angles)
+            if half_angles:
+                sine, cosine = _half_angles(th[:, : lead + 1])
+                if rest:
+                    sine, cosine = (
+                        np.concatenate(p, axis=1) for p in zip((sine, cosine), rest, strict=True)
+                    )
         else:
             for i, d in enumerate(spacings_m):
                 if steps is None:
                     th[:, i + 1] = th[:, i] + _safeguarded_root(th[:, i], b, d)
                 else:
                     th[:, i + 1] = th[:, i] + _newton_steps(th[:, i], b, d, steps)
-            if turn:
-                half = 0.5 * np.diff(th, axis=1)
-                sine, cosine = np.sin(half), np.cos(half)  # a step may exceed half a turn
+            if half_angles:
+                sine, cosine = _half_angles(th)
         theta[redo] = th
         xy_redo = _positions(th, b, sine, cosine)
         error = _spacing_error(xy_redo, spacings_m)
@@ -563,7 +571,7 @@ def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False, t
             if np.any(error > 0):
                 raise RuntimeError(f"chain: a handle spacing is off by {error.max():.3g} m")
             xy[redo] = xy_redo
-            if turn:
+            if half_angles:
                 half_sine[redo], half_cosine[redo] = sine, cosine
             break
         delta = np.diff(th[:, lead:], axis=1)
@@ -571,7 +579,7 @@ def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False, t
         good = np.all(on_branch, axis=1) & np.all(error <= 0, axis=1)
         rows = np.flatnonzero(redo)
         xy[rows[good]] = xy_redo[good]
-        if turn:
+        if half_angles:
             half_sine[rows[good]], half_cosine[rows[good]] = sine[good], cosine[good]
         redo[rows[good]] = False
         if not redo.any():

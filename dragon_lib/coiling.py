@@ -26,7 +26,7 @@ from functools import cached_property
 import numpy as np
 from scipy.optimize import brentq
 
-from .chain import _spiral_chain, leap_angle, spiral_chain
+from .chain import _TURN_MIN_SIZE, _spiral_chain, leap_angle, spiral_chain
 from .contest import HEAD_SPEED_M_S, KEY_HANDLES, PITCH_M, START_TURN
 from .dragon import CONTEST_DRAGON, Dragon, handle_name
 from .kinematics import spiral_path_rates, spiral_velocities
@@ -313,7 +313,9 @@ def coil_in(
             "s",
         )
     theta_head = spiral.theta_at(np.maximum(s0 - head_speed * t, 0.0))
-    theta, xy, sine, cosine = _spiral_chain(theta_head, spiral.b, dragon.spacings_m, True)
+    # the solver's half angles carried to the speeds and positions where that pays
+    carry = theta_head.size * (dragon.spacings_m.size + 1) >= _TURN_MIN_SIZE
+    theta, xy, sine, cosine = _spiral_chain(theta_head, spiral.b, dragon.spacings_m, carry)
     half_angles = None if sine is None else (sine, cosine)  # of every angle step
     rates = spiral_path_rates(theta, -float(head_speed), half_angles)
     return Motion(

@@ -219,8 +219,8 @@ def test_positions_turned_from_the_half_angles_are_the_plain_ones():
     by its own cosine and sine, the rest by turning: a running complex product) against
     b theta (cos theta, sin theta): within 4 units of round-off of the radius per turn,
     _PHASOR_GROUP turns at most (every factor and product of the running product is
-    within about 4 units of round-off); then the whole Q1 chain's speeds from
-    speed_ratio_half, against those from speed_ratio."""
+    within about 4 units of round-off); then the half angles themselves against numpy's
+    sine and cosine of the half steps, within 2 units in the last place."""
     t = np.arange(-100.0, 430.0)
     spiral = Spiral(0.55)
     theta_head = spiral.theta_at(spiral.arc_length(THETA0) - t)

@@ -107,9 +107,9 @@ def _faint_disc_figure():
 
 def test_the_palette_keeps_faint_fills_and_the_drawn_colours():
     """The palette image against the figure as drawn: the disc's faint fill (7 % of the
-    disc colour over white, each channel above 229) within 3 levels nearly everywhere
-    it is drawn (a few pixels where a curve crosses it share a colour with the curve's
-    rim: within 8), not turned white; every pixel drawn in one of the palette's own
+    disc colour over white, each channel above 192: in white's octree cell) within 3
+    levels nearly everywhere it is drawn (a few pixels where a curve crosses it share a
+    colour with the curve's rim: within 8), not turned white; every pixel drawn in one of the palette's own
     colours exactly that colour (thin lines of arc 1's orange and arc 2's magenta too);
     every pixel within 1 level on average. Pillow's fast octree with its own palette
     fails the fill (13 levels off), the named colours (1 to 2 off) and the mean (about 3
