@@ -46,7 +46,12 @@ whole-chain steps repeat until the largest is below 1e-7 rad (its error squares 
 step, so what is left is below round-off). For up to about a thousand moments this is the
 fast path, 30 to 90 times faster than a loop over the handles for a few moments
 (``benchmarks/bench_chain.py``): the loop's cost is numpy's overhead per handle, not its
-arithmetic; for more moments the loop is faster, and is used.
+arithmetic; for more moments the loop is faster than the whole chain from that guess.
+Where many moments are asked for at once, the chain is solved first at nodes of the
+head's polar angle, and every other moment starts from the cubic through the two nodes
+around it, matching their angles and their slopes
+:math:`\mathrm{d}\theta_i/\mathrm{d}\theta_0 = P_{i-1}`: one Newton step then ends it
+(:func:`_by_nodes`), and the whole chain stays the faster for any number of moments.
 
 Every result is checked, whichever solver gave it: each spacing is recomputed from the
 positions, and every angle step must lie in :math:`(0, \pi]`, where the root is unique and
@@ -268,10 +273,12 @@ def leap_angle(b: float, d: float) -> float | None:
 
 
 # Moments solved together: 128 rows of a 224-handle chain keep each array (about 230 kB)
-# in the cache; a whole 4000-moment scan at once was 1.5 to 2 times slower (measured)
+# in the cache; a whole 4000-moment scan at once was 1.5 to 2 times slower (measured).
+# A shorter chain on the spiral takes more rows a block, as many elements in all
 _ROW_BLOCK = 128
-# From this many moments on, the handle-by-handle solvers are faster (measured:
-# benchmarks/bench_chain.py); both are checked the same way
+_BLOCK_ELEMENTS = _ROW_BLOCK * 224
+# From this many moments on, the handle-by-handle solvers are faster than the whole chain
+# from the arc's guess (measured: benchmarks/bench_chain.py); both are checked the same way
 _WHOLE_ROWS = 1024
 _WHOLE_MAX_STEPS = 12  # whole-chain Newton steps before the rows go handle by handle
 # rad: a step no larger than this ends the iteration. Newton's error squares at every
@@ -282,10 +289,19 @@ _WHOLE_MAX_STEPS = 12  # whole-chain Newton steps before the rows go handle by h
 _WHOLE_STEP_TOL = 1e-7
 
 
-def _in_blocks(solve, heads: np.ndarray, *args) -> tuple[np.ndarray, ...]:
-    """``solve(heads, *args)`` (a tuple of arrays, one row per head) on ``_ROW_BLOCK``
-    heads at a time, joined: blocks whose arrays stay in the cache."""
-    parts = [solve(heads[k : k + _ROW_BLOCK], *args) for k in range(0, heads.size, _ROW_BLOCK)]
+def _in_blocks(solve, heads: np.ndarray, *args, block: int = 0, **rows) -> tuple[np.ndarray, ...]:
+    """``solve(heads, *args, **rows)`` (a tuple of arrays, one row per head) on ``block``
+    heads at a time (``_ROW_BLOCK`` if 0), with the same rows of each array of ``rows``
+    (None passed as it is), joined: blocks whose arrays stay in the cache."""
+    block = block or _ROW_BLOCK
+    parts = [
+        solve(
+            heads[k : k + block],
+            *args,
+            **{key: None if v is None else v[k : k + block] for key, v in rows.items()},
+        )
+        for k in range(0, heads.size, block)
+    ]
     return tuple(
         None if field[0] is None else np.concatenate(field) for field in zip(*parts, strict=True)
     )
@@ -311,33 +327,49 @@ def _newton_step(g: np.ndarray, dg_rear: np.ndarray, minus_dg_front: np.ndarray)
     return gearing * np.cumsum(-g / (dg_rear * gearing), axis=1)
 
 
+def _arc_guess(theta_head: np.ndarray, b: float, d: np.ndarray) -> np.ndarray:
+    """The whole-chain Newton's first guess, shape ``(n, n_benches + 1)``: each handle
+    behind the one ahead by its bench's arc on the spiral's osculating circle."""
+    reach = np.concatenate([[0.0], np.cumsum(d)])
+    # each handle a spacing of arc length behind the one ahead (the head's angle fixes
+    # the constant of theta^2 + ln theta)
+    head = theta_head[:, None]
+    theta = _theta_guess(head * head + np.log(head) + (2.0 / b) * reach[None, :])
+    theta[:, 0] = theta_head
+    # then each bench's arc on the osculating circle at its middle (radius rho):
+    # d + d^3 / (24 rho^2) to first order, moving each handle further back by the
+    # sum of those extras ahead of it (d(theta^2 + ln theta)/dtheta = 2 theta + 1/theta)
+    mid = 0.5 * (theta[:, 1:] + theta[:, :-1])
+    mid2 = mid * mid
+    top, bottom = mid2 + 2.0, mid2 + 1.0
+    curvature2 = (top * top) / ((b * b) * (bottom * bottom * bottom))
+    extra = np.cumsum((d * d * d / 24.0) * curvature2, axis=1)
+    rear = theta[:, 1:]
+    rear += (2.0 / b) * extra * rear / (2.0 * rear * rear + 1.0)
+    return theta
+
+
 def _whole_chain(
-    theta_head: np.ndarray, b: float, spacings_m: np.ndarray, half_angles: bool = False
+    theta_head: np.ndarray,
+    b: float,
+    spacings_m: np.ndarray,
+    half_angles: bool = False,
+    guess: np.ndarray | None = None,
 ):
     """Polar angles of all handles by Newton's method on the whole chain at once (see the
     module's notes), shape ``(n, n_benches + 1)``; NaN or off-branch where it did not
     settle (the caller checks every row). Then the sine and cosine of half of every
     angle step, shape ``(n, n_benches)``, if ``half_angles`` (else None, None): those of
     the last Newton iterate turned by its step (:func:`_turn_half_angles`, arithmetic
-    only), which pays on large arrays only."""
+    only), which pays on large arrays only. Newton starts from ``guess`` (that shape,
+    column 0 ignored) if given, else from :func:`_arc_guess`."""
     d = spacings_m
-    reach = np.concatenate([[0.0], np.cumsum(d)])
     with np.errstate(all="ignore"):
-        # first guess: each handle a spacing of arc length behind the one ahead (the
-        # head's angle fixes the constant of theta^2 + ln theta)
-        head = theta_head[:, None]
-        theta = _theta_guess(head * head + np.log(head) + (2.0 / b) * reach[None, :])
-        theta[:, 0] = theta_head
-        # then each bench's arc on the osculating circle at its middle (radius rho):
-        # d + d^3 / (24 rho^2) to first order, moving each handle further back by the
-        # sum of those extras ahead of it (d(theta^2 + ln theta)/dtheta = 2 theta + 1/theta)
-        mid = 0.5 * (theta[:, 1:] + theta[:, :-1])
-        mid2 = mid * mid
-        top, bottom = mid2 + 2.0, mid2 + 1.0
-        curvature2 = (top * top) / ((b * b) * (bottom * bottom * bottom))
-        extra = np.cumsum((d * d * d / 24.0) * curvature2, axis=1)
-        rear = theta[:, 1:]
-        rear += (2.0 / b) * extra * rear / (2.0 * rear * rear + 1.0)
+        if guess is None:
+            theta = _arc_guess(theta_head, b, d)
+        else:
+            theta = np.array(guess, dtype=float)
+            theta[:, 0] = theta_head
         d2 = (d / b) ** 2
         n = theta.shape[0]
         # the angle steps at the last iterate, and the sine and cosine of their halves
@@ -474,10 +506,12 @@ def spiral_chain(
     """Polar angles and positions of all handles, given the head's polar angle.
 
     A fast pass solves the whole chain at once by Newton's method (see the module's
-    notes); every result is then checked (spacing recomputed from the positions, angle
-    step inside ``(0, pi]``). From ``_WHOLE_ROWS`` moments on, the fast pass is two Newton
-    steps per handle, handle by handle, instead (faster there). Moments that fail the
-    check, if any, are solved again with the safeguarded solver, handle by handle.
+    notes; for many moments, from the chains at nodes of the head's angle); every result
+    is then checked (spacing recomputed from the positions, angle step inside
+    ``(0, pi]``). From ``_WHOLE_ROWS`` moments on with nodes too sparse to pay, the fast
+    pass is two Newton steps per handle, handle by handle, instead (faster there).
+    Moments that fail the check, if any, are solved again with the safeguarded solver,
+    handle by handle.
 
     Parameters
     ----------
@@ -510,24 +544,113 @@ def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False):
     and cosine of half of every angle step, shape ``(n, n_benches)`` each (the speeds
     need them), else None, None. Those come from the whole-chain Newton's last iterate
     and give the positions too (:func:`_positions`); that pays from ``_TURN_MIN_SIZE``
-    elements on only, so ask for them only then."""
+    elements on only, so ask for them only then.
+
+    From ``_NODE_MIN_ROWS`` moments on, the chain is solved first at nodes, and the
+    other moments start from the nodes' chains (:func:`_by_nodes`)."""
     theta_head = np.asarray(theta_head, dtype=float).reshape(-1)
     spacings_m = np.asarray(spacings_m, dtype=float)
-    if _ROW_BLOCK < theta_head.size < _WHOLE_ROWS:
-        return _in_blocks(_spiral_chain, theta_head, b, spacings_m, half_angles)
+    if theta_head.size >= _NODE_MIN_ROWS:
+        return _by_nodes(theta_head, b, spacings_m, half_angles)
+    return _chain_rows(theta_head, b, spacings_m, half_angles)
+
+
+# The chain as a function of the head's polar angle is smooth (away from the centre), so
+# where many moments are asked for at once, the chain is solved first at nodes: the
+# first head in every _NODE_SPACING of polar angle, and the last (on a dense set of
+# heads, nodes about _NODE_SPACING apart). Every other moment starts Newton's method
+# from the cubic through the two nodes around it that has the nodes' angles and their
+# slopes d theta_i / d theta_head (:func:`_gearing`). On the Q1 table (heads 0.11 to
+# 0.2 rad apart, nodes 0.6 to 0.8 rad) that first guess is within 7.9e-9 rad of the
+# root, within 8.7e-8 rad 350-412 s (nearer the centre), both measured and tested; the
+# cubic's error goes as the fourth power of the nodes' spacing. So one Newton step ends
+# each such moment (its step is below _WHOLE_STEP_TOL, and the error squares: below
+# round-off after it), where the arc's guess takes two. Correctness does not rest on
+# the guess: every moment iterates until its step is below _WHOLE_STEP_TOL and is
+# checked as any other. A node spacing of 1 rad made some moments near the centre take
+# two steps.
+_NODE_SPACING = 0.6  # rad of the head's polar angle
+# moments from which nodes are tried; they are used only when they are at most half of
+# the moments and the Newton steps they save cover at least _NODE_MIN_SAVED elements
+# (moments x handles): below that, solving twice costs more than it saves (measured on
+# the calls Q2 and Q3 make, chains of 1 to 224 handles)
+_NODE_MIN_ROWS = 16
+_NODE_MIN_SAVED = 8192
+
+
+def _gearing(theta: np.ndarray, sine: np.ndarray, cosine: np.ndarray) -> np.ndarray:
+    """``d theta_i / d theta_0`` along chains at ``theta`` (rows), with ``sine`` and
+    ``cosine`` of half of every angle step: 1, then the cumulative product of each
+    bench's gearing ``-A_i / B_i`` (the module's notes), shape ``theta.shape``."""
+    front, rear = theta[:, :-1], theta[:, 1:]
+    half4 = 4.0 * sine * sine
+    common = 2.0 * (rear - front) + 4.0 * front * rear * sine * cosine
+    out = np.ones_like(theta)
+    np.cumprod((common - rear * half4) / (common + front * half4), axis=1, out=out[:, 1:])
+    return out
+
+
+def _by_nodes(theta_head: np.ndarray, b: float, spacings_m: np.ndarray, half_angles: bool):
+    """:func:`_spiral_chain` by nodes (see the notes above): the nodes, the first head
+    of every ``_NODE_SPACING`` of polar angle and the last; then the other moments
+    from the nodes' cubic. Moment by moment, if the nodes would be more than half."""
+    n = theta_head.size
+    order = np.argsort(theta_head, kind="stable")
+    heads = theta_head[order]
+    span = np.floor((heads - heads[0]) * (1.0 / _NODE_SPACING))
+    at = np.flatnonzero(np.diff(span, prepend=-1.0) > 0)  # sorted places of the nodes
+    if at[-1] != n - 1:
+        at = np.append(at, n - 1)
+    saved = (n - at.size) * (spacings_m.size + 1)  # elements a Newton step fewer
+    if not np.isfinite(span[-1]) or 2 * at.size > n or saved < _NODE_MIN_SAVED:
+        return _chain_rows(theta_head, b, spacings_m, half_angles)
+    node = _chain_rows(heads[at], b, spacings_m, True)
+    rest = np.setdiff1d(np.arange(n), at, assume_unique=True)
+    j = np.searchsorted(at, rest) - 1  # between nodes j and j + 1
+    x0, width = heads[at][j], np.diff(heads[at])[j]
+    u = np.divide(heads[rest] - x0, width, out=np.zeros_like(width), where=width > 0)[:, None]
+    # cubic Hermite: values h00, h01 = 1 - h00; slopes h10, h11 (times the width)
+    u2 = u * u
+    h00 = 1.0 + u2 * (2.0 * u - 3.0)
+    h10, h11 = width[:, None] * (u * (u - 1.0) ** 2), width[:, None] * (u2 * (u - 1.0))
+    theta_at, slope = node[0], _gearing(node[0], node[2], node[3])
+    guess = h00 * theta_at[j] + (1.0 - h00) * theta_at[j + 1] + h10 * slope[j] + h11 * slope[j + 1]
+    others = _chain_rows(heads[rest], b, spacings_m, half_angles, guess=guess)
+    out = []
+    for at_nodes, at_rest in zip(node, others, strict=True):
+        if at_rest is None:
+            out.append(None)
+            continue
+        field = np.empty((n, *at_rest.shape[1:]))
+        field[order[at]], field[order[rest]] = at_nodes, at_rest
+        out.append(field)
+    return tuple(out)
+
+
+def _chain_rows(theta_head, b: float, spacings_m, half_angles: bool = False, guess=None):
+    """:func:`_spiral_chain` moment by moment (in blocks), the whole-chain Newton started
+    from ``guess`` (one row per head) if given (then for any number of moments: one
+    step a moment costs less than the handle-by-handle pass, 1.6 times at 2000 to
+    10000 moments, measured)."""
+    whole = theta_head.size < _WHOLE_ROWS or guess is not None
+    block = max(_ROW_BLOCK, _BLOCK_ELEMENTS // (spacings_m.size + 1))
+    if whole and theta_head.size > block:
+        return _in_blocks(
+            _chain_rows, theta_head, b, spacings_m, half_angles, block=block, guess=guess
+        )
     theta = np.empty((theta_head.size, spacings_m.size + 1))
     theta[:, 0] = theta_head
     xy = np.empty(theta.shape + (2,))
     half_sine, half_cosine = (
         np.empty((2, theta_head.size, spacings_m.size)) if half_angles else (None,) * 2
     )
-    # The whole chain at once for up to _WHOLE_ROWS moments; for more, numpy's overhead
-    # per handle no longer counts, and two Newton steps per handle, handle by handle,
-    # do less arithmetic. Where the check fails (tight turns near the centre), the
+    # The whole chain at once for up to _WHOLE_ROWS moments (or with a guess); for more,
+    # numpy's overhead per handle no longer counts, and two Newton steps per handle,
+    # handle by handle, do less arithmetic than two whole-chain steps. Where the check fails (tight turns near the centre), the
     # safeguarded solver, handle by handle, for the handles where a bench may span more
     # than half a turn, and the whole chain behind them; where that fails too, the
     # safeguarded solver for every handle.
-    fast = "whole" if theta_head.size < _WHOLE_ROWS else _FAST_NEWTON_STEPS
+    fast = "whole" if whole else _FAST_NEWTON_STEPS
     # the longest spacing from each bench on: behind a handle with b (2 theta + pi) at
     # least that, every nearest root is the one in (0, pi] (F(pi) >= 0, module notes).
     # Correctness does not rest on this switch (F rises on [0, pi], so a step accepted
@@ -540,7 +663,7 @@ def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False):
         lead = 0  # handles placed by the safeguarded solver (right by construction)
         sine = cosine = None  # the half angles of the steps, if half_angles
         if steps == "whole":
-            th, sine, cosine = _whole_chain(th[:, 0], b, spacings_m, half_angles)
+            th, sine, cosine = _whole_chain(th[:, 0], b, spacings_m, half_angles, guess)
         elif steps == "near":
             rest = []  # the half angles behind the handles placed one by one
             while lead < spacings_m.size and np.any(

@@ -256,6 +256,122 @@ def test_coil_in_carries_the_half_angles_only_on_large_arrays(monkeypatch):
     assert np.allclose(slow.ds_dt, rates, rtol=32 * EPS, atol=0)
 
 
+def _heads(t) -> np.ndarray:
+    spiral = Spiral(0.55)
+    return spiral.theta_at(spiral.arc_length(THETA0) - np.asarray(t, dtype=float))
+
+
+def _one_by_one(monkeypatch, theta_head, half_angles=False):
+    """chain._spiral_chain with no nodes: every moment from the arc's guess."""
+    with monkeypatch.context() as m:
+        m.setattr(chain_module, "_NODE_MIN_ROWS", 10**9)
+        return chain_module._spiral_chain(theta_head, B, CONTEST_DRAGON.spacings_m, half_angles)
+
+
+@pytest.mark.parametrize(
+    "t",
+    [
+        np.arange(301.0),  # the Q1 table
+        np.r_[np.arange(0.0, 430.0, 3.0), np.arange(0.0, 430.0, 21.0)][::-1],  # repeats
+        np.random.default_rng(3).permutation(np.arange(380.0, 440.0, 0.25)),  # past the leap
+    ],
+    ids=["q1", "repeated", "shuffled-to-the-leap"],
+)
+@pytest.mark.parametrize("half_angles", [False, True])
+def test_moments_started_from_the_nodes_are_those_solved_alone(monkeypatch, t, half_angles):
+    """Many moments at once: the chain at nodes, every other moment's Newton started from
+    the nodes' cubic (chain._by_nodes), against every moment started from the arc's
+    guess: the same angles to round-off (8 units in the last place of the largest), in
+    the order asked for, whether the heads come sorted, repeated, shuffled, or past the
+    leap (where a bench spans over half a turn and the checks hand the moment to the
+    safeguarded solver). The positions and half angles are those of the angles found
+    (as in the test above; two solvers' angles a unit apart give steps, so sines, apart
+    by that unit, not by a unit of the step)."""
+    theta_head = _heads(t)
+    theta, xy, sine, cosine = chain_module._spiral_chain(
+        theta_head, B, CONTEST_DRAGON.spacings_m, half_angles
+    )
+    alone = _one_by_one(monkeypatch, theta_head, half_angles)[0]
+    assert np.array_equal(theta[:, 0], theta_head)
+    assert np.abs(theta - alone).max() <= 8 * np.spacing(alone.max())
+    bound = 4 * chain_module._PHASOR_GROUP * EPS * B * theta
+    assert np.all(np.abs(xy - chain_module._positions(theta, B)).max(axis=-1) <= bound)
+    if half_angles:  # (a cosine by sqrt(1 - sine^2): near a quarter turn, to a unit of 1)
+        half = 0.5 * np.diff(theta, axis=1)
+        assert np.all(np.abs(sine - np.sin(half)) <= 2 * np.spacing(np.abs(np.sin(half))))
+        assert np.all(np.abs(cosine - np.cos(half)) <= 2 * np.spacing(np.cos(half)) + EPS)
+    else:
+        assert sine is None and cosine is None
+
+
+def test_many_moments_by_nodes_are_right_to_round_off():
+    """2000 moments at once (0-410 s): past chain._WHOLE_ROWS, started from the nodes'
+    cubic, the whole chain still answers (not the handle-by-handle pass, whose two
+    Newton steps a handle are accepted by the spacing check, not at round-off): every
+    handle within 4 units in the last place of 40-digit roots, at three moments, the
+    last near the centre."""
+    t = np.linspace(0.0, 410.0, 2000)
+    theta_head = _heads(t)
+    theta = spiral_chain(theta_head, B, CONTEST_DRAGON.spacings_m)[0]
+    for k in (1000, 1958, 1999):
+        exact = _exact_chain(theta_head[k], B, CONTEST_DRAGON.spacings_m, np.diff(theta[k]))
+        assert np.abs(theta[k] - exact).max() <= 4 * np.spacing(exact.max()), t[k]
+
+
+def test_the_nodes_cubic_lands_each_moment_within_one_newton_step(monkeypatch):
+    """The nodes' cubic puts every handle of every other moment within
+    chain._WHOLE_STEP_TOL of its root (within a tenth of it on the Q1 table; 350-412 s
+    every 0.2 s, nearer the centre, within it), so one Newton step ends each of those
+    moments (the error squares: below round-off after it), where the arc's guess at the
+    nodes takes two or more. Dropping the cubic's slope terms (a straight line between
+    the nodes) misses by over 1e-5 rad."""
+    whole, settle = chain_module._whole_chain, chain_module._unsettled
+    calls = []  # [started from a guess, largest error of the guess, Newton steps]
+
+    def spy(theta_head, b, d, half_angles=False, guess=None):
+        calls.append([guess is not None, 0.0, 0])
+        got = whole(theta_head, b, d, half_angles, guess)
+        if guess is not None:
+            calls[-1][1] = np.abs(guess[:, 1:] - got[0][:, 1:]).max()
+        return got
+
+    def steps(delta):
+        calls[-1][2] += 1
+        return settle(delta)
+
+    monkeypatch.setattr(chain_module, "_whole_chain", spy)
+    monkeypatch.setattr(chain_module, "_unsettled", steps)
+    # (the moments, the largest error of the cubic allowed, in _WHOLE_STEP_TOL)
+    for t, within in ((np.arange(301.0), 0.1), (np.arange(350.0, 412.0, 0.2), 1.0)):
+        calls.clear()
+        chain_module._spiral_chain(_heads(t), B, CONTEST_DRAGON.spacings_m, True)
+        guessed = [(error, n) for by_guess, error, n in calls if by_guess]
+        assert guessed and all(n == 1 for _, n in guessed)
+        assert max(e for e, _ in guessed) <= within * chain_module._WHOLE_STEP_TOL
+        assert all(n >= 2 for by_guess, _, n in calls if not by_guess)  # the nodes
+    # the slopes matter: a straight line between the nodes is a poor guess
+    monkeypatch.setattr(chain_module, "_gearing", lambda theta, *_: np.zeros_like(theta))
+    calls.clear()
+    chain_module._spiral_chain(_heads(np.arange(301.0)), B, CONTEST_DRAGON.spacings_m, True)
+    assert max(error for by_guess, error, _ in calls if by_guess) > 1e-5
+
+
+def test_the_gearing_is_the_chains_slope():
+    """chain._gearing (d theta_i / d theta_head from each bench's -A/B) against central
+    differences of whole chains solved 1e-5 rad of the head apart: within 1e-8
+    (the differences' own error, h^2 times the third derivative, is about 1e-11)."""
+    theta_head = _heads([0.0, 150.0, 300.0, 412.0])
+    theta, _, sine, cosine = chain_module._spiral_chain(
+        theta_head, B, CONTEST_DRAGON.spacings_m, True
+    )
+    h = 1e-5
+    ahead = spiral_chain(theta_head + h, B, CONTEST_DRAGON.spacings_m)[0]
+    behind = spiral_chain(theta_head - h, B, CONTEST_DRAGON.spacings_m)[0]
+    slope = chain_module._gearing(theta, sine, cosine)
+    assert np.array_equal(slope[:, 0], np.ones(4))
+    assert np.abs(slope - (ahead - behind) / (2 * h)).max() <= 1e-8
+
+
 def _tangent_angle(path, q):
     tangent = path.tangent(q)
     return np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
