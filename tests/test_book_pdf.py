@@ -162,10 +162,14 @@ def test_no_unresolved_reference_and_no_controls(pages):
 
 def test_every_widget_on_paper_says_where_it_works(record, pages):
     """Each widget printed (its starting state; its controls hidden) carries the print
-    stylesheet's note that its controls work in the HTML pages: once a widget."""
+    stylesheet's note that its controls work in the HTML pages, and keeps the line under
+    it that says which states those hold (the chapters' text points to it): once a
+    widget."""
     text = re.sub(r"\s+", " ", " ".join(pages)).replace("\u2019", "'")
     note = "On paper: the widget's starting state. Its controls work in the book's HTML pages, with no kernel."
     assert record["widgets"] > 0 and text.count(note) == record["widgets"]
+    grids = re.findall(r"\d+ states computed when the page was built", text)
+    assert len(grids) == record["widgets"], grids
 
 
 @pytest.mark.slow

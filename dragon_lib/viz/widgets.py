@@ -224,8 +224,7 @@ def palette_png(image, *, colours: int = 40, keep: Sequence[tuple[int, int, int]
     code = (flat[:, 0].astype(np.int32) << 16) | (flat[:, 1].astype(np.int32) << 8) | flat[:, 2]
     slot = _kept_slots(tuple(keep))[code]  # 1 + the kept colour's place, 0: not kept
     used = np.flatnonzero(np.bincount(slot, minlength=len(keep) + 1)[1:])  # kept, drawn
-    if colours + used.size > 256:
-        raise ValueError(f"colours = {colours} with {used.size} kept: more than 256 in all")
+    check_integer("colours", colours, low=1, high=256 - used.size)  # a PNG palette: 256
     cells = image.quantize(colours, method=Image.Quantize.FASTOCTREE)
     rank = np.zeros(len(keep) + 1, dtype=np.intp)
     rank[used + 1] = colours + np.arange(used.size)

@@ -130,8 +130,15 @@ def test_the_palette_keeps_faint_fills_and_the_drawn_colours():
     off = np.abs(shown[inside] - a[inside]).max(axis=-1)
     assert np.mean(off <= 3) >= 0.995 and off.max() <= 8  # turned white: 13 levels off
     assert np.abs(shown - a).mean() <= 1.0
-    with pytest.raises(ValueError, match=r"^colours = 250 with \d+ kept: more than 256"):
-        vw.palette_png(drawn, colours=250, keep=style.named_colours())
+    # a PNG palette holds 256 colours: the kept ones drawn (white among them) and
+    # the octree's cells
+    kept = len(set(map(tuple, a.reshape(-1, 3).tolist())) & set(style.named_colours()))
+    for wrong in (250, 0, 2.5):
+        with pytest.raises(
+            ValueError, match=rf"^colours = {wrong} .*1 <= colours <= {256 - kept}$"
+        ):
+            vw.palette_png(drawn, colours=wrong, keep=style.named_colours())
+    vw.palette_png(drawn, colours=256 - kept, keep=style.named_colours())  # the most
 
 
 # --- the explorer ---------------------------------------------------------------------------
