@@ -1,12 +1,12 @@
 """Benchmark: the chain solver's two ways, on the coil-in spiral and on the U-turn path.
 
-For fewer than ``chain._WHOLE_ROWS`` (1024) moments, ``spiral_chain`` and ``path_chain``
-solve the whole chain at once (Newton's method on all handles and all moments together:
-the Jacobian is bidiagonal, so each step is a cumulative product and a cumulative sum),
-in blocks of 128 moments; for more, ``path_chain`` goes handle by handle, where numpy's
-overhead per call no longer counts. ``spiral_chain`` solves many moments at nodes of the
-head's angle first and starts the others from the nodes' cubic (one Newton step each),
-so it keeps to the whole chain as long as the nodes are at most half of the moments. The baseline is the
+``spiral_chain`` solves the whole chain at once (Newton's method on all handles and all
+moments together: the Jacobian is bidiagonal, so each step is a cumulative product and
+a cumulative sum), in blocks (128 moments of the contest's chain); many moments are
+solved at nodes of the head's angle first, the others started from the nodes' cubic
+(one Newton step each). ``path_chain`` solves the whole chain for fewer than
+``chain._WHOLE_ROWS`` (1024) moments, handle by handle for more, where numpy's overhead
+per call no longer counts. The baseline is the
 handle-by-handle loop they fall back to (all moments at once, one handle after the
 other: 223 rounds of numpy calls, the library's only solver until issue 15), without the
 library's final check of every spacing. Both run here on the same head positions,

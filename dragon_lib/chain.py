@@ -43,15 +43,14 @@ on the contest's spiral, so the products neither overflow nor vanish). The first
 each handle behind the one ahead by its bench's arc on the spiral's osculating circle
 (:func:`_theta_guess`, and the arc's first correction over the spacing); the
 whole-chain steps repeat until the largest is below 1e-7 rad (its error squares at every
-step, so what is left is below round-off). For up to about a thousand moments this is the
-fast path, 30 to 90 times faster than a loop over the handles for a few moments
+step, so what is left is below round-off). It is the fast path, about 110 times faster
+than the safeguarded loop over the handles for one moment and 40 times for ten
 (``benchmarks/bench_chain.py``): the loop's cost is numpy's overhead per handle, not its
-arithmetic; for more moments the loop is faster than the whole chain from that guess.
-Where many moments are asked for at once, the chain is solved first at nodes of the
-head's polar angle, and every other moment starts from the cubic through the two nodes
-around it, matching their angles and their slopes
+arithmetic. Where many moments are asked for at once, the chain is solved first at nodes
+of the head's polar angle, and every other moment starts from the cubic through the two
+nodes around it, matching their angles and their slopes
 :math:`\mathrm{d}\theta_i/\mathrm{d}\theta_0 = P_{i-1}`: one Newton step then ends it
-(:func:`_by_nodes`), and the whole chain stays the faster for any number of moments.
+(:func:`_by_nodes`).
 
 Every result is checked, whichever solver gave it: each spacing is recomputed from the
 positions, and every angle step must lie in :math:`(0, \pi]`, where the root is unique and
@@ -277,8 +276,8 @@ def leap_angle(b: float, d: float) -> float | None:
 # A shorter chain on the spiral takes more rows a block, as many elements in all
 _ROW_BLOCK = 128
 _BLOCK_ELEMENTS = _ROW_BLOCK * 224
-# From this many moments on, the handle-by-handle solvers are faster than the whole chain
-# from the arc's guess (measured: benchmarks/bench_chain.py); both are checked the same way
+# From this many moments on, path_chain's handle-by-handle solver is faster than its whole
+# chain (measured: benchmarks/bench_chain.py); both are checked the same way
 _WHOLE_ROWS = 1024
 _WHOLE_MAX_STEPS = 12  # whole-chain Newton steps before the rows go handle by handle
 # rad: a step no larger than this ends the iteration. Newton's error squares at every
@@ -508,10 +507,8 @@ def spiral_chain(
     A fast pass solves the whole chain at once by Newton's method (see the module's
     notes; for many moments, from the chains at nodes of the head's angle); every result
     is then checked (spacing recomputed from the positions, angle step inside
-    ``(0, pi]``). From ``_WHOLE_ROWS`` moments on with nodes too sparse to pay, the fast
-    pass is two Newton steps per handle, handle by handle, instead (faster there).
-    Moments that fail the check, if any, are solved again with the safeguarded solver,
-    handle by handle.
+    ``(0, pi]``). Moments that fail the check, if any, are solved again with the
+    safeguarded solver, handle by handle.
 
     Parameters
     ----------
@@ -561,7 +558,7 @@ def _spiral_chain(theta_head, b: float, spacings_m, half_angles: bool = False):
 # heads, nodes about _NODE_SPACING apart). Every other moment starts Newton's method
 # from the cubic through the two nodes around it that has the nodes' angles and their
 # slopes d theta_i / d theta_head (:func:`_gearing`). On the Q1 table (heads 0.11 to
-# 0.2 rad apart, nodes 0.6 to 0.8 rad) that first guess is within 7.9e-9 rad of the
+# 0.2 rad apart, nodes 0.6 to 0.8 rad, the last pair closer) that first guess is within 7.9e-9 rad of the
 # root, within 8.7e-8 rad 350-412 s (nearer the centre), both measured and tested; the
 # cubic's error goes as the fourth power of the nodes' spacing. So one Newton step ends
 # each such moment (its step is below _WHOLE_STEP_TOL, and the error squares: below
@@ -629,12 +626,9 @@ def _by_nodes(theta_head: np.ndarray, b: float, spacings_m: np.ndarray, half_ang
 
 def _chain_rows(theta_head, b: float, spacings_m, half_angles: bool = False, guess=None):
     """:func:`_spiral_chain` moment by moment (in blocks), the whole-chain Newton started
-    from ``guess`` (one row per head) if given (then for any number of moments: one
-    step a moment costs less than the handle-by-handle pass, 1.6 times at 2000 to
-    10000 moments, measured)."""
-    whole = theta_head.size < _WHOLE_ROWS or guess is not None
+    from ``guess`` (one row per head) if given, else from the arc's guess."""
     block = max(_ROW_BLOCK, _BLOCK_ELEMENTS // (spacings_m.size + 1))
-    if whole and theta_head.size > block:
+    if theta_head.size > block:
         return _in_blocks(
             _chain_rows, theta_head, b, spacings_m, half_angles, block=block, guess=guess
         )
@@ -644,13 +638,14 @@ def _chain_rows(theta_head, b: float, spacings_m, half_angles: bool = False, gue
     half_sine, half_cosine = (
         np.empty((2, theta_head.size, spacings_m.size)) if half_angles else (None,) * 2
     )
-    # The whole chain at once for up to _WHOLE_ROWS moments (or with a guess); for more,
-    # numpy's overhead per handle no longer counts, and two Newton steps per handle,
-    # handle by handle, do less arithmetic than two whole-chain steps. Where the check fails (tight turns near the centre), the
-    # safeguarded solver, handle by handle, for the handles where a bench may span more
-    # than half a turn, and the whole chain behind them; where that fails too, the
-    # safeguarded solver for every handle.
-    fast = "whole" if whole else _FAST_NEWTON_STEPS
+    # The whole chain at once, in blocks. Where the check fails (tight turns near the
+    # centre), the safeguarded solver, handle by handle, for the handles where a bench
+    # may span more than half a turn, and the whole chain behind them; where that fails
+    # too, the safeguarded solver for every handle. (Up to session 18, from 1024 moments
+    # on, two plain Newton steps a handle, handle by handle, took the whole chain's
+    # place: no faster now, blocks sized by elements (equal on the contest's chain, up
+    # to 1.27 times slower on 1500-5000 scattered heads), and accepted by the spacing
+    # check, not at round-off: 125 ulp off 40-digit roots at 2000 moments.)
     # the longest spacing from each bench on: behind a handle with b (2 theta + pi) at
     # least that, every nearest root is the one in (0, pi] (F(pi) >= 0, module notes).
     # Correctness does not rest on this switch (F rises on [0, pi], so a step accepted
@@ -658,7 +653,7 @@ def _chain_rows(theta_head, b: float, spacings_m, half_angles: bool = False, gue
     # can take over.
     longest = np.maximum.accumulate(spacings_m[::-1])[::-1]
     redo = np.ones(theta_head.size, dtype=bool)
-    for steps in (fast, "near", None):
+    for steps in ("whole", "near", None):
         th = theta[redo]
         lead = 0  # handles placed by the safeguarded solver (right by construction)
         sine = cosine = None  # the half angles of the steps, if half_angles
@@ -679,12 +674,9 @@ def _chain_rows(theta_head, b: float, spacings_m, half_angles: bool = False, gue
                     sine, cosine = (
                         np.concatenate(p, axis=1) for p in zip((sine, cosine), rest, strict=True)
                     )
-        else:
+        else:  # the safeguarded solver, handle by handle
             for i, d in enumerate(spacings_m):
-                if steps is None:
-                    th[:, i + 1] = th[:, i] + _safeguarded_root(th[:, i], b, d)
-                else:
-                    th[:, i + 1] = th[:, i] + _newton_steps(th[:, i], b, d, steps)
+                th[:, i + 1] = th[:, i] + _safeguarded_root(th[:, i], b, d)
             if half_angles:
                 sine, cosine = _half_angles(th)
         theta[redo] = th

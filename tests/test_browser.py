@@ -543,9 +543,10 @@ def _every_widget_follows_its_controls(tab, page: str, expected: int) -> None:
 def test_every_page_fits_a_phone(browser, page):
     """At a 390 px phone width (device emulation) no page is wider than the screen: an
     animation's player scales down with its frame, a displayed equation too wide even when
-    set smaller scrolls inside its own box, a line of the handout with no space breaks, a
-    widget's controls wrap and its figures scale. Measured once the formulas are typeset
-    and the widgets rendered (one visit of the page)."""
+    set smaller scrolls inside its own box (its scroll hint's covers the colour it lies
+    on, in the light and the dark theme: :data:`COVERS`), a line of the handout with no
+    space breaks, a widget's controls wrap and its figures scale. Measured once the
+    formulas are typeset and the widgets rendered (one visit of the page)."""
     assert (HTML / (page + ".html")).is_file(), f"no page {page}.html in {HTML}"
     tab = browser.page()
     tab.call(
@@ -591,6 +592,48 @@ def test_every_page_fits_a_phone(browser, page):
     assert all(r <= 390 for r in seen["widgets"]), f"{page}: {seen}"
     if page in WIDGET_PAGES:
         assert seen["widgets"], f"{page}: the chapter builds a widget but none rendered"
+    for theme in ("light", "dark"):  # the scroll hint's covers hide it where nothing is
+        tab.evaluate(f"document.documentElement.dataset.theme = '{theme}'")
+        wrong = tab.evaluate(COVERS)
+        assert wrong == [], f"{page} ({theme}): covers not the colour behind: {wrong[:3]}"
+
+
+# Every displayed equation's scroll hint (dragon.css): its covers, which hide the shadows
+# where nothing is scrolled out of sight, in the colour the equation lies on (the boxes'
+# backgrounds behind it composited, a translucent one over the next), within a level;
+# else they would show as bands at both ends of every equation. [cover, colour, formula]
+# of each that is not.
+COVERS = r"""(() => {
+  const probe = document.createElement('span');
+  document.body.appendChild(probe);
+  const numbers = c => {
+    probe.style.color = '';
+    probe.style.color = c;
+    const text = getComputedStyle(probe).color;  // rgb(...) or color(srgb 0-1 ...)
+    return text.match(/[\d.]+/g).map(Number).map(v => text.startsWith('color(') ? 255 * v : v);
+  };
+  const wrong = [];
+  for (const m of document.querySelectorAll('mjx-container[display="true"]')) {
+    if (!m.getBoundingClientRect().width) continue;
+    const layers = [];
+    for (let e = m.parentElement; e; e = e.parentElement) {
+      const c = numbers(getComputedStyle(e).backgroundColor);
+      if (c.length === 3) c.push(1);
+      if (c[3] > 0) layers.push(c);
+      if (c[3] === 1) break;
+    }
+    let under = [255, 255, 255];
+    for (const [r, g, b, a] of layers.reverse()) {
+      under = [r * a + under[0] * (1 - a), g * a + under[1] * (1 - a), b * a + under[2] * (1 - a)];
+    }
+    const cover = numbers(getComputedStyle(m).getPropertyValue('--dragon-cover').trim());
+    if (cover.slice(0, 3).some((v, i) => Math.abs(v - under[i]) > 1)) {
+      wrong.push([cover, under, m.textContent.slice(0, 30)]);
+    }
+  }
+  probe.remove();
+  return wrong;
+})()"""
 
 
 # --- budgets and the zip -------------------------------------------------------------------

@@ -272,7 +272,7 @@ def _one_by_one(monkeypatch, theta_head, half_angles=False):
     "t",
     [
         np.arange(301.0),  # the Q1 table
-        np.r_[np.arange(0.0, 430.0, 3.0), np.arange(0.0, 430.0, 21.0)][::-1],  # repeats
+        np.r_[np.arange(0.0, 430.0, 1.0), np.arange(0.0, 430.0, 7.0)][::-1],  # repeats
         np.random.default_rng(3).permutation(np.arange(380.0, 440.0, 0.25)),  # past the leap
     ],
     ids=["q1", "repeated", "shuffled-to-the-leap"],
@@ -288,9 +288,17 @@ def test_moments_started_from_the_nodes_are_those_solved_alone(monkeypatch, t, h
     (as in the test above; two solvers' angles a unit apart give steps, so sines, apart
     by that unit, not by a unit of the step)."""
     theta_head = _heads(t)
+    used = []  # what ran: the nodes' slopes, the safeguarded solver
+    for name in ("_gearing", "_safeguarded_root"):
+        real = getattr(chain_module, name)
+        monkeypatch.setattr(
+            chain_module, name, lambda *a, real=real, name=name: used.append(name) or real(*a)
+        )
     theta, xy, sine, cosine = chain_module._spiral_chain(
         theta_head, B, CONTEST_DRAGON.spacings_m, half_angles
     )
+    assert "_gearing" in used  # by nodes
+    assert ("_safeguarded_root" in used) == (t.max() > 432.9)  # past the leap: handed on
     alone = _one_by_one(monkeypatch, theta_head, half_angles)[0]
     assert np.array_equal(theta[:, 0], theta_head)
     assert np.abs(theta - alone).max() <= 8 * np.spacing(alone.max())
@@ -305,11 +313,11 @@ def test_moments_started_from_the_nodes_are_those_solved_alone(monkeypatch, t, h
 
 
 def test_many_moments_by_nodes_are_right_to_round_off():
-    """2000 moments at once (0-410 s): past chain._WHOLE_ROWS, started from the nodes'
-    cubic, the whole chain still answers (not the handle-by-handle pass, whose two
-    Newton steps a handle are accepted by the spacing check, not at round-off): every
-    handle within 4 units in the last place of 40-digit roots, at three moments, the
-    last near the centre."""
+    """2000 moments at once (0-410 s), started from the nodes' cubic: every handle within
+    4 units in the last place of 40-digit roots, at three moments, the last near the
+    centre. (The handle-by-handle pass that answered from 1024 moments on before
+    session 18, two plain Newton steps a handle accepted by the spacing check, was 125
+    units off at 401.6 s.)"""
     t = np.linspace(0.0, 410.0, 2000)
     theta_head = _heads(t)
     theta = spiral_chain(theta_head, B, CONTEST_DRAGON.spacings_m)[0]
@@ -323,8 +331,8 @@ def test_the_nodes_cubic_lands_each_moment_within_one_newton_step(monkeypatch):
     chain._WHOLE_STEP_TOL of its root (within a tenth of it on the Q1 table; 350-412 s
     every 0.2 s, nearer the centre, within it), so one Newton step ends each of those
     moments (the error squares: below round-off after it), where the arc's guess at the
-    nodes takes two or more. Dropping the cubic's slope terms (a straight line between
-    the nodes) misses by over 1e-5 rad."""
+    nodes takes two or more. With the slopes taken as 0 (the cubic then a smooth step
+    between the two nodes' angles) the guess misses by over 1e-5 rad."""
     whole, settle = chain_module._whole_chain, chain_module._unsettled
     calls = []  # [started from a guess, largest error of the guess, Newton steps]
 
@@ -349,7 +357,7 @@ def test_the_nodes_cubic_lands_each_moment_within_one_newton_step(monkeypatch):
         assert guessed and all(n == 1 for _, n in guessed)
         assert max(e for e, _ in guessed) <= within * chain_module._WHOLE_STEP_TOL
         assert all(n >= 2 for by_guess, _, n in calls if not by_guess)  # the nodes
-    # the slopes matter: a straight line between the nodes is a poor guess
+    # the slopes matter: without them the guess is poor
     monkeypatch.setattr(chain_module, "_gearing", lambda theta, *_: np.zeros_like(theta))
     calls.clear()
     chain_module._spiral_chain(_heads(np.arange(301.0)), B, CONTEST_DRAGON.spacings_m, True)
@@ -358,18 +366,20 @@ def test_the_nodes_cubic_lands_each_moment_within_one_newton_step(monkeypatch):
 
 def test_the_gearing_is_the_chains_slope():
     """chain._gearing (d theta_i / d theta_head from each bench's -A/B) against central
-    differences of whole chains solved 1e-5 rad of the head apart: within 1e-8
-    (the differences' own error, h^2 times the third derivative, is about 1e-11)."""
+    differences of chains solved h = 1e-4 rad of the head apart: within 2e-9. The
+    differences' own error is their round-off, a few units in the last place of the
+    tail's angle (136 rad) over 2 h, about 3e-10 (measured 1.5e-10), plus h^2 / 6 times
+    the third derivative, about 2e-12 (1.9e-8 at h = 1e-2)."""
     theta_head = _heads([0.0, 150.0, 300.0, 412.0])
     theta, _, sine, cosine = chain_module._spiral_chain(
         theta_head, B, CONTEST_DRAGON.spacings_m, True
     )
-    h = 1e-5
+    h = 1e-4
     ahead = spiral_chain(theta_head + h, B, CONTEST_DRAGON.spacings_m)[0]
     behind = spiral_chain(theta_head - h, B, CONTEST_DRAGON.spacings_m)[0]
     slope = chain_module._gearing(theta, sine, cosine)
     assert np.array_equal(slope[:, 0], np.ones(4))
-    assert np.abs(slope - (ahead - behind) / (2 * h)).max() <= 1e-8
+    assert np.abs(slope - (ahead - behind) / (2 * h)).max() <= 2e-9
 
 
 def _tangent_angle(path, q):

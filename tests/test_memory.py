@@ -43,11 +43,12 @@ def _probe(malloc: str | None):
 def test_a_warm_call_faults_no_page_and_the_results_are_the_same():
     """The Q1 table (301 moments): with the tuning (the default) a warm call faults
     few pages; with ``DRAGON_MALLOC=system`` the allocator is left alone and the
-    same call faults thousands (about 3400 here), with bitwise the same positions and
-    speeds."""
+    same call faults several times as many (about 2000-2400 here since session 18's
+    nodes made the call allocate less, once 987 beside the other slow tests; about 3400
+    before), with bitwise the same positions and speeds."""
     tuned, tuned_faults, tuned_digest = _probe(None)
     plain, plain_faults, plain_digest = _probe("system")
     assert tuned is True and plain is False
-    # what is left (about 135 here) is Python's own arenas, mapped apart from malloc
-    assert tuned_faults < 300 < 1000 < plain_faults
+    # what is left (about 150 here) is Python's own arenas, mapped apart from malloc
+    assert tuned_faults < 300 and plain_faults > 4 * tuned_faults
     assert tuned_digest == plain_digest
