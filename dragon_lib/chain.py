@@ -590,7 +590,8 @@ def _gearing(theta: np.ndarray, sine: np.ndarray, cosine: np.ndarray) -> np.ndar
 def _by_nodes(theta_head: np.ndarray, b: float, spacings_m: np.ndarray, half_angles: bool):
     """:func:`_spiral_chain` by nodes (see the notes above): the nodes, the first head
     of every ``_NODE_SPACING`` of polar angle and the last; then the other moments
-    from the nodes' cubic. Moment by moment, if the nodes would be more than half."""
+    from the nodes' cubic. Every moment from the arc's guess instead if the nodes would
+    be more than half the moments or save fewer than ``_NODE_MIN_SAVED`` elements."""
     n = theta_head.size
     order = np.argsort(theta_head, kind="stable")
     heads = theta_head[order]
