@@ -52,6 +52,10 @@ sphinx:
     html_static_path: ["book/_static"]
     html_css_files: ["dragon.css"]
     html_js_files: ["dragon-pages.js"]  # figures open at full size; animations print as strips
+    # the theme's colour mode before the reader picks one (pydata-sphinx-theme reads it
+    # from the page's context; unset, a first visit logs "Got invalid theme mode")
+    html_context:
+      default_mode: auto
 
 html:
   use_edit_page_button: false

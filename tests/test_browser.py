@@ -134,6 +134,21 @@ def test_the_tabs_a_test_opens_are_closed(chromium):
     assert chromium.events(second.session) == []  # its events are forgotten too
 
 
+def test_a_first_visit_logs_no_error():
+    """A reader's first page, in a browser that has stored nothing for the book yet (the
+    theme keeps the colour mode in localStorage after the first page): no error logged
+    (the theme's "Got invalid theme mode" came with the mode it was given unset)."""
+    executable = find_chromium()
+    if executable is None or not (HTML / "index.html").exists():
+        absent("needs Chromium and the built book")
+    with Browser(executable, width=1280, height=1600) as fresh:
+        tab = fresh.page()
+        tab.goto((HTML / "book" / "01_introduction.html").as_uri())
+        tab.evaluate(INSPECT, timeout=90)
+        assert tab.evaluate("document.documentElement.dataset.mode") == "auto"
+        assert tab.console_errors() == [] and tab.exceptions() == []
+
+
 PAGE_BUDGET_BYTES = 15_000_000  # a page with everything it loads
 BOOK_BUDGET_BYTES = 150_000_000  # the whole built book
 
@@ -176,6 +191,7 @@ def test_page_renders_offline(browser, page):
     assert tab.network_requests() == [], f"{page} asks the network for files"
     assert tab.failed_requests() == [], f"{page}: requests failed"
     assert tab.exceptions() == [], f"{page}: JavaScript exceptions"
+    assert tab.console_errors() == [], f"{page}: errors logged"
 
     # the maths: every formula typeset, none an error
     assert seen["typeset"] == seen["maths"], f"{page}: formulas left as TeX: {seen['rawTex']}"
