@@ -288,11 +288,12 @@ _WHOLE_MAX_STEPS = 12  # whole-chain Newton steps before the rows go handle by h
 _WHOLE_STEP_TOL = 1e-7
 
 
-def _in_blocks(solve, heads: np.ndarray, *args, block: int = 0, **rows) -> tuple[np.ndarray, ...]:
+def _in_blocks(
+    solve, heads: np.ndarray, *args, block: int = _ROW_BLOCK, **rows
+) -> tuple[np.ndarray, ...]:
     """``solve(heads, *args, **rows)`` (a tuple of arrays, one row per head) on ``block``
-    heads at a time (``_ROW_BLOCK`` if 0), with the same rows of each array of ``rows``
-    (None passed as it is), joined: blocks whose arrays stay in the cache."""
-    block = block or _ROW_BLOCK
+    heads at a time, with the same rows of each array of ``rows`` (None passed as it
+    is), joined: blocks whose arrays stay in the cache."""
     parts = [
         solve(
             heads[k : k + block],
@@ -316,6 +317,16 @@ def _theta_guess(target: np.ndarray) -> np.ndarray:
     for _ in range(2):
         theta = np.sqrt(np.maximum(target - np.log(theta), 1.0))
     return theta
+
+
+def _bench_slopes(step, both, front, rear, sine, cosine):
+    """For chains at an iterate (each bench's angle step ``step``, the product ``both`` of
+    its two angles, the sine and cosine of half its step): ``4 sin^2(step / 2)``, then
+    ``B = dG/dtheta_{i+1}`` and ``-A = -dG/dtheta_i``, over ``b^2`` (the module's notes)."""
+    half4 = 4.0 * sine * sine
+    # 2 step + 2 theta_i theta_{i+1} sin(step), with sin(step) = 2 sin cos(step / 2)
+    common = 2.0 * step + 4.0 * both * sine * cosine
+    return half4, common + front * half4, common - rear * half4
 
 
 def _newton_step(g: np.ndarray, dg_rear: np.ndarray, minus_dg_front: np.ndarray) -> np.ndarray:
@@ -383,13 +394,10 @@ def _whole_chain(
             step = rear - front
             s = np.sin(0.5 * step)
             c = np.sqrt(1.0 - s * s)
-            half4 = 4.0 * s * s  # 4 sin^2(step / 2)
             both = front * rear
-            # 2 step + 2 theta_i theta_{i+1} sin(step), with sin(step) = 2 sin cos(step / 2)
-            common = 2.0 * step + 4.0 * both * s * c
+            half4, dg_rear, minus_dg_front = _bench_slopes(step, both, front, rear, s, c)
             g = step * step + both * half4 - d2  # G / b^2
-            dg_rear = common + front * half4  # dG/dtheta_{i+1} / b^2
-            delta = _newton_step(g, dg_rear, common - rear * half4)  # -dG/dtheta_i / b^2
+            delta = _newton_step(g, dg_rear, minus_dg_front)
             if everything:
                 rear += delta
             else:
@@ -580,10 +588,11 @@ def _gearing(theta: np.ndarray, sine: np.ndarray, cosine: np.ndarray) -> np.ndar
     ``cosine`` of half of every angle step: 1, then the cumulative product of each
     bench's gearing ``-A_i / B_i`` (the module's notes), shape ``theta.shape``."""
     front, rear = theta[:, :-1], theta[:, 1:]
-    half4 = 4.0 * sine * sine
-    common = 2.0 * (rear - front) + 4.0 * front * rear * sine * cosine
+    _, dg_rear, minus_dg_front = _bench_slopes(
+        rear - front, front * rear, front, rear, sine, cosine
+    )
     out = np.ones_like(theta)
-    np.cumprod((common - rear * half4) / (common + front * half4), axis=1, out=out[:, 1:])
+    np.cumprod(minus_dg_front / dg_rear, axis=1, out=out[:, 1:])
     return out
 
 
@@ -602,10 +611,11 @@ def _by_nodes(theta_head: np.ndarray, b: float, spacings_m: np.ndarray, half_ang
     saved = (n - at.size) * (spacings_m.size + 1)  # elements a Newton step fewer
     if not np.isfinite(span[-1]) or 2 * at.size > n or saved < _NODE_MIN_SAVED:
         return _chain_rows(theta_head, b, spacings_m, half_angles)
-    node = _chain_rows(heads[at], b, spacings_m, True)
+    node_heads = heads[at]
+    node = _chain_rows(node_heads, b, spacings_m, True)
     rest = np.setdiff1d(np.arange(n), at, assume_unique=True)
     j = np.searchsorted(at, rest) - 1  # between nodes j and j + 1
-    x0, width = heads[at][j], np.diff(heads[at])[j]
+    x0, width = node_heads[j], np.diff(node_heads)[j]
     u = np.divide(heads[rest] - x0, width, out=np.zeros_like(width), where=width > 0)[:, None]
     # cubic Hermite: values h00, h01 = 1 - h00; slopes h10, h11 (times the width)
     u2 = u * u

@@ -152,6 +152,12 @@ def _exact_chain(theta_head: float, b: float, spacings, near, digits: int = 40) 
     return np.array(out)
 
 
+def _heads(t) -> np.ndarray:
+    """The head's polar angle at times ``t`` (s) of the contest's coil-in."""
+    spiral = Spiral(0.55)
+    return spiral.theta_at(spiral.arc_length(THETA0) - np.asarray(t, dtype=float))
+
+
 @pytest.mark.parametrize("t", [-50.0, 0.0, 200.0, 300.0, 412.0, 432.9])
 def test_the_whole_chain_solver_is_right_to_round_off(t):
     """The fast path (Newton on the whole chain at once) against 40-digit roots: every
@@ -159,8 +165,7 @@ def test_the_whole_chain_solver_is_right_to_round_off(t):
     rad), tighter than the spacing check it must pass (1e-12 m per metre). spiral_chain
     returns it wherever no bench spans over half a turn; at 432.9 s (just before the
     leap) the head bench does, and the safeguarded solver answers instead."""
-    spiral = Spiral(0.55)
-    theta_head = float(spiral.theta_at(spiral.arc_length(THETA0) - t))
+    theta_head = float(_heads(t))
     spacings = CONTEST_DRAGON.spacings_m
     got = chain_module._whole_chain(np.array([theta_head]), B, spacings)[0][0]
     chain = spiral_chain(np.array([theta_head]), B, spacings)[0][0]
@@ -178,9 +183,7 @@ def test_the_handle_by_handle_solver_agrees_where_the_whole_chain_is_not_used(mo
     check), every moment goes to the safeguarded solver handle by handle; the two agree
     to round-off, and a moment with a bench over half a turn (t = 440 s, past the leap)
     goes that way in any case."""
-    spiral = Spiral(0.55)
-    t = np.array([0.0, 150.0, 300.0, 412.0, 440.0])
-    theta_head = spiral.theta_at(spiral.arc_length(THETA0) - t)
+    theta_head = _heads([0.0, 150.0, 300.0, 412.0, 440.0])
     spacings = CONTEST_DRAGON.spacings_m
     fast = spiral_chain(theta_head, B, spacings)[0]
     whole = chain_module._whole_chain(theta_head, B, spacings)[0]
@@ -221,9 +224,7 @@ def test_positions_turned_from_the_half_angles_are_the_plain_ones():
     _PHASOR_GROUP turns at most (every factor and product of the running product is
     within about 4 units of round-off); then the half angles themselves against numpy's
     sine and cosine of the half steps, within 2 units in the last place."""
-    t = np.arange(-100.0, 430.0)
-    spiral = Spiral(0.55)
-    theta_head = spiral.theta_at(spiral.arc_length(THETA0) - t)
+    theta_head = _heads(np.arange(-100.0, 430.0))
     spacings = CONTEST_DRAGON.spacings_m
     theta, xy, sine, cosine = chain_module._spiral_chain(theta_head, B, spacings, True)
     assert sine is not None and np.array_equal(theta, spiral_chain(theta_head, B, spacings)[0])
@@ -254,11 +255,6 @@ def test_coil_in_carries_the_half_angles_only_on_large_arrays(monkeypatch):
     assert np.all(np.abs(slow.xy - plain).max(axis=-1) <= 64 * EPS * B * slow.theta)
     rates = dragon_lib.kinematics.spiral_path_rates(slow.theta, -1.0)
     assert np.allclose(slow.ds_dt, rates, rtol=32 * EPS, atol=0)
-
-
-def _heads(t) -> np.ndarray:
-    spiral = Spiral(0.55)
-    return spiral.theta_at(spiral.arc_length(THETA0) - np.asarray(t, dtype=float))
 
 
 def _one_by_one(monkeypatch, theta_head, half_angles=False):
